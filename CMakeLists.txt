@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(quadsim VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(QUADSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(QUADSIM_WERROR "Treat warnings as errors" ON)
+
+# Warnings are set per target through this interface library, not directory-wide.
+add_library(quadsim_warnings INTERFACE)
+target_compile_options(quadsim_warnings INTERFACE -Wall -Wextra $<$<BOOL:${QUADSIM_WERROR}>:-Werror>)
+if(QUADSIM_SANITIZE)
+  target_compile_options(quadsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(quadsim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+# Debian's float64 CMake config names a library the package does not ship: use pkg-config.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+
+# Where the binaries find vehicles/ and scenarios/ unless QUADSIM_DATA_DIR says otherwise.
+set(QUADSIM_DATA_DIR "${CMAKE_SOURCE_DIR}")
+
+enable_testing()
+add_subdirectory(engine)
+add_subdirectory(vehicles)
+add_subdirectory(scenarios)
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,86 @@
+// Reading YAML config files with errors that name the file, the line and the key
+// (`vehicles/x.yaml:14: rotors[2].spin: expected cw or ccw, got "cc"`).
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <initializer_list>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace quadsim {
+
+/// A node of a parsed YAML file that knows where it came from. Every accessor checks the
+/// type and throws InputError naming file, line and key path; numbers must be finite.
+class ConfigNode {
+ public:
+  /// Parses a file; a YAML syntax error is an InputError with the line.
+  static ConfigNode loadFile(const std::string& path);
+  /// Parses text; `file` is the name used in messages.
+  static ConfigNode parse(const std::string& text, const std::string& file);
+  /// Wraps an already-parsed node (e.g. one edited by --set).
+  ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string key_path);
+
+  const std::string& file() const { return *file_; }
+  const std::string& keyPath() const { return path_; }
+  /// 1-based line of this node, 0 when unknown (a value set on the command line).
+  int line() const;
+  const YAML::Node& yaml() const { return node_; }
+  YAML::Node& yaml() { return node_; }
+
+  bool isMap() const { return node_.IsMap(); }
+  bool isSequence() const { return node_.IsSequence(); }
+  bool isNull() const { return !node_.IsDefined() || node_.IsNull(); }
+
+  /// Throws unless this is a map whose keys are all in `allowed` (names the first stranger).
+  void expectMap(std::initializer_list<std::string_view> allowed) const;
+  void expectMap(const std::vector<std::string>& allowed) const;
+  bool has(std::string_view key) const;
+  /// Child of a map; throws "missing key" if absent.
+  ConfigNode require(std::string_view key) const;
+  /// Child of a map; isNull() when absent.
+  ConfigNode get(std::string_view key) const;
+  /// Keys of a map in file order.
+  std::vector<std::string> keys() const;
+
+  size_t size() const;  // of a sequence; throws if not one
+  ConfigNode operator[](size_t i) const;
+
+  double asDouble() const;
+  long long asInt() const;
+  bool asBool() const;
+  std::string asString() const;
+  Eigen::Vector3d asVector3() const;
+  std::vector<double> asDoubles() const;
+
+  double getDouble(std::string_view key, double fallback) const;
+  bool getBool(std::string_view key, bool fallback) const;
+  std::string getString(std::string_view key, const std::string& fallback) const;
+  Eigen::Vector3d getVector3(std::string_view key, const Eigen::Vector3d& fallback) const;
+
+  /// Throws InputError at this node.
+  [[noreturn]] void fail(const std::string& problem) const;
+  /// Throws unless lo < value (open) / lo <= value (closed) etc.; helpers for validators.
+  double positive() const;
+  double nonNegative() const;
+  double inRange(double lo, double hi) const;
+
+ private:
+  ConfigNode child(std::string_view key, const YAML::Node& node, int parent_line) const;
+  std::string describe() const;
+
+  YAML::Node node_;
+  std::shared_ptr<const std::string> file_;
+  std::string path_;
+  int fallback_line_ = 0;  // the parent's line, for nodes without a mark of their own
+};
+
+/// Applies a `--set key.path=value` override to a parsed tree: `value` is YAML
+/// (`5`, `[0, 0, 10]`, `{type: open_loop}`); `timeline[2].motors` indexes sequences.
+/// Throws InputError (file "--set") for a malformed assignment or a path through a scalar.
+void applyOverride(YAML::Node& root, const std::string& assignment);
+
+}  // namespace quadsim

@@ -1,0 +1,45 @@
+// Output files that appear complete or not at all: written under a temporary name in the
+// destination folder and renamed into place by commit().
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace quadsim {
+
+class OutputFile {
+ public:
+  /// Opens `<path>.tmp` for writing; throws RuntimeFailure naming the path on failure.
+  explicit OutputFile(std::string path);
+  /// Removes the temporary file unless commit() ran.
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  void write(std::string_view text);
+  /// Flushes, closes and renames the file into place; throws RuntimeFailure on I/O errors.
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::string tmp_path_;
+  std::FILE* file_ = nullptr;
+};
+
+/// Builds CSV rows with a fixed number of decimals (locale-free, deterministic).
+class CsvRow {
+ public:
+  void clear() { text_.clear(); }
+  CsvRow& add(double value, int decimals = 6);
+  CsvRow& add(std::string_view field);  // quoted when it holds a comma, quote or newline
+  /// The row with its newline.
+  const std::string& finish();
+
+ private:
+  void separator();
+  std::string text_;
+};
+
+}  // namespace quadsim

@@ -1,0 +1,76 @@
+#include "engine/rotor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace quadsim {
+namespace {
+double decayFactor(double dt_s, double tau_s) { return tau_s > 0 ? std::exp(-dt_s / tau_s) : 0.0; }
+}  // namespace
+
+Rotor::Rotor(const RotorConfig& config, double dt_s)
+    : config_(config),
+      dt_s_(dt_s),
+      decay_up_(decayFactor(dt_s, config.motor.tau_up_s)),
+      decay_down_(decayFactor(dt_s, config.motor.tau_down_s)) {}
+
+void Rotor::setCommand(double sigma) {
+  state_.sigma = std::isnan(sigma) ? 0.0 : std::clamp(sigma, 0.0, 1.0);
+}
+
+void Rotor::setSpeed(double omega_radps) {
+  state_.omega_radps = omega_radps;
+  state_.omega_dot_radps2 = 0;
+}
+
+double Rotor::commandedSpeed() const {
+  const MotorConfig& m = config_.motor;
+  return std::clamp(m.cr_radps * state_.sigma + m.omega_b_radps, m.omega_min_radps,
+                    m.omega_max_radps);
+}
+
+void Rotor::advance() {
+  const double target = commandedSpeed();
+  const double before = state_.omega_radps;
+  const double decay = target > before ? decay_up_ : decay_down_;
+  state_.omega_radps = target + (before - target) * decay;
+  state_.omega_dot_radps2 = (state_.omega_radps - before) / dt_s_;
+  // Mean speed over the step turns the rotor; ccw turns positively about the axis.
+  constexpr double kTwoPi = 2 * std::numbers::pi;
+  const double turn = spinSign(config_.spin) * 0.5 * (before + state_.omega_radps) * dt_s_;
+  state_.angle_rad = std::fmod(state_.angle_rad + turn, kTwoPi);
+  if (state_.angle_rad < 0) state_.angle_rad += kTwoPi;
+}
+
+double Rotor::thrust_N() const {
+  const MotorConfig& m = config_.motor;
+  const double w = state_.omega_radps;
+  if (m.thrust_model == ThrustModel::kQuadratic) return m.kf_Ns2 * w * std::abs(w);
+  const double sigma_eff = (w - m.omega_b_radps) / m.cr_radps;
+  return sigma_eff > 0 ? m.a_N * sigma_eff + m.b_N : 0.0;
+}
+
+double Rotor::torque_Nm() const {
+  const MotorConfig& m = config_.motor;
+  const double w = state_.omega_radps;
+  if (m.thrust_model == ThrustModel::kQuadratic) return m.km_Nms2 * w * std::abs(w);
+  const double sigma_eff = (w - m.omega_b_radps) / m.cr_radps;
+  return sigma_eff > 0 ? m.c_Nm * sigma_eff + m.d_Nm : 0.0;
+}
+
+void Rotor::addWrench(const Eigen::Vector3d& w_WB_B, Wrench* out) const {
+  const Eigen::Vector3d& a = config_.axis_B;
+  const double s = spinSign(config_.spin);
+  const double J = config_.motor.rotor_inertia_kgm2;
+  const Eigen::Vector3d f_B = thrust_N() * a;
+  out->f_B += f_B;
+  out->tau_B += config_.p_BR_B.cross(f_B);
+  out->tau_B -= s * torque_Nm() * a;
+  // Rotor angular momentum h = J s W a; body feels -(w x h) and -dh/dt (rotor frame fixed in B).
+  const Eigen::Vector3d h_dir = s * a;
+  out->tau_B -= J * state_.omega_radps * w_WB_B.cross(h_dir);
+  out->tau_B -= J * state_.omega_dot_radps2 * h_dir;
+}
+
+}  // namespace quadsim

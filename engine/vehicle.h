@@ -1,0 +1,61 @@
+// A multirotor inside a World: one Bullet rigid body and its rotors.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "engine/body_state.h"
+#include "engine/rotor.h"
+#include "engine/vehicle_config.h"
+
+class btCollisionShape;
+class btRigidBody;
+
+namespace quadsim {
+
+/// The Bullet pieces of a vehicle, made by vehicles/airframe_builder from a VehicleConfig.
+/// Bullet keeps inertia diagonal in its own body frame P (the principal axes); q_BP is the
+/// fixed rotation from P to the airframe frame B.
+struct VehicleParts {
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;  // the root shape last
+  std::unique_ptr<btRigidBody> body;
+  Eigen::Quaterniond q_BP = Eigen::Quaterniond::Identity();
+};
+
+class Vehicle {
+ public:
+  Vehicle(VehicleConfig config, VehicleParts parts, double dt_s);
+  ~Vehicle();
+  Vehicle(const Vehicle&) = delete;
+  Vehicle& operator=(const Vehicle&) = delete;
+
+  const VehicleConfig& config() const { return config_; }
+  size_t rotorCount() const { return rotors_.size(); }
+  const Rotor& rotor(size_t channel) const { return rotors_.at(channel); }
+
+  /// Throttle per channel, each clamped to [0, 1]; the size must match the rotor count.
+  void setMotorCommands(std::span<const double> sigma);
+  void setRotorSpeeds(std::span<const double> omega_radps);
+
+  BodyState state() const;
+  void setState(const BodyState& state);
+
+  /// Force phase of one tick: advances every motor by dt, then applies the wrench of the
+  /// rotors and body drag to the Bullet body (which clears it after its step).
+  void applyForces();
+
+  /// The wrench applyForces() applied last, body frame, about the CoM (without gravity).
+  const Wrench& lastWrench() const { return last_wrench_; }
+
+  btRigidBody& body() { return *parts_.body; }
+
+ private:
+  VehicleConfig config_;
+  VehicleParts parts_;
+  std::vector<Rotor> rotors_;
+  Wrench last_wrench_;
+};
+
+}  // namespace quadsim

@@ -1,0 +1,222 @@
+// quadsim: the command-line front end. Exit codes (DESIGN.md §5): 0 ok, 1 an expectation
+// failed, 2 bad input, 3 runtime failure.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "engine/config_node.h"
+#include "engine/errors.h"
+#include "scenarios/runner.h"
+#include "scenarios/scenario.h"
+#include "vehicles/vehicle_file.h"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+
+namespace quadsim {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 2;
+constexpr int kExitRuntime = 3;
+
+const char* kUsage =
+    "usage: quadsim <verb> [options]\n"
+    "\n"
+    "verbs:\n"
+    "  run SCENARIO      fly a scenario headless; writes log.csv, events.csv, summary.json\n"
+    "  check FILE...     validate scenario and vehicle files\n"
+    "  list WHAT         list shipped vehicles or scenarios\n"
+    "\n"
+    "`quadsim VERB --help` describes a verb. Exit codes: 0 ok, 1 an expectation failed,\n"
+    "2 bad input (the message names file, line and key), 3 runtime failure.\n";
+
+struct Parsed {
+  po::variables_map vm;
+  bool help = false;
+};
+
+// Parses a verb's arguments; `positional` names the option that takes positional values.
+Parsed parseVerb(const std::vector<std::string>& args, const po::options_description& opts,
+                 const char* positional, int max_positional) {
+  po::positional_options_description pos;
+  if (positional != nullptr) pos.add(positional, max_positional);
+  Parsed p;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), p.vm);
+  po::notify(p.vm);
+  p.help = p.vm.count("help") > 0;
+  return p;
+}
+
+int runVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim run SCENARIO [options]\n\n"
+      "Flies SCENARIO headless as fast as the CPU allows and writes log.csv (100 Hz by\n"
+      "default), events.csv and summary.json into the output folder; each file appears\n"
+      "complete or not at all.\n\noptions");
+  opts.add_options()("help,h", "show this help")(
+      "out,o", po::value<std::string>(), "output folder (default: runs/<scenario name>)")(
+      "seed", po::value<unsigned long long>(), "override the scenario's seed")(
+      "set", po::value<std::vector<std::string>>()->composing(),
+      "override a scenario value: --set duration_s=5 --set initial.position_m=[0,0,10]; "
+      "repeatable")("quiet,q", "no progress line, no result line");
+  po::options_description hidden;
+  hidden.add_options()("scenario", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  const Parsed p = parseVerb(args, all, "scenario", 1);
+  if (p.help) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!p.vm.count("scenario")) {
+    std::cerr << "quadsim run: missing SCENARIO (see quadsim run --help)\n";
+    return kExitBadInput;
+  }
+  const std::string file = p.vm["scenario"].as<std::string>();
+  std::vector<std::string> overrides;
+  if (p.vm.count("set")) overrides = p.vm["set"].as<std::vector<std::string>>();
+  if (p.vm.count("seed"))
+    overrides.push_back("seed=" + std::to_string(p.vm["seed"].as<unsigned long long>()));
+  const ScenarioConfig sc = loadScenario(file, overrides);
+
+  RunOptions ro;
+  ro.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>() : "runs/" + sc.name;
+  const bool quiet = p.vm.count("quiet") > 0;
+  ro.progress = !quiet;
+  const RunReport r = runScenario(sc, ro);
+  if (r.exit_code != kExitOk) {
+    std::cerr << "quadsim run: " << file << ": " << r.error << " (outputs in " << ro.out_dir
+              << ")\n";
+    return r.exit_code;
+  }
+  if (!quiet) {
+    std::printf("%s: %.2f s simulated in %.3f s wall (%.0fx real time), %zu log rows -> %s\n",
+                sc.name.c_str(), r.sim_time_s, r.wall_time_s, r.real_time_factor, r.log_rows,
+                ro.out_dir.c_str());
+  }
+  return kExitOk;
+}
+
+int checkVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim check FILE...\n\n"
+      "Validates scenario and vehicle files (a file with a rotors: list is a vehicle)\n"
+      "without flying. Prints one line per file; exits 2 if any file is bad.\n\noptions");
+  opts.add_options()("help,h", "show this help");
+  po::options_description hidden;
+  hidden.add_options()("files", po::value<std::vector<std::string>>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  const Parsed p = parseVerb(args, all, "files", -1);
+  if (p.help) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!p.vm.count("files")) {
+    std::cerr << "quadsim check: no files given (see quadsim check --help)\n";
+    return kExitBadInput;
+  }
+  int rc = kExitOk;
+  for (const std::string& f : p.vm["files"].as<std::vector<std::string>>()) {
+    try {
+      const ConfigNode root = ConfigNode::loadFile(f);
+      if (looksLikeVehicle(root)) {
+        parseVehicle(root);
+        std::cout << "ok  " << f << " (vehicle)\n";
+      } else {
+        parseScenario(root);
+        std::cout << "ok  " << f << " (scenario)\n";
+      }
+    } catch (const InputError& e) {
+      std::cout << "bad " << e.what() << "\n";
+      rc = kExitBadInput;
+    }
+  }
+  return rc;
+}
+
+int listVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim list vehicles|scenarios\n\n"
+      "Lists the vehicles (by the name a scenario uses) or the scenario files shipped in\n"
+      "the data folder ($QUADSIM_DATA_DIR, default: the source tree).\n\noptions");
+  opts.add_options()("help,h", "show this help");
+  po::options_description hidden;
+  hidden.add_options()("what", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  const Parsed p = parseVerb(args, all, "what", 1);
+  if (p.help) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  const std::string what = p.vm.count("what") ? p.vm["what"].as<std::string>() : "";
+  if (what == "vehicles") {
+    for (const std::string& name : listVehicles()) {
+      const std::string path = (fs::path(dataDir()) / "vehicles" / (name + ".yaml")).string();
+      try {
+        const VehicleConfig v = loadVehicleFile(path);
+        std::printf("%-12s %zu rotors, %.3f kg  %s\n", name.c_str(), v.rotors.size(), v.mass_kg,
+                    v.source.c_str());
+      } catch (const InputError& e) {
+        std::printf("%-12s (invalid: %s)\n", name.c_str(), e.what());
+      }
+    }
+    return kExitOk;
+  }
+  if (what == "scenarios") {
+    const fs::path root = fs::path(dataDir()) / "scenarios";
+    std::vector<std::string> files;
+    std::error_code ec;
+    for (const auto& e : fs::recursive_directory_iterator(root, ec))
+      if (e.path().extension() == ".yaml") files.push_back(fs::relative(e.path(), dataDir()).string());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) std::printf("%s\n", f.c_str());
+    return kExitOk;
+  }
+  std::cerr << "quadsim list: expected vehicles or scenarios" << (what.empty() ? "" : ", got " + what)
+            << "\n";
+  return kExitBadInput;
+}
+
+}  // namespace
+}  // namespace quadsim
+
+int main(int argc, char** argv) {
+  using namespace quadsim;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::cout << "quadsim 0.1\n";
+    return kExitOk;
+  }
+  const std::string verb = args[0];
+  args.erase(args.begin());
+  try {
+    if (verb == "run") return runVerb(args);
+    if (verb == "check") return checkVerb(args);
+    if (verb == "list") return listVerb(args);
+    std::cerr << "quadsim: unknown verb \"" << verb << "\"\n\n" << kUsage;
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const po::error& e) {
+    std::cerr << "quadsim " << verb << ": " << e.what() << " (see quadsim " << verb
+              << " --help)\n";
+    return kExitBadInput;
+  } catch (const RuntimeFailure& e) {
+    std::cerr << "quadsim " << verb << ": " << e.what() << "\n";
+    return kExitRuntime;
+  } catch (const std::exception& e) {
+    std::cerr << "quadsim " << verb << ": " << e.what() << "\n";
+    return kExitRuntime;
+  }
+}

@@ -1,0 +1,30 @@
+// Runs one scenario and writes its outputs (DESIGN.md §2 tick order, §5 outputs).
+#pragma once
+
+#include <string>
+
+#include "scenarios/scenario.h"
+
+namespace quadsim {
+
+struct RunOptions {
+  std::string out_dir;    // created if missing
+  bool progress = false;  // a single updating line on stderr
+};
+
+struct RunReport {
+  int exit_code = 0;  // 0 ok, 3 runtime failure (diverged state)
+  std::string error;  // why, when exit_code != 0
+  int64_t ticks = 0;
+  double sim_time_s = 0;
+  double wall_time_s = 0;
+  double real_time_factor = 0;
+  size_t log_rows = 0;
+};
+
+/// Flies the scenario and writes log.csv, events.csv and summary.json into
+/// options.out_dir, each complete or not at all (a temporary name, renamed at the end).
+/// Throws RuntimeFailure when an output cannot be written.
+RunReport runScenario(const ScenarioConfig& scenario, const RunOptions& options);
+
+}  // namespace quadsim

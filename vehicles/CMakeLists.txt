@@ -1,0 +1,8 @@
+add_library(quadsim_vehicles
+  airframe_builder.cc
+  vehicle_file.cc
+)
+target_include_directories(quadsim_vehicles PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(quadsim_vehicles PRIVATE
+  QUADSIM_DEFAULT_DATA_DIR="${QUADSIM_DATA_DIR}")
+target_link_libraries(quadsim_vehicles PUBLIC quadsim_engine PRIVATE quadsim_warnings)

@@ -1,0 +1,31 @@
+// Reads and validates vehicle files (DESIGN.md §5). Every problem is an InputError naming
+// the file, the line and the key.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/config_node.h"
+#include "engine/vehicle_config.h"
+
+namespace quadsim {
+
+/// Parses and validates a vehicle file.
+VehicleConfig loadVehicleFile(const std::string& path);
+/// Parses and validates an already-read vehicle document.
+VehicleConfig parseVehicle(const ConfigNode& root);
+
+/// Finds a vehicle named in a scenario: a name from `<data>/vehicles/` (`iris`), or a path
+/// (contains '/' or ends in .yaml) relative to `base_dir`. Throws InputError at `where`
+/// naming the known vehicles when there is no such file.
+std::string resolveVehicleFile(const std::string& name_or_path, const std::string& base_dir,
+                               const ConfigNode& where);
+
+/// Names of the vehicles shipped in `<data>/vehicles/`, sorted.
+std::vector<std::string> listVehicles();
+
+/// The folder holding vehicles/, scenarios/ and assets/: $QUADSIM_DATA_DIR, or the source
+/// tree the binaries were built from.
+std::string dataDir();
+
+}  // namespace quadsim
