@@ -43,20 +43,23 @@ void Rotor::advance() {
   if (state_.angle_rad < 0) state_.angle_rad += kTwoPi;
 }
 
-double Rotor::thrust_N() const {
+double Rotor::propellerLoad(double quadratic_coef, double linear_slope,
+                            double linear_offset) const {
   const MotorConfig& m = config_.motor;
   const double w = state_.omega_radps;
-  if (m.thrust_model == ThrustModel::kQuadratic) return m.kf_Ns2 * w * std::abs(w);
+  if (m.thrust_model == ThrustModel::kQuadratic) return quadratic_coef * w * std::abs(w);
   const double sigma_eff = (w - m.omega_b_radps) / m.cr_radps;
-  return sigma_eff > 0 ? m.a_N * sigma_eff + m.b_N : 0.0;
+  return sigma_eff > 0 ? linear_slope * sigma_eff + linear_offset : 0.0;
+}
+
+double Rotor::thrust_N() const {
+  const MotorConfig& m = config_.motor;
+  return propellerLoad(m.kf_Ns2, m.a_N, m.b_N);
 }
 
 double Rotor::torque_Nm() const {
   const MotorConfig& m = config_.motor;
-  const double w = state_.omega_radps;
-  if (m.thrust_model == ThrustModel::kQuadratic) return m.km_Nms2 * w * std::abs(w);
-  const double sigma_eff = (w - m.omega_b_radps) / m.cr_radps;
-  return sigma_eff > 0 ? m.c_Nm * sigma_eff + m.d_Nm : 0.0;
+  return propellerLoad(m.km_Nms2, m.c_Nm, m.d_Nm);
 }
 
 void Rotor::addWrench(const Eigen::Vector3d& w_WB_B, Wrench* out) const {

@@ -53,6 +53,10 @@ class Rotor {
   const RotorState& state() const { return state_; }
 
  private:
+  // Thrust or torque at the current speed: quadratic_coef W|W| for the quadratic model,
+  // linear_slope sigma_eff + linear_offset (0 below sigma_eff = 0) for the linear one.
+  double propellerLoad(double quadratic_coef, double linear_slope, double linear_offset) const;
+
   RotorConfig config_;
   double dt_s_;
   double decay_up_;    // exp(-dt / tau_up)

@@ -23,4 +23,4 @@ rotors:                           # PX4 quad-x channel order
   - {position_m: [-0.13, 0.20, 0.023], spin: ccw}   # 1 back left
   - {position_m: [0.13, 0.22, 0.023], spin: cw}     # 2 front left
   - {position_m: [-0.13, -0.20, 0.023], spin: cw}   # 3 back right
-# Check value: hover omega = sqrt(1.5 * 9.80665 / (4 * 5.84e-6)) = 793.6 rad/s.
+# Check value: hover omega = sqrt(1.5 * 9.80665 / (4 * 5.84e-6)) = 793.54 rad/s.

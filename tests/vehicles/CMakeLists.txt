@@ -1,0 +1,3 @@
+quadsim_add_test_suite(vehicles_tests
+  vehicle_file_test.cc
+)

@@ -1,0 +1,146 @@
+// make bench: the cost of quadsim's physics tick against a bare Bullet step measured in
+// the same run, the real-time factor of an open-loop run with logging, a ten-vehicle
+// world, and the peak memory of a single `quadsim run`. Figures, not pass/fail.
+#include <btBulletDynamicsCommon.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/world.h"
+#include "scenarios/runner.h"
+#include "scenarios/scenario.h"
+#include "vehicles/airframe_builder.h"
+#include "vehicles/vehicle_file.h"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr double kDt = 0.001;
+constexpr double kG = 9.80665;
+
+// Median over repeats of the wall time of fn(), in seconds.
+double medianSeconds(int repeats, const std::function<void()>& fn) {
+  std::vector<double> t;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = Clock::now();
+    fn();
+    t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// Bare Bullet: one iris-sized box over a static plane, the world settings quadsim uses,
+// no quadsim code. In flight the box is held up by a central force equal to its weight.
+double bareBulletStep_s(bool in_contact, int steps) {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -kG));
+  btStaticPlaneShape plane(btVector3(0, 0, 1), 0);
+  btRigidBody ground(btRigidBody::btRigidBodyConstructionInfo(0, nullptr, &plane));
+  world.addRigidBody(&ground);
+  btBoxShape box(btVector3(0.235, 0.235, 0.055));
+  const double mass = 1.5;
+  btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, &box,
+                                                btVector3(0.029125, 0.029125, 0.055225));
+  info.m_startWorldTransform.setOrigin(btVector3(0, 0, in_contact ? 0.055 : 10));
+  btRigidBody body(info);
+  body.setActivationState(DISABLE_DEACTIVATION);
+  world.addRigidBody(&body);
+  for (int i = 0; i < 1000; ++i) world.stepSimulation(kDt, 1, kDt);  // settle
+  const double s = medianSeconds(5, [&] {
+    for (int i = 0; i < steps; ++i) {
+      if (!in_contact) body.applyCentralForce(btVector3(0, 0, mass * kG));
+      world.stepSimulation(kDt, 1, kDt);
+    }
+  });
+  world.removeRigidBody(&body);
+  world.removeRigidBody(&ground);
+  return s / steps;
+}
+
+// quadsim's World alone: n hovering iris (no logging), cost per physics tick.
+double worldStep_s(const quadsim::VehicleConfig& iris, int n_vehicles, int steps) {
+  const double omega = std::sqrt(iris.mass_kg * kG / (4 * iris.rotors[0].motor.kf_Ns2));
+  const double sigma = omega / iris.rotors[0].motor.cr_radps;
+  return medianSeconds(5, [&] {
+    quadsim::World world(quadsim::WorldConfig{});
+    for (int i = 0; i < n_vehicles; ++i) {
+      auto v = quadsim::buildVehicle(iris, world.dt_s());
+      quadsim::BodyState s;
+      s.p_WB = {2.0 * (i % 5), 2.0 * (i / 5), 10};
+      v->setState(s);
+      const std::vector<double> w(4, omega), c(4, sigma);
+      v->setRotorSpeeds(w);
+      v->setMotorCommands(c);
+      world.addVehicle(std::move(v));
+    }
+    for (int k = 0; k < steps; ++k) world.step();
+  }) / steps;
+}
+
+// Peak resident memory of a child `quadsim run`, in MiB.
+double childPeakMiB(const std::string& binary, const std::string& scenario, const std::string& out) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(binary.c_str(), binary.c_str(), "run", scenario.c_str(), "--quiet", "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  return usage.ru_maxrss / 1024.0;
+}
+
+}  // namespace
+
+int main() {
+  const std::string src = QUADSIM_SOURCE_DIR;
+  const std::string scenario_file = src + "/bench/iris_hover_open_loop.yaml";
+  const fs::path out = fs::temp_directory_path() / "quadsim-bench";
+  const quadsim::VehicleConfig iris = quadsim::loadVehicleFile(src + "/vehicles/iris.yaml");
+
+  std::printf("quadsim bench (physics 1 kHz, double precision; median of 5)\n\n");
+  const double bare_flight = bareBulletStep_s(false, 60000);
+  const double bare_contact = bareBulletStep_s(true, 60000);
+  std::printf("bare Bullet step, box in flight        %7.3f us\n", bare_flight * 1e6);
+  std::printf("bare Bullet step, box resting on plane %7.3f us\n\n", bare_contact * 1e6);
+
+  const double world1 = worldStep_s(iris, 1, 60000);
+  std::printf("quadsim World::step, 1 iris, no log    %7.3f us  (%.2fx bare)\n", world1 * 1e6,
+              world1 / bare_flight);
+
+  const quadsim::ScenarioConfig sc = quadsim::loadScenario(scenario_file);
+  quadsim::RunReport report;
+  const double run_s = medianSeconds(5, [&] {
+    report = quadsim::runScenario(sc, quadsim::RunOptions{out.string(), false});
+  });
+  const double per_tick = run_s / static_cast<double>(report.ticks);
+  std::printf("open-loop iris run, 60 s, 100 Hz log   %7.3f us/tick  (%.2fx bare)  %.0fx real time\n",
+              per_tick * 1e6, per_tick / bare_flight, sc.duration_s / run_s);
+
+  const double world10 = worldStep_s(iris, 10, 60000);
+  std::printf("10 iris in one world, no log           %7.3f us/tick  (%.3f us per vehicle)  %.0fx real time\n",
+              world10 * 1e6, world10 * 1e6 / 10, kDt / world10);
+
+  const double peak = childPeakMiB(QUADSIM_BINARY, scenario_file, (out / "child").string());
+  std::printf("peak memory of `quadsim run` (60 s)    %7.1f MiB\n", peak);
+  fs::remove_all(out);
+  return 0;
+}

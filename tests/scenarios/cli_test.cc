@@ -1,0 +1,338 @@
+// The quadsim command line (scenarios/main.cc, DESIGN.md §5): verbs, help, exit codes
+// (0 ok, 2 bad input, 3 runtime failure), messages on stderr, and the output files.
+// Runs the real binary (QUADSIM_BINARY) from the source tree with its output captured.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace quadsim {
+namespace {
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::string templ = (fs::temp_directory_path() / "quadsim_cli_test_XXXXXX").string();
+    if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = templ;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+  std::string str(const std::string& child) const { return (path_ / child).string(); }
+
+ private:
+  fs::path path_;
+};
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+size_t countLines(const std::string& text) {
+  size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+// Single-quotes an argument for /bin/sh.
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs `quadsim ARGS...` with the source tree as working directory, so that relative
+// paths like scenarios/open_loop_hop.yaml name the shipped files.
+Result quadsim(const std::vector<std::string>& args) {
+  TempDir capture;
+  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
+  std::string cmd = "cd ";
+  cmd.append(shellQuote(QUADSIM_SOURCE_DIR)).append(" && ").append(shellQuote(QUADSIM_BINARY));
+  for (const std::string& a : args) cmd.append(" ").append(shellQuote(a));
+  cmd.append(" >").append(shellQuote(capture.str("out")));
+  cmd.append(" 2>").append(shellQuote(capture.str("err")));
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = readFile(capture.path() / "out");
+  r.err = readFile(capture.path() / "err");
+  return r;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::string firstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+// A scenario whose line 3 holds an unknown key.
+const char* kMalformedScenario = "vehicle: iris\nduration_s: 1\ncolour: red\n";
+
+// ---------------------------------------------------------------------------- help
+
+TEST(CliHelp, TopLevelHelpListsTheVerbs) {
+  for (const char* flag : {"--help", "-h", "help"}) {
+    const Result r = quadsim({flag});
+    EXPECT_EQ(r.exit_code, 0) << flag;
+    EXPECT_TRUE(contains(r.out, "usage: quadsim")) << r.out;
+    for (const char* verb : {"run SCENARIO", "check FILE", "list WHAT"})
+      EXPECT_TRUE(contains(r.out, verb)) << verb << " missing from:\n" << r.out;
+  }
+}
+
+TEST(CliHelp, NoArgumentsPrintsUsageAndExitsTwo) {
+  const Result r = quadsim({});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.out + r.err, "usage: quadsim"));
+}
+
+TEST(CliHelp, EachVerbHasHelp) {
+  for (const char* verb : {"run", "check", "list"}) {
+    const Result r = quadsim({verb, "--help"});
+    EXPECT_EQ(r.exit_code, 0) << verb << ": " << r.err;
+    EXPECT_TRUE(contains(r.out, std::string("usage: quadsim ") + verb)) << r.out;
+  }
+  const Result run = quadsim({"run", "--help"});
+  for (const char* option : {"--out", "--seed", "--set", "--quiet"})
+    EXPECT_TRUE(contains(run.out, option)) << option << " missing from:\n" << run.out;
+}
+
+TEST(CliHelp, UnknownVerbExitsTwo) {
+  const Result r = quadsim({"fly", "scenarios/open_loop_hop.yaml"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(firstLine(r.err), "quadsim: unknown verb \"fly\"");
+}
+
+TEST(CliHelp, UnknownOptionExitsTwo) {
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--bogus"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "bogus")) << r.err;
+}
+
+// ---------------------------------------------------------------------------- run
+
+TEST(CliRun, RunsTheShippedHopQuietly) {
+  TempDir out;
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", out.str("hop"), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "") << "--quiet prints no result line";
+  for (const char* f : {"log.csv", "events.csv", "summary.json"})
+    EXPECT_TRUE(fs::is_regular_file(out.path() / "hop" / f)) << f;
+  EXPECT_EQ(countLines(readFile(out.path() / "hop" / "log.csv")), 1u + 1201u);
+  const nlohmann::json j = nlohmann::json::parse(readFile(out.path() / "hop" / "summary.json"));
+  EXPECT_EQ(j.at("scenario"), "open_loop_hop");
+  EXPECT_EQ(j.at("seed"), 1);
+}
+
+TEST(CliRun, WithoutQuietPrintsAResultLine) {
+  TempDir out;
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", out.str("hop")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "open_loop_hop: 12.00 s simulated")) << r.out;
+  EXPECT_TRUE(contains(r.out, "1201 log rows")) << r.out;
+}
+
+TEST(CliRun, MalformedScenarioExitsTwoNamingFileLineAndKey) {
+  TempDir dir;
+  const std::string file = dir.str("bad.yaml");
+  writeFile(file, kMalformedScenario);
+  const Result r = quadsim({"run", file, "--out", dir.str("out"), "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(firstLine(r.err), file +
+                                  ":3: colour: unknown key (allowed: name, description, vehicle, "
+                                  "duration_s, seed, world, physics, log, initial, controller, "
+                                  "timeline)");
+  EXPECT_FALSE(fs::exists(dir.path() / "out")) << "bad input writes no outputs";
+}
+
+TEST(CliRun, YamlSyntaxErrorExitsTwoWithALine) {
+  TempDir dir;
+  const std::string file = dir.str("broken.yaml");
+  writeFile(file, "vehicle: iris\nduration_s: [1, 2\nseed: 3\n");
+  const Result r = quadsim({"run", file, "--quiet", "--out", dir.str("out")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind(file + ":", 0), 0u) << r.err;
+  EXPECT_TRUE(contains(r.err, ": YAML syntax error: ")) << r.err;
+}
+
+TEST(CliRun, MissingScenarioFileIsNamed) {
+  const Result r = quadsim({"run", "scenarios/no_such_flight.yaml", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(firstLine(r.err), "scenarios/no_such_flight.yaml: cannot open file");
+}
+
+TEST(CliRun, MissingScenarioArgumentExitsTwo) {
+  const Result r = quadsim({"run", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "missing SCENARIO")) << r.err;
+}
+
+TEST(CliRun, SetDurationChangesTheRowCount) {
+  // open_loop_hop's last timeline entry is at 11 s, so 11 s is the shortest valid duration.
+  TempDir out;
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", out.str("short"),
+                            "--quiet", "--set", "duration_s=11"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(countLines(readFile(out.path() / "short" / "log.csv")), 1u + 1101u);
+}
+
+TEST(CliRun, SetDurationOnAScenarioWithoutLateEvents) {
+  TempDir dir;
+  writeFile(dir.path() / "s.yaml",
+            "vehicle: iris\nduration_s: 5\ncontroller: {type: open_loop}\n"
+            "timeline:\n  - {at_s: 0.5, motors: [0.8, 0.8, 0.8, 0.8]}\n");
+  const Result r = quadsim({"run", dir.str("s.yaml"), "--out", dir.str("out"), "--quiet",
+                            "--set", "duration_s=1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(countLines(readFile(dir.path() / "out" / "log.csv")), 1u + 101u);
+}
+
+TEST(CliRun, SeedShowsInTheSummary) {
+  TempDir out;
+  const Result r = quadsim(
+      {"run", "scenarios/open_loop_hop.yaml", "--out", out.str("s"), "--quiet", "--seed", "5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(readFile(out.path() / "s" / "summary.json"));
+  EXPECT_EQ(j.at("seed"), 5);
+  EXPECT_TRUE(contains(readFile(out.path() / "s" / "events.csv"), "seed 5"));
+}
+
+TEST(CliRun, SetMalformedAssignmentExitsTwo) {
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--quiet", "--set", "duration_s"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(firstLine(r.err), "--set: duration_s: expected key.path=value");
+}
+
+TEST(CliRun, SetBadValueNamesTheFileAndKeyButNoLine) {
+  // The value came from the command line: pointing at a line of the file would mislead.
+  const Result r =
+      quadsim({"run", "scenarios/open_loop_hop.yaml", "--quiet", "--set", "duration_s=-1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(firstLine(r.err), "scenarios/open_loop_hop.yaml: duration_s: must be positive, got -1");
+}
+
+TEST(CliRun, SetCreatesANestedKey) {
+  // The example in `quadsim run --help`, on a scenario that has no initial: block.
+  TempDir out;
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", out.str("high"),
+                            "--quiet", "--set", "initial.position_m=[0,0,10]"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(readFile(out.path() / "high" / "summary.json"));
+  EXPECT_GE(j.at("max_altitude_m").get<double>(), 10.0);
+}
+
+TEST(CliRun, DivergedRunExitsThree) {
+  // --set whole maps: no ground, no gravity, starting at the edge of the flight envelope
+  // (|p| ≤ 1e6 m) and leaving it at 500 m/s.
+  TempDir out;
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", out.str("d"), "--quiet",
+                            "--set", "world={ground: false, gravity_mps2: 0}", "--set",
+                            "initial={position_m: [0, 0, 999990], velocity_mps: [0, 0, 500]}"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "diverged")) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(readFile(out.path() / "d" / "summary.json"));
+  EXPECT_EQ(j.at("exit_code"), 3);
+}
+
+// ---------------------------------------------------------------------------- check
+
+TEST(CliCheck, GoodFilesPrintOk) {
+  const Result r = quadsim({"check", "scenarios/open_loop_hop.yaml", "vehicles/iris.yaml",
+                            "vehicles/crazyflie.yaml", "vehicles/fg_quad.yaml",
+                            "vehicles/dipo_quad.yaml"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out,
+            "ok  scenarios/open_loop_hop.yaml (scenario)\n"
+            "ok  vehicles/iris.yaml (vehicle)\n"
+            "ok  vehicles/crazyflie.yaml (vehicle)\n"
+            "ok  vehicles/fg_quad.yaml (vehicle)\n"
+            "ok  vehicles/dipo_quad.yaml (vehicle)\n");
+}
+
+TEST(CliCheck, BadScenarioExitsTwoAndNamesTheCulprit) {
+  TempDir dir;
+  const std::string bad = dir.str("bad.yaml");
+  writeFile(bad, kMalformedScenario);
+  const Result r = quadsim({"check", "vehicles/iris.yaml", bad});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.out, "ok  vehicles/iris.yaml (vehicle)\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "bad " + bad + ":3: colour: unknown key")) << r.out;
+}
+
+TEST(CliCheck, BadVehicleExitsTwoAndNamesTheCulprit) {
+  TempDir dir;
+  std::string vehicle = readFile(fs::path(QUADSIM_SOURCE_DIR) / "vehicles" / "iris.yaml");
+  const std::string spin = "spin: cw}";
+  vehicle.replace(vehicle.find(spin), spin.size(), "spin: cc}");
+  const std::string bad = dir.str("bad_iris.yaml");
+  writeFile(bad, vehicle);
+  const Result r = quadsim({"check", bad});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.out, ": rotors[2].spin: expected cw or ccw, got \"cc\"")) << r.out;
+  EXPECT_EQ(r.out.rfind("bad " + bad + ":", 0), 0u) << r.out;
+}
+
+TEST(CliCheck, MissingFileExitsTwo) {
+  const Result r = quadsim({"check", "nope.yaml"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.out + r.err, "nope.yaml: cannot open file")) << r.out << r.err;
+}
+
+TEST(CliCheck, NoFilesExitsTwo) {
+  EXPECT_EQ(quadsim({"check"}).exit_code, 2);
+}
+
+// ---------------------------------------------------------------------------- list
+
+TEST(CliList, VehiclesListsTheShippedFour) {
+  const Result r = quadsim({"list", "vehicles"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> names;
+  std::stringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) names.push_back(line.substr(0, line.find(' ')));
+  for (const char* v : {"iris", "crazyflie", "fg_quad", "dipo_quad"})
+    EXPECT_NE(std::find(names.begin(), names.end(), v), names.end()) << v << " missing:\n" << r.out;
+  EXPECT_FALSE(contains(r.out, "invalid")) << r.out;
+}
+
+TEST(CliList, ScenariosListsTheHop) {
+  const Result r = quadsim({"list", "scenarios"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "scenarios/open_loop_hop.yaml\n")) << r.out;
+}
+
+TEST(CliList, UnknownWhatExitsTwo) {
+  const Result r = quadsim({"list", "planes"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(firstLine(r.err), "quadsim list: expected vehicles or scenarios, got planes");
+  EXPECT_EQ(quadsim({"list"}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace quadsim
