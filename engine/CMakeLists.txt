@@ -2,6 +2,7 @@ add_library(quadsim_engine
   config_node.cc
   errors.cc
   flight_log.cc
+  mixer.cc
   output_file.cc
   rotor.cc
   vehicle.cc

@@ -2,7 +2,7 @@
 // from a vehicle file; the engine only reads it.
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products on these vectors need it
 #include <string>
 #include <vector>
 

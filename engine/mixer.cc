@@ -1,0 +1,122 @@
+#include "engine/mixer.h"
+
+#include <Eigen/Geometry>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace quadsim {
+namespace {
+
+// Largest g in [0, 1] such that base + g * delta stays within [0, f_max] per element,
+// assuming base already does.
+double largestFittingScale(const Eigen::VectorXd& base, const Eigen::VectorXd& delta,
+                           const Eigen::VectorXd& f_max) {
+  double g = 1.0;
+  for (Eigen::Index i = 0; i < base.size(); ++i) {
+    if (delta[i] > 0) g = std::min(g, (f_max[i] - base[i]) / delta[i]);
+    if (delta[i] < 0) g = std::min(g, -base[i] / delta[i]);
+  }
+  return std::clamp(g, 0.0, 1.0);
+}
+
+// The interval of c for which f + c u stays within [0, f_max]; empty when lo > hi.
+void collectiveRange(const Eigen::VectorXd& f, const Eigen::VectorXd& u,
+                     const Eigen::VectorXd& f_max, double* lo, double* hi) {
+  *lo = -std::numeric_limits<double>::infinity();
+  *hi = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < f.size(); ++i) {
+    if (u[i] > 1e-12) {
+      *lo = std::max(*lo, -f[i] / u[i]);
+      *hi = std::min(*hi, (f_max[i] - f[i]) / u[i]);
+    } else if (u[i] < -1e-12) {
+      *lo = std::max(*lo, (f_max[i] - f[i]) / u[i]);
+      *hi = std::min(*hi, -f[i] / u[i]);
+    } else if (f[i] < -1e-9 || f[i] > f_max[i] + 1e-9) {
+      *lo = 1;  // this rotor cannot be fixed by a collective shift
+      *hi = 0;
+    }
+  }
+}
+
+}  // namespace
+
+Mixer::Mixer(const VehicleConfig& vehicle) {
+  const size_t n = vehicle.rotors.size();
+  B_.resize(4, static_cast<Eigen::Index>(n));
+  f_max_.resize(static_cast<Eigen::Index>(n));
+  for (size_t i = 0; i < n; ++i) {
+    const RotorConfig& r = vehicle.rotors[i];
+    const MotorConfig& m = r.motor;
+    motors_.push_back(m);
+    const bool quadratic = m.thrust_model == ThrustModel::kQuadratic;
+    const double kappa = quadratic ? m.km_Nms2 / m.kf_Ns2 : m.c_Nm / m.a_N;
+    const double s = spinSign(r.spin);
+    const Eigen::Vector3d tau = r.p_BR_B.cross(r.axis_B) - s * kappa * r.axis_B;
+    const auto c = static_cast<Eigen::Index>(i);
+    B_(0, c) = r.axis_B.z();
+    B_.block<3, 1>(1, c) = tau;
+    const double omega_max = std::min(m.omega_max_radps, m.cr_radps + m.omega_b_radps);
+    f_max_[c] = quadratic ? m.kf_Ns2 * omega_max * omega_max : m.a_N * ((omega_max - m.omega_b_radps) / m.cr_radps) + m.b_N;
+  }
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(B_);
+  if (cod.rank() < 4)
+    throw std::invalid_argument("vehicle " + vehicle.name +
+                                ": rotor geometry cannot control thrust, roll, pitch and yaw "
+                                "independently (allocation rank " +
+                                std::to_string(cod.rank()) + " < 4)");
+  B_pinv_ = cod.pseudoInverse();
+}
+
+double Mixer::maxCollectiveThrust_N() const { return B_.row(0).dot(f_max_); }
+
+Eigen::VectorXd Mixer::allocate(double thrust_N, const Eigen::Vector3d& tau_B) const {
+  const Eigen::VectorXd u = B_pinv_.col(0);  // rotor thrusts per newton of collective
+  const Eigen::VectorXd f_rp = B_pinv_.col(1) * tau_B.x() + B_pinv_.col(2) * tau_B.y();
+  const Eigen::VectorXd f_yaw = B_pinv_.col(3) * tau_B.z();
+
+  // 1. Collective + roll/pitch: shift the collective as little as possible; if no shift
+  //    fits, shrink roll/pitch until one does (bisection on the scale).
+  Eigen::VectorXd f = u * thrust_N + f_rp;
+  double lo = 0, hi = 0;
+  collectiveRange(f, u, f_max_, &lo, &hi);
+  if (lo > hi) {
+    double fits = 0, fails = 1;
+    for (int it = 0; it < 40; ++it) {
+      const double mid = 0.5 * (fits + fails);
+      collectiveRange(u * thrust_N + mid * f_rp, u, f_max_, &lo, &hi);
+      (lo <= hi ? fits : fails) = mid;
+    }
+    f = u * thrust_N + fits * f_rp;
+    collectiveRange(f, u, f_max_, &lo, &hi);
+  }
+  f += std::clamp(0.0, lo, hi) * u;
+  f = f.cwiseMax(0.0).cwiseMin(f_max_);
+
+  // 2. Yaw with what headroom is left.
+  f += largestFittingScale(f, f_yaw, f_max_) * f_yaw;
+  return f.cwiseMax(0.0).cwiseMin(f_max_);
+}
+
+double Mixer::throttleForThrust(size_t i, double f_N) const {
+  const MotorConfig& m = motors_.at(i);
+  double omega_or_sigma = 0;
+  if (m.thrust_model == ThrustModel::kQuadratic) {
+    const double omega = std::sqrt(std::max(f_N, 0.0) / m.kf_Ns2);
+    omega_or_sigma = (omega - m.omega_b_radps) / m.cr_radps;
+  } else {
+    omega_or_sigma = f_N > 0 ? (f_N - m.b_N) / m.a_N : 0.0;
+  }
+  return std::clamp(omega_or_sigma, 0.0, 1.0);
+}
+
+std::vector<double> Mixer::mix(double thrust_N, const Eigen::Vector3d& tau_B) const {
+  const Eigen::VectorXd f = allocate(thrust_N, tau_B);
+  std::vector<double> sigma(static_cast<size_t>(f.size()));
+  for (size_t i = 0; i < sigma.size(); ++i) sigma[i] = throttleForThrust(i, f[static_cast<Eigen::Index>(i)]);
+  return sigma;
+}
+
+}  // namespace quadsim

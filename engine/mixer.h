@@ -1,0 +1,44 @@
+// Control allocation for any multirotor: the allocation matrix built from the rotor
+// geometry, its pseudo-inverse, and saturation handled so that attitude wins over thrust.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "engine/vehicle_config.h"
+
+namespace quadsim {
+
+class Mixer {
+ public:
+  /// Builds the 4 x N allocation matrix B with column i = [a_z; r x a - s kappa a] per unit
+  /// thrust of rotor i (kappa = torque/thrust: km/kf, or c/a for the linear model), so that
+  /// [thrust along body z; roll, pitch, yaw torque] = B f. Throws std::invalid_argument if
+  /// B cannot produce independent thrust, roll, pitch and yaw (rank < 4).
+  explicit Mixer(const VehicleConfig& vehicle);
+
+  /// Throttle per rotor for a demanded body-z thrust [N] and body torque [N m], each rotor's
+  /// thrust kept within [0, f_max]. Priority when the demand does not fit: roll and pitch
+  /// torque first (scaled down only if no collective thrust makes them fit), then the
+  /// collective thrust (shifted as little as possible), then yaw torque (scaled down).
+  std::vector<double> mix(double thrust_N, const Eigen::Vector3d& tau_B) const;
+
+  /// Rotor thrusts [N] for the same demand (what mix() converts to throttle).
+  Eigen::VectorXd allocate(double thrust_N, const Eigen::Vector3d& tau_B) const;
+
+  /// Throttle that makes rotor i produce thrust f_N in steady state.
+  double throttleForThrust(size_t i, double f_N) const;
+
+  const Eigen::MatrixXd& allocation() const { return B_; }
+  const Eigen::VectorXd& maxThrust_N() const { return f_max_; }
+  /// Body-z thrust with every rotor at full thrust.
+  double maxCollectiveThrust_N() const;
+
+ private:
+  std::vector<MotorConfig> motors_;
+  Eigen::MatrixXd B_;       // 4 x N
+  Eigen::MatrixXd B_pinv_;  // N x 4
+  Eigen::VectorXd f_max_;   // per rotor
+};
+
+}  // namespace quadsim
