@@ -89,7 +89,9 @@ void ConfigNode::fail(const std::string& problem) const {
 ConfigNode ConfigNode::child(std::string_view key, const YAML::Node& node,
                              int parent_line) const {
   ConfigNode out(node, file_, path_.empty() ? std::string(key) : path_ + "." + std::string(key));
-  out.fallback_line_ = parent_line;
+  // An absent key is reported at its parent's line; a present node without a mark of its
+  // own was set on the command line and has no line.
+  out.fallback_line_ = node.IsDefined() ? 0 : parent_line;
   return out;
 }
 
@@ -146,7 +148,7 @@ ConfigNode ConfigNode::operator[](size_t i) const {
   if (!node_.IsSequence() || i >= node_.size()) fail("no element " + std::to_string(i));
   const YAML::Node& n = node_;
   ConfigNode out(n[i], file_, path_ + "[" + std::to_string(i) + "]");
-  out.fallback_line_ = line();
+  out.fallback_line_ = 0;  // an element without a mark of its own was set with --set
   return out;
 }
 
@@ -297,7 +299,8 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
         throw InputError("--set", 0, path, "no element [" + std::to_string(s.index) + "]");
       chain.push_back(cur[s.index]);
     } else {
-      if (!cur.IsMap() && !cur.IsNull())
+      // An absent key (not yet defined) becomes a new map, like a null value.
+      if (cur.IsDefined() && !cur.IsMap() && !cur.IsNull())
         throw InputError("--set", 0, path, "\"" + s.key + "\" is inside a value that is not a map");
       chain.push_back(cur[s.key]);
     }
@@ -309,7 +312,7 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
       throw InputError("--set", 0, path, "no element [" + std::to_string(last.index) + "]");
     parent[last.index] = value;
   } else {
-    if (!parent.IsMap() && !parent.IsNull())
+    if (parent.IsDefined() && !parent.IsMap() && !parent.IsNull())
       throw InputError("--set", 0, path, "\"" + last.key + "\" is inside a value that is not a map");
     parent[last.key] = value;
   }

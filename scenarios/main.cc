@@ -59,7 +59,7 @@ int runVerb(const std::vector<std::string>& args) {
       "complete or not at all.\n\noptions");
   opts.add_options()("help,h", "show this help")(
       "out,o", po::value<std::string>(), "output folder (default: runs/<scenario name>)")(
-      "seed", po::value<unsigned long long>(), "override the scenario's seed")(
+      "seed", po::value<std::string>(), "override the scenario's seed")(
       "set", po::value<std::vector<std::string>>()->composing(),
       "override a scenario value: --set duration_s=5 --set initial.position_m=[0,0,10]; "
       "repeatable")("quiet,q", "no progress line, no result line");
@@ -79,8 +79,12 @@ int runVerb(const std::vector<std::string>& args) {
   const std::string file = p.vm["scenario"].as<std::string>();
   std::vector<std::string> overrides;
   if (p.vm.count("set")) overrides = p.vm["set"].as<std::vector<std::string>>();
-  if (p.vm.count("seed"))
-    overrides.push_back("seed=" + std::to_string(p.vm["seed"].as<unsigned long long>()));
+  if (p.vm.count("seed")) {
+    const std::string seed = p.vm["seed"].as<std::string>();
+    if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("--seed", 0, "", "expected a non-negative integer, got \"" + seed + "\"");
+    overrides.push_back("seed=" + seed);
+  }
   const ScenarioConfig sc = loadScenario(file, overrides);
 
   RunOptions ro;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "engine/config_node.h"
 #include "engine/errors.h"
@@ -17,8 +18,11 @@ namespace {
 int64_t divisorOf(const ConfigNode& n, double rate_hz, double physics_hz) {
   const double ratio = physics_hz / rate_hz;
   const auto k = static_cast<int64_t>(std::llround(ratio));
-  if (k < 1 || std::abs(ratio - static_cast<double>(k)) > 1e-9 * ratio)
-    n.fail("rate must divide the physics rate " + std::to_string(physics_hz) + " Hz");
+  if (k < 1 || std::abs(ratio - static_cast<double>(k)) > 1e-9 * ratio) {
+    std::ostringstream msg;
+    msg << "rate " << rate_hz << " Hz must divide the physics rate " << physics_hz << " Hz";
+    n.fail(msg.str());
+  }
   return k;
 }
 
@@ -113,7 +117,9 @@ void readTimeline(const ConfigNode& root, ScenarioConfig* s) {
     TimelineEntry entry;
     entry.where = e.file() + ":" + std::to_string(e.line());
     const ConfigNode at = e.require("at_s");
-    entry.at_s = at.inRange(0, s->duration_s);
+    // Entries after the end are valid and never fire (so --set duration_s can shorten any
+    // scenario, and a run with an entry past the end equals one without it).
+    entry.at_s = at.nonNegative();
     // The first tick at or after at_s (within a nanosecond, so that 0.3 s fires at tick 300).
     entry.tick = static_cast<int64_t>(std::ceil(entry.at_s * s->world.rate_hz - 1e-6));
     if (!e.has("motors")) e.fail("needs an action (motors)");

@@ -24,6 +24,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/body_state.h"
@@ -64,8 +65,9 @@ constexpr int kRk4Substeps = 4;
 
 /// What the reference may deliberately get wrong, to show the comparison can fail.
 struct ReferenceOptions {
-  int flip_spin_channel = -1;   // this rotor's spin reversed in the reference only
-  bool rotor_gyroscopic = true; // -J (w x s W a) included
+  int flip_spin_channel = -1;     // this rotor's spin reversed in the reference only
+  bool rotor_gyroscopic = true;   // -J (w x s W a) included
+  bool diagonal_inertia = false;  // products of inertia dropped
 };
 
 /// One rotor as the reference model sees it: plain numbers.
@@ -88,8 +90,9 @@ class ReferenceModel {
  public:
   ReferenceModel(const VehicleConfig& c, const ReferenceOptions& options)
       : mass_(c.mass_kg),
-        I_(c.inertia_kgm2),
-        I_inv_(c.inertia_kgm2.inverse()),
+        I_(options.diagonal_inertia ? Matrix3d(c.inertia_kgm2.diagonal().asDiagonal())
+                                    : c.inertia_kgm2),
+        I_inv_(I_.inverse()),
         D_(c.drag_linear_Nspm),
         C_(c.drag_quadratic_Nspm2) {
     for (size_t i = 0; i < c.rotors.size(); ++i) {
@@ -458,18 +461,19 @@ VehicleConfig symmetricQuad() {
   return c;
 }
 
-/// Six 0.5 s segments of (thrust / weight, body angular acceleration): a roll doublet, a
-/// pitch doublet a segment later, and a yaw turn that is started and stopped, so the body
-/// turns by tens of degrees at up to about 1 rad/s and drifts sideways, without tumbling.
-/// The moments are I alpha through the static mixer, so the actual accelerations differ
-/// somewhat (motor lag, rotor gyroscopics, w x I w), which is fine: both flights see the
-/// same commands. Starts tilted, turning and moving, the rotors off their first command.
 /// Offsets of the start rotor speeds from a plain hover, rad/s: even and odd channels.
 struct RotorOffsets {
   double even_radps = 15.0;
   double odd_radps = 8.0;
 };
 
+/// The flight: six 0.5 s segments of (thrust / weight, body angular acceleration): a roll
+/// doublet, a pitch doublet a segment later, and a yaw turn that is started and stopped, so
+/// the body turns by tens of degrees at up to about 1 rad/s and drifts sideways, without
+/// tumbling.
+/// The moments are I alpha through the static mixer, so the actual accelerations differ
+/// somewhat (motor lag, rotor gyroscopics, w x I w), which is fine: both flights see the
+/// same commands. Starts tilted, turning and moving, the rotors off their first command.
 FlightPlan manoeuvre(const VehicleConfig& c, RotorOffsets offsets = {}) {
   struct Segment {
     double thrust_over_weight;
@@ -582,20 +586,27 @@ TEST(Rk4CrossCheck, ComparisonDetectsAWrongModel) {
   flipped.flip_spin_channel = 3;
   ReferenceOptions no_gyro;
   no_gyro.rotor_gyroscopic = false;
+  ReferenceOptions diagonal;
+  diagonal.diagonal_inertia = true;
 
   // WHEN each is compared with the engine
   const Errors e_flip = compare(flyReference(c, plan, flipped, kRk4Substeps), eng);
   const Errors e_gyro = compare(flyReference(c, plan, no_gyro, kRk4Substeps), eng);
+  const Errors e_diag = compare(flyReference(c, plan, diagonal, kRk4Substeps), eng);
   std::cout << "rotor 3 spin flipped in reference: " << describe(e_flip) << "\n";
   std::cout << "rotor gyroscopic dropped in reference: " << describe(e_gyro) << "\n";
+  std::cout << "products of inertia dropped in reference: " << describe(e_diag) << "\n";
   record("flipped_spin", e_flip);
   record("no_gyroscopic", e_gyro);
+  record("diagonal_inertia", e_diag);
 
   // THEN the comparison fails, well beyond the tolerances: the test is not vacuous.
   EXPECT_GT(e_flip.attitude_deg, 4 * kAttitudeTol_deg);
   EXPECT_GT(e_flip.position_m, kPositionTol_m);
-  EXPECT_TRUE(e_gyro.attitude_deg > 2 * kAttitudeTol_deg ||
-              e_gyro.position_m > 2 * kPositionTol_m);
+  EXPECT_GT(e_gyro.attitude_deg, 4 * kAttitudeTol_deg);
+  EXPECT_GT(e_gyro.position_m, 4 * kPositionTol_m);
+  EXPECT_GT(e_diag.attitude_deg, 2 * kAttitudeTol_deg);
+  EXPECT_GT(e_diag.position_m, 2 * kPositionTol_m);
 }
 
 TEST(Rk4CrossCheck, ResidualIsFirstOrderInDt) {
@@ -612,8 +623,8 @@ TEST(Rk4CrossCheck, ResidualIsFirstOrderInDt) {
   std::vector<Errors> e;
   for (double rate_hz : {1000.0, 2000.0, 4000.0}) {
     e.push_back(compare(ref, flyEngine(c, plan, rate_hz)));
-    std::cout << "imbalanced start, engine at " << rate_hz << " Hz vs RK4: " << describe(e.back())
-              << "\n";
+    std::cout << "imbalanced start, engine at " << rate_hz
+              << " Hz vs RK4: " << describe(e.back()) << "\n";
   }
   record("imbalanced_1kHz", e[0]);
 

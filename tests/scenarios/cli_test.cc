@@ -194,12 +194,12 @@ TEST(CliRun, MissingScenarioArgumentExitsTwo) {
 }
 
 TEST(CliRun, SetDurationChangesTheRowCount) {
-  // open_loop_hop's last timeline entry is at 11 s, so 11 s is the shortest valid duration.
+  // Timeline entries past the new end simply never fire.
   TempDir out;
   const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", out.str("short"),
-                            "--quiet", "--set", "duration_s=11"});
+                            "--quiet", "--set", "duration_s=1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(countLines(readFile(out.path() / "short" / "log.csv")), 1u + 1101u);
+  EXPECT_EQ(countLines(readFile(out.path() / "short" / "log.csv")), 1u + 101u);
 }
 
 TEST(CliRun, SetDurationOnAScenarioWithoutLateEvents) {
@@ -221,6 +221,15 @@ TEST(CliRun, SeedShowsInTheSummary) {
   const nlohmann::json j = nlohmann::json::parse(readFile(out.path() / "s" / "summary.json"));
   EXPECT_EQ(j.at("seed"), 5);
   EXPECT_TRUE(contains(readFile(out.path() / "s" / "events.csv"), "seed 5"));
+}
+
+TEST(CliRun, NegativeSeedIsRejectedAsTyped) {
+  // The message must show the value the user typed, not a wrapped-around unsigned one.
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--quiet", "--seed", "-1"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "seed")) << r.err;
+  EXPECT_TRUE(contains(r.err, "-1")) << r.err;
+  EXPECT_FALSE(contains(r.err, "18446744073709551615")) << r.err;
 }
 
 TEST(CliRun, SetMalformedAssignmentExitsTwo) {

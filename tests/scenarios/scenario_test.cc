@@ -254,11 +254,18 @@ TEST(ScenarioBadInput, EntryWithoutAnAction) {
             "scenarios/x.yaml:8: timeline[1].at_s: missing (required)");
 }
 
-TEST(ScenarioBadInput, AtSecondsBeyondDuration) {
-  EXPECT_EQ(scenarioError(scenarioText({{8, "  - {at_s: 3, motors: [0.7, 0.7, 0.7, 0.7]}"}})),
-            "scenarios/x.yaml:8: timeline[1].at_s: must be within [0, 2], got 3");
+TEST(ScenarioBadInput, NegativeAtSeconds) {
   EXPECT_EQ(scenarioError(scenarioText({{8, "  - {at_s: -1, motors: [0.7, 0.7, 0.7, 0.7]}"}})),
-            "scenarios/x.yaml:8: timeline[1].at_s: must be within [0, 2], got -1");
+            "scenarios/x.yaml:8: timeline[1].at_s: must not be negative, got -1");
+}
+
+TEST(Scenario, EntriesAfterTheEndAreValidAndNeverFire) {
+  // GIVEN an entry at 3 s in a 2 s scenario, THEN it parses, and a run ends with the
+  // commands of the entries before it: the late entry changes nothing.
+  const std::string late = scenarioText({{8, "  - {at_s: 3, motors: [0.7, 0.7, 0.7, 0.7]}"}});
+  const ScenarioConfig s = parseScenario(ConfigNode::parse(late, "scenarios/x.yaml"));
+  ASSERT_EQ(s.timeline.size(), 2u);
+  EXPECT_GT(s.timeline[1].tick, s.totalTicks());
 }
 
 TEST(ScenarioBadInput, LogRateMustDivideThePhysicsRate) {
@@ -341,9 +348,8 @@ TEST(ScenarioBadInput, OverridesAreValidatedLikeTheFile) {
     EXPECT_EQ(std::string(e.what()),
               file + ": timeline[0].motors: expected 4 commands (one per rotor of iris), got 2");
   }
-  // open_loop_hop's last entry is at 11 s: a shorter duration_s would be rejected.
-  const ScenarioConfig s = loadScenario(file, {"duration_s=11", "seed=9"});
-  EXPECT_EQ(s.totalTicks(), 11000);
+  const ScenarioConfig s = loadScenario(file, {"duration_s=3", "seed=9"});
+  EXPECT_EQ(s.totalTicks(), 3000);
   EXPECT_EQ(s.seed, 9u);
 }
 
