@@ -27,7 +27,6 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(GTest REQUIRED)
-find_package(benchmark QUIET)
 
 # Where the binaries find vehicles/ and scenarios/ unless QUADSIM_DATA_DIR says otherwise.
 set(QUADSIM_DATA_DIR "${CMAKE_SOURCE_DIR}")

@@ -60,8 +60,8 @@ void Vehicle::applyForces() {
     r.advance();
     r.addWrench(s.w_WB_B, &w);
   }
-  // Body drag against the air (still air until wind exists), per body axis.
-  const Eigen::Vector3d v_B = R_WB.transpose() * s.v_WB_W;
+  // Body drag against the air, per body axis.
+  const Eigen::Vector3d v_B = R_WB.transpose() * (s.v_WB_W - v_air_W_);
   w.f_B -= config_.drag_linear_Nspm.cwiseProduct(v_B);
   w.f_B -= config_.drag_quadratic_Nspm2.cwiseProduct(v_B.cwiseAbs().cwiseProduct(v_B));
   last_wrench_ = w;

@@ -42,6 +42,11 @@ class Vehicle {
   BodyState state() const;
   void setState(const BodyState& state);
 
+  /// Velocity of the air at the vehicle, world ENU [m/s]; body drag acts on the velocity
+  /// relative to it. Zero (still air) until set; holds until set again.
+  void setAirVelocity(const Eigen::Vector3d& v_air_W) { v_air_W_ = v_air_W; }
+  const Eigen::Vector3d& airVelocity() const { return v_air_W_; }
+
   /// Force phase of one tick: advances every motor by dt, then applies the wrench of the
   /// rotors and body drag to the Bullet body (which clears it after its step).
   void applyForces();
@@ -56,6 +61,7 @@ class Vehicle {
   VehicleParts parts_;
   std::vector<Rotor> rotors_;
   Wrench last_wrench_;
+  Eigen::Vector3d v_air_W_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace quadsim

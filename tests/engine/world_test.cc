@@ -236,6 +236,33 @@ TEST(WorldDrag, FallReachesTerminalVelocity) {
   EXPECT_NEAR(v.state().v_WB_W.y(), 0, 1e-12);
 }
 
+TEST(WorldDrag, DragActsOnTheVelocityRelativeToTheAir) {
+  // GIVEN iris at rest in zero gravity in a steady 5 m/s east wind, motors off
+  // THEN drag pushes it downwind: v_x = 5 (1 - e^{-k t}), k = D_x / m, to the O(dt) gap
+  // of the explicit drag step (as in FallReachesTerminalVelocity); y and z stay at rest.
+  const VehicleConfig c = iris();
+  World world(worldConfig(0, false));
+  Vehicle& v = add(world, c, at(0, 0, 0));
+  const double wind = 5.0;
+  v.setAirVelocity({wind, 0, 0});
+  const double k = c.drag_linear_Nspm.x() / c.mass_kg;
+  run(world, 10000);
+  const double t = 10.0;
+  const double expected = wind * (1 - std::exp(-k * t));
+  const double gap = wind * std::exp(-k * t) * k * k * t * world.dt_s() / 2;
+  EXPECT_NEAR(v.state().v_WB_W.x(), expected, 1.1 * gap + 1e-12);
+  EXPECT_NEAR(v.state().v_WB_W.y(), 0, 1e-12);
+  EXPECT_NEAR(v.state().v_WB_W.z(), 0, 1e-12);
+  // A vehicle already moving with the air feels no drag at all.
+  World still(worldConfig(0, false));
+  BodyState s = at(0, 0, 0);
+  s.v_WB_W = {wind, 0, 0};
+  Vehicle& w = add(still, c, s);
+  w.setAirVelocity({wind, 0, 0});
+  run(still, 1000);
+  EXPECT_NEAR(w.state().v_WB_W.x(), wind, 1e-12);
+}
+
 // Tests of torque-free rotation.
 
 Eigen::Matrix3d asymmetricDiagonal() { return Eigen::Vector3d(0.01, 0.02, 0.03).asDiagonal(); }
