@@ -1,11 +1,23 @@
 add_library(quadsim_engine
+  barometer.cc
+  cascaded_controller.cc
   config_node.cc
+  dryden.cc
   errors.cc
   flight_log.cc
+  geodetic.cc
+  gps.cc
+  imu.cc
+  magnetometer.cc
   mixer.cc
+  noise.cc
   output_file.cc
+  pd_controller.cc
   rotor.cc
+  sensor_context.cc
+  sensors.cc
   vehicle.cc
+  wind.cc
   world.cc
 )
 target_include_directories(quadsim_engine PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 #include "engine/flight_log.h"
 
+#include "engine/errors.h"
 #include "engine/euler.h"
 
 namespace quadsim {
@@ -13,12 +14,16 @@ std::vector<std::string> FlightLog::columns(size_t rotor_count) {
   return c;
 }
 
-FlightLog::FlightLog(const std::string& path, const Vehicle& vehicle) : file_(path) {
+FlightLog::FlightLog(const std::string& path, const Vehicle& vehicle,
+                     const std::vector<std::string>& extra_columns)
+    : file_(path), extra_count_(extra_columns.size()) {
   for (const std::string& c : columns(vehicle.rotorCount())) row_.add(c);
+  for (const std::string& c : extra_columns) row_.add(c);
   file_.write(row_.finish());
 }
 
-void FlightLog::append(double t_s, const Vehicle& vehicle) {
+void FlightLog::append(double t_s, const Vehicle& vehicle, const std::vector<double>& extra) {
+  QUADSIM_DEMAND(extra.size() == extra_count_);
   const BodyState s = vehicle.state();
   const Eigen::Vector3d rpy = eulerFromQuat(s.q_WB);
   row_.clear();
@@ -30,6 +35,7 @@ void FlightLog::append(double t_s, const Vehicle& vehicle) {
   for (size_t i = 0; i < vehicle.rotorCount(); ++i) row_.add(vehicle.rotor(i).state().sigma, 4);
   for (size_t i = 0; i < vehicle.rotorCount(); ++i)
     row_.add(vehicle.rotor(i).state().omega_radps, 3);
+  for (double v : extra) row_.add(v);
   file_.write(row_.finish());
   ++rows_;
 }

@@ -10,11 +10,14 @@
 namespace quadsim {
 
 /// log.csv: one row per log tick with the required columns: truth in world ENU / body FLU,
-/// then per rotor cmd<i> (sigma) and omega<i>_radps.
+/// then per rotor cmd<i> (sigma) and omega<i>_radps, then the caller's extra columns
+/// (sensors, estimates, set points, fault flags) in the order named at construction.
 class FlightLog {
  public:
-  FlightLog(const std::string& path, const Vehicle& vehicle);
-  void append(double t_s, const Vehicle& vehicle);
+  FlightLog(const std::string& path, const Vehicle& vehicle,
+            const std::vector<std::string>& extra_columns = {});
+  /// `extra` holds one value per extra column.
+  void append(double t_s, const Vehicle& vehicle, const std::vector<double>& extra = {});
   void commit() { file_.commit(); }
   size_t rows() const { return rows_; }
   static std::vector<std::string> columns(size_t rotor_count);
@@ -23,6 +26,7 @@ class FlightLog {
   OutputFile file_;
   CsvRow row_;
   size_t rows_ = 0;
+  size_t extra_count_ = 0;
 };
 
 /// events.csv: `t_s, kind, detail`.

@@ -62,6 +62,19 @@ size_t World::addVehicle(std::unique_ptr<Vehicle> vehicle) {
   return vehicles_.size() - 1;
 }
 
+bool World::inContact(size_t i) const {
+  const btCollisionObject* body = &vehicles_.at(i)->body();
+  const int n = dispatcher_->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    if (manifold->getBody0() != body && manifold->getBody1() != body) continue;
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      if (manifold->getContactPoint(c).getDistance() < 1e-3) return true;
+    }
+  }
+  return false;
+}
+
 void World::step() {
   for (auto& v : vehicles_) v->applyForces();
   // fixedTimeStep = dt and maxSubSteps = 1: exactly one internal step of dt per call.

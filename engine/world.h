@@ -53,6 +53,10 @@ class World {
   /// and collisions included). Sensors, controllers and loggers read the state after it.
   void step();
 
+  /// True when vehicle i touches the ground, an obstacle or another vehicle (a Bullet
+  /// contact point within 1 mm) after the last step.
+  bool inContact(size_t i) const;
+
   int64_t tick() const { return tick_; }
   double time_s() const { return static_cast<double>(tick_) * dt_s_; }
   double dt_s() const { return dt_s_; }

@@ -1,4 +1,6 @@
 add_library(quadsim_scenarios
+  commander.cc
+  metrics.cc
   progress.cc
   runner.cc
   scenario.cc

@@ -20,6 +20,7 @@ namespace quadsim {
 namespace {
 
 constexpr int kExitOk = 0;
+constexpr int kExitExpectation = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitRuntime = 3;
 
@@ -56,7 +57,9 @@ int runVerb(const std::vector<std::string>& args) {
       "usage: quadsim run SCENARIO [options]\n\n"
       "Flies SCENARIO headless as fast as the CPU allows and writes log.csv (100 Hz by\n"
       "default), events.csv and summary.json into the output folder; each file appears\n"
-      "complete or not at all.\n\noptions");
+      "complete or not at all. Exits 1 when an expectation of the scenario fails (each\n"
+      "failure is printed with its actual value), 2 on bad input, 3 on a runtime failure.\n"
+      "\noptions");
   opts.add_options()("help,h", "show this help")(
       "out,o", po::value<std::string>(), "output folder (default: runs/<scenario name>)")(
       "seed", po::value<std::string>(), "override the scenario's seed")(
@@ -92,15 +95,22 @@ int runVerb(const std::vector<std::string>& args) {
   const bool quiet = p.vm.count("quiet") > 0;
   ro.progress = !quiet;
   const RunReport r = runScenario(sc, ro);
+  if (r.exit_code == kExitExpectation) {
+    for (const std::string& m : r.failed_expectations) std::cerr << m << "\n";
+    std::cerr << "quadsim run: " << file << ": " << r.failed_expectations.size()
+              << " expectation(s) failed (outputs in " << ro.out_dir << ")\n";
+    return r.exit_code;
+  }
   if (r.exit_code != kExitOk) {
     std::cerr << "quadsim run: " << file << ": " << r.error << " (outputs in " << ro.out_dir
               << ")\n";
     return r.exit_code;
   }
   if (!quiet) {
-    std::printf("%s: %.2f s simulated in %.3f s wall (%.0fx real time), %zu log rows -> %s\n",
+    std::printf("%s: %.2f s simulated in %.3f s wall (%.0fx real time), %zu log rows%s%s -> %s\n",
                 sc.name.c_str(), r.sim_time_s, r.wall_time_s, r.real_time_factor, r.log_rows,
-                ro.out_dir.c_str());
+                sc.expectations.empty() ? "" : ", every expectation holds",
+                r.crashed ? ", crashed" : "", ro.out_dir.c_str());
   }
   return kExitOk;
 }

@@ -3,14 +3,19 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "engine/cascaded_controller.h"
 #include "engine/errors.h"
 #include "engine/euler.h"
 #include "engine/flight_log.h"
 #include "engine/output_file.h"
+#include "engine/pd_controller.h"
 #include "engine/world.h"
+#include "scenarios/commander.h"
+#include "scenarios/metrics.h"
 #include "scenarios/progress.h"
 #include "vehicles/airframe_builder.h"
 
@@ -18,9 +23,17 @@ namespace quadsim {
 namespace fs = std::filesystem;
 namespace {
 
+constexpr double kMetricRate_hz = 100;  // metrics sample truth and set point at this rate
+
 std::string joinNumbers(const std::vector<double>& v) {
   std::ostringstream out;
   for (size_t i = 0; i < v.size(); ++i) out << (i ? " " : "") << v[i];
+  return out.str();
+}
+
+std::string fmt(double v) {
+  std::ostringstream out;
+  out << v;
   return out.str();
 }
 
@@ -31,6 +44,55 @@ bool diverged(const BodyState& s) {
 }
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+double tiltOf(const Eigen::Quaterniond& q_WB) {
+  const double cos_tilt = (q_WB * Eigen::Vector3d::UnitZ()).z();
+  return std::acos(std::clamp(cos_tilt, -1.0, 1.0));
+}
+
+// Ticks per period of a component running at rate_hz; it must divide the physics rate.
+int64_t ticksPer(double rate_hz, const ScenarioConfig& sc, const std::string& what) {
+  const double ratio = sc.world.rate_hz / rate_hz;
+  const auto k = static_cast<int64_t>(std::llround(ratio));
+  if (k < 1 || std::abs(ratio - static_cast<double>(k)) > 1e-9 * ratio)
+    throw InputError(sc.file, 0, "physics.rate_hz",
+                     "the " + what + " runs at " + fmt(rate_hz) + " Hz, which must divide the physics rate " +
+                         fmt(sc.world.rate_hz) + " Hz");
+  return k;
+}
+
+std::unique_ptr<Controller> makeController(const ScenarioConfig& sc) {
+  switch (sc.controller) {
+    case ControllerType::kOpenLoop:
+      return nullptr;
+    case ControllerType::kCascaded:
+      return std::make_unique<CascadedController>(sc.vehicle, CascadedConfig{});
+    case ControllerType::kPd:
+      return std::make_unique<PdController>(sc.vehicle, PdConfig{});
+  }
+  return nullptr;
+}
+
+Estimate truthEstimate(const BodyState& s) {
+  Estimate e;
+  e.p_WB = s.p_WB;
+  e.v_WB_W = s.v_WB_W;
+  e.q_WB = s.q_WB;
+  e.w_WB_B = s.w_WB_B;
+  return e;
+}
+
+// Whether a `when` trigger holds on the true state and the events so far.
+bool whenHolds(const WhenTrigger& w, const BodyState& s, const std::vector<std::string>& kinds) {
+  if (w.altitude_above_m && !(s.p_WB.z() > *w.altitude_above_m)) return false;
+  if (w.altitude_below_m && !(s.p_WB.z() < *w.altitude_below_m)) return false;
+  if (w.speed_above_mps && !(s.v_WB_W.norm() > *w.speed_above_mps)) return false;
+  if (!w.after_event.empty() &&
+      std::find(kinds.begin(), kinds.end(), w.after_event) == kinds.end())
+    return false;
+  return true;
+}
 
 }  // namespace
 
@@ -46,42 +108,138 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   std::vector<double> commands(vehicle.rotorCount(), 0.0);
   vehicle.setMotorCommands(commands);
 
-  FlightLog log((dir / "log.csv").string(), vehicle);
+  std::unique_ptr<Controller> controller = makeController(sc);
+  const int64_t per_control = controller ? ticksPer(controller->rate_hz(), sc, "controller") : 1;
+  const double control_dt = static_cast<double>(per_control) * world.dt_s();
+  const int64_t per_metric =
+      std::max<int64_t>(1, std::llround(sc.world.rate_hz / kMetricRate_hz));
+
+  const std::vector<std::string> extra_columns = {"sp_pos_x_m", "sp_pos_y_m", "sp_pos_z_m",
+                                                  "sp_yaw_deg"};
+  FlightLog log((dir / "log.csv").string(), vehicle, extra_columns);
   EventLog events((dir / "events.csv").string());
+  std::vector<std::string> event_kinds;  // for `when: {after_event: ...}`
+  double now_s = 0;
+  auto event = [&](const std::string& kind, const std::string& detail) {
+    events.append(now_s, kind, detail);
+    event_kinds.push_back(kind);
+  };
+  Commander commander(event);
+  FlightRecord record;
   RunReport report;
-  double max_altitude_m = sc.initial.p_WB.z();
 
   const int64_t total = sc.totalTicks();
   const int64_t per_row = sc.ticksPerLogRow();
   const double dt = world.dt_s();
-  size_t next_entry = 0;
+  size_t next_timed = 0;
+  std::vector<bool> fired(sc.timeline.size(), false);
   ProgressLine progress(sc.name, options.progress);
-  events.append(0, "start",
-                "vehicle " + sc.vehicle.name + ", seed " + std::to_string(sc.seed));
+  event("start", "vehicle " + sc.vehicle.name + ", seed " + std::to_string(sc.seed));
+
+  // Contact state for touchdown and crash detection.
+  const double rest_z = sc.vehicle.collision.bottom_m();
+  bool was_in_contact = sc.world.ground && sc.initial.p_WB.z() - rest_z < 2e-3;
+  Eigen::Vector3d v_before = sc.initial.v_WB_W;
 
   const auto wall_start = std::chrono::steady_clock::now();
   for (int64_t k = 0;; ++k) {
-    const double t_s = static_cast<double>(k) * dt;
-    // Timeline: entries due at this tick, in file order.
-    while (next_entry < sc.timeline.size() && sc.timeline[next_entry].tick <= k) {
-      const TimelineEntry& e = sc.timeline[next_entry++];
-      commands = e.motors;
-      vehicle.setMotorCommands(commands);
-      events.append(t_s, "motors", joinNumbers(e.motors));
+    now_s = static_cast<double>(k) * dt;
+    const BodyState truth = vehicle.state();
+    const Estimate estimate = truthEstimate(truth);
+
+    // 2. Timeline: timed entries due now (file order), then `when` entries that hold.
+    auto fire = [&](size_t i) {
+      const TimelineEntry& e = sc.timeline[i];
+      fired[i] = true;
+      if (e.command.kind == Command::Kind::kMotors) {
+        commands = e.motors;
+        vehicle.setMotorCommands(commands);
+        event("motors", joinNumbers(e.motors));
+      } else {
+        commander.apply(e.command, estimate);
+      }
+      double from = 0, to = 0;
+      if (commander.takeAltitudeStep(&from, &to)) record.steps.push_back({now_s, from, to});
+    };
+    while (next_timed < sc.timeline.size() && sc.timeline[next_timed].tick <= k) fire(next_timed++);
+    for (size_t i = next_timed; i < sc.timeline.size(); ++i) {
+      const TimelineEntry& e = sc.timeline[i];
+      if (!fired[i] && e.when && whenHolds(*e.when, truth, event_kinds)) fire(i);
     }
+
+    // 4. Controller at its rate, on the estimate.
+    if (controller && k % per_control == 0) {
+      commander.update(control_dt, estimate, was_in_contact);
+      if (commander.armed()) {
+        controller->update(commander.setpoint(), estimate, &commands);
+      } else {
+        std::fill(commands.begin(), commands.end(), 0.0);
+        controller->reset();
+      }
+      vehicle.setMotorCommands(commands);
+    }
+
+    // 7. Log and metrics read the state of this tick.
+    const Setpoint& sp = commander.setpoint();
+    const bool flying = controller && commander.armed() && sp.mode != Setpoint::Mode::kIdle;
     if (k % per_row == 0) {
-      const BodyState s = vehicle.state();
-      if (diverged(s)) {
+      if (diverged(truth)) {
         report.exit_code = 3;
-        report.error = "state diverged at t = " + std::to_string(t_s) + " s";
-        events.append(t_s, "diverged", report.error);
+        report.error = "state diverged at t = " + fmt(now_s) + " s";
+        event("diverged", report.error);
         break;
       }
-      max_altitude_m = std::max(max_altitude_m, s.p_WB.z());
-      log.append(t_s, vehicle);
+      log.append(now_s, vehicle,
+                 {flying ? sp.p_W.x() : truth.p_WB.x(), flying ? sp.p_W.y() : truth.p_WB.y(),
+                  flying ? sp.p_W.z() : truth.p_WB.z(), radToDeg(flying ? sp.yaw_rad : eulerFromQuat(truth.q_WB)[2])});
     }
-    if (k == total) break;
+    if (k % per_metric == 0) {
+      MetricSample m;
+      m.t_s = now_s;
+      m.p_WB = truth.p_WB;
+      m.v_WB_W = truth.v_WB_W;
+      m.rpy_rad = eulerFromQuat(truth.q_WB);
+      m.tilt_rad = tiltOf(truth.q_WB);
+      m.flying = flying;
+      m.attitude_mode = sp.mode == Setpoint::Mode::kAttitude;
+      m.sp_p_W = sp.p_W;
+      m.sp_roll_rad = sp.roll_rad;
+      m.sp_pitch_rad = sp.pitch_rad;
+      m.sp_yaw_rad = sp.yaw_rad;
+      record.samples.push_back(m);
+    }
+    if (k == total || (record.crash && sc.end_on_crash)) break;
+
+    // 5.-6. Motors, forces, one Bullet step.
+    v_before = truth.v_WB_W;
     world.step();
+
+    // 7. Contact: touchdown on its onset; a crash on a hard impact or a tilt beyond the limit.
+    const bool in_contact = world.inContact(id);
+    if (in_contact && !record.crash) {
+      const BodyState after = vehicle.state();
+      const double tilt_deg = radToDeg(tiltOf(after.q_WB));
+      const double t_contact = world.time_s();
+      if (!was_in_contact) {
+        record.touchdowns.push_back({t_contact, v_before.norm(), -v_before.z()});
+        now_s = t_contact;
+        event("touchdown", "at " + fmt(v_before.norm()) + " m/s");
+      }
+      std::string reason;
+      if (!was_in_contact && v_before.norm() > sc.vehicle.crash.impact_speed_mps) {
+        reason = "impact at " + fmt(v_before.norm()) + " m/s (limit " +
+                 fmt(sc.vehicle.crash.impact_speed_mps) + ")";
+      } else if (tilt_deg > sc.vehicle.crash.tilt_deg) {
+        reason = "tilt " + fmt(tilt_deg) + " deg on contact (limit " + fmt(sc.vehicle.crash.tilt_deg) + ")";
+      }
+      if (!reason.empty()) {
+        record.crash = CrashRecord{t_contact, reason, v_before.norm(), after.w_WB_B.z()};
+        now_s = t_contact;
+        event("crash", reason);
+        commander.disarm("crash");
+      }
+    }
+    was_in_contact = in_contact;
     progress.update(static_cast<double>(k) * dt, sc.duration_s, "s");
   }
   const double wall_s =
@@ -93,20 +251,54 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   report.wall_time_s = wall_s;
   report.real_time_factor = wall_s > 0 ? report.sim_time_s / wall_s : 0.0;
   report.log_rows = log.rows();
-  events.append(world.time_s(), "end", report.exit_code == 0 ? "ok" : report.error);
+  report.crashed = record.crash.has_value();
+
+  // Metrics over the whole run, and the expectations.
+  nlohmann::json metrics = nlohmann::json::object();
+  for (const std::string& name : knownMetrics()) {
+    const double v = computeMetric(name, record, std::nullopt);
+    metrics[name] = isBooleanMetric(name) ? nlohmann::json(v != 0) : number(v);
+  }
+  nlohmann::json expectations = nlohmann::json::array();
+  now_s = world.time_s();
+  if (report.exit_code == 0) {
+    for (const ExpectationResult& r : checkExpectations(sc.expectations, record)) {
+      const Expectation& e = *r.expectation;
+      nlohmann::json j = {{"metric", e.metric},
+                          {"expected", e.text},
+                          {"actual", isBooleanMetric(e.metric) ? nlohmann::json(r.actual != 0) : number(r.actual)},
+                          {"passed", r.passed},
+                          {"message", r.message},
+                          {"where", e.where}};
+      if (e.window_s) j["window_s"] = {e.window_s->first, e.window_s->second};
+      expectations.push_back(j);
+      event(r.passed ? "expectation_passed" : "expectation_failed", r.message);
+      if (!r.passed) report.failed_expectations.push_back(e.where + ": " + r.message);
+    }
+    if (!report.failed_expectations.empty()) report.exit_code = 1;
+  }
+  event("end", report.exit_code == 3 ? report.error : (report.exit_code == 1 ? "expectation failed" : "ok"));
 
   const BodyState final_state = vehicle.state();
   const Eigen::Vector3d rpy = eulerFromQuat(final_state.q_WB);
   nlohmann::json motors = nlohmann::json::array();
   for (size_t i = 0; i < vehicle.rotorCount(); ++i)
     motors.push_back(vehicle.rotor(i).state().omega_radps);
+  nlohmann::json crash = nullptr;
+  if (record.crash) {
+    crash = {{"t_s", record.crash->t_s},
+             {"reason", record.crash->reason},
+             {"impact_speed_mps", record.crash->impact_speed_mps},
+             {"yaw_rate_radps", record.crash->yaw_rate_radps}};
+  }
+  const char* status = report.exit_code == 0 ? "ok" : (report.exit_code == 1 ? "failed" : "error");
   nlohmann::json summary = {
       {"scenario", sc.name},
       {"scenario_file", sc.file},
       {"vehicle", sc.vehicle.name},
       {"vehicle_file", sc.vehicle_file},
       {"seed", sc.seed},
-      {"status", report.exit_code == 0 ? "ok" : "failed"},
+      {"status", status},
       {"exit_code", report.exit_code},
       {"physics_rate_hz", sc.world.rate_hz},
       {"log_rate_hz", sc.log_rate_hz},
@@ -116,16 +308,19 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       {"real_time_factor", report.real_time_factor},
       {"log_rows", report.log_rows},
       {"events", events.count()},
-      {"max_altitude_m", max_altitude_m},
+      {"crashed", report.crashed},
+      {"crash", crash},
+      {"max_altitude_m", metrics["max_altitude_m"]},
+      {"metrics", metrics},
+      {"expectations", expectations},
       {"final_state",
        {{"position_m", vec(final_state.p_WB)},
         {"velocity_mps", vec(final_state.v_WB_W)},
         {"attitude_deg", {radToDeg(rpy[0]), radToDeg(rpy[1]), radToDeg(rpy[2])}},
         {"rates_radps", vec(final_state.w_WB_B)},
         {"motors_radps", motors}}},
-      {"expectations", nlohmann::json::array()},
   };
-  if (report.exit_code != 0) summary["error"] = report.error;
+  if (report.exit_code == 3) summary["error"] = report.error;
 
   OutputFile summary_file((dir / "summary.json").string());
   summary_file.write(summary.dump(2) + "\n");

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "scenarios/scenario.h"
 
@@ -13,8 +14,10 @@ struct RunOptions {
 };
 
 struct RunReport {
-  int exit_code = 0;  // 0 ok, 3 runtime failure (diverged state)
-  std::string error;  // why, when exit_code != 0
+  int exit_code = 0;  // 0 ok, 1 an expectation failed, 3 runtime failure (diverged state)
+  std::string error;  // why, when exit_code == 3
+  std::vector<std::string> failed_expectations;  // messages, when exit_code == 1
+  bool crashed = false;
   int64_t ticks = 0;
   double sim_time_s = 0;
   double wall_time_s = 0;

@@ -107,32 +107,173 @@ void readInitial(const ConfigNode& root, ScenarioConfig* s) {
   }
 }
 
+WhenTrigger readWhen(const ConfigNode& w) {
+  w.expectMap({"altitude_above_m", "altitude_below_m", "speed_above_mps", "after_event"});
+  WhenTrigger t;
+  if (w.has("altitude_above_m")) t.altitude_above_m = w.get("altitude_above_m").asDouble();
+  if (w.has("altitude_below_m")) t.altitude_below_m = w.get("altitude_below_m").asDouble();
+  if (w.has("speed_above_mps")) t.speed_above_mps = w.get("speed_above_mps").nonNegative();
+  if (w.has("after_event")) {
+    t.after_event = w.get("after_event").asString();
+    if (t.after_event.empty()) w.get("after_event").fail("must name an event kind");
+  }
+  if (w.keys().empty()) w.fail("needs at least one condition");
+  return t;
+}
+
+// Throws unless `n` is an empty map (or null): `hold: {}`, `land: {}`.
+void expectEmptyOr(const ConfigNode& n, std::initializer_list<std::string_view> allowed) {
+  if (n.isNull()) return;
+  n.expectMap(allowed);
+}
+
+Command readCommand(const ConfigNode& e, const std::string& action, const ScenarioConfig& s,
+                    std::vector<double>* motors) {
+  const ConfigNode a = e.get(action);
+  Command c;
+  const bool open_loop = s.controller == ControllerType::kOpenLoop;
+  if (action == "motors") {
+    if (!open_loop) a.fail("motors commands need controller type open_loop");
+    c.kind = Command::Kind::kMotors;
+    *motors = a.asDoubles();
+    const size_t n = s.vehicle.rotors.size();
+    if (motors->size() != n)
+      a.fail("expected " + std::to_string(n) + " commands (one per rotor of " + s.vehicle.name +
+             "), got " + std::to_string(motors->size()));
+    for (size_t k = 0; k < n; ++k) a[k].inRange(0, 1);
+    return c;
+  }
+  if (open_loop) a.fail("needs a flight controller (controller type cascaded or pd)");
+  if (action == "arm" || action == "disarm") {
+    if (!a.asBool()) a.fail("expected true");
+    c.kind = action == "arm" ? Command::Kind::kArm : Command::Kind::kDisarm;
+  } else if (action == "takeoff") {
+    a.expectMap({"altitude_m"});
+    c.kind = Command::Kind::kTakeoff;
+    c.altitude_m = a.require("altitude_m").positive();
+  } else if (action == "hold") {
+    expectEmptyOr(a, {});
+    c.kind = Command::Kind::kHold;
+  } else if (action == "goto") {
+    a.expectMap({"position_m", "yaw_deg", "speed_mps"});
+    c.kind = Command::Kind::kGoto;
+    c.position_m = a.require("position_m").asVector3();
+    if (a.has("yaw_deg")) c.yaw_deg = a.get("yaw_deg").inRange(-360, 360);
+    if (a.has("speed_mps")) c.speed_mps = a.get("speed_mps").positive();
+  } else if (action == "land") {
+    expectEmptyOr(a, {"speed_mps"});
+    c.kind = Command::Kind::kLand;
+    if (!a.isNull() && a.has("speed_mps")) c.speed_mps = a.get("speed_mps").positive();
+  } else if (action == "sticks") {
+    a.expectMap({"throttle_deg", "roll_deg", "pitch_deg", "yaw_deg"});
+    c.kind = Command::Kind::kSticks;
+    c.throttle_deg = a.require("throttle_deg").inRange(0, 65);
+    c.roll_deg = a.has("roll_deg") ? a.get("roll_deg").inRange(-65, 65) : 0.0;
+    c.pitch_deg = a.has("pitch_deg") ? a.get("pitch_deg").inRange(-65, 65) : 0.0;
+    c.yaw_stick_deg = a.has("yaw_deg") ? a.get("yaw_deg").inRange(-65, 65) : 0.0;
+  }
+  return c;
+}
+
 void readTimeline(const ConfigNode& root, ScenarioConfig* s) {
   if (!root.has("timeline")) return;
+  static const std::vector<std::string> kActions = {"motors", "arm",  "disarm", "takeoff",
+                                                    "hold",   "goto", "land",   "sticks"};
+  std::vector<std::string> allowed = {"at_s", "when"};
+  allowed.insert(allowed.end(), kActions.begin(), kActions.end());
   const ConfigNode tl = root.get("timeline");
-  const size_t n_rotors = s->vehicle.rotors.size();
   for (size_t i = 0; i < tl.size(); ++i) {
     const ConfigNode e = tl[i];
-    e.expectMap({"at_s", "motors"});
+    e.expectMap(allowed);
     TimelineEntry entry;
     entry.where = e.file() + ":" + std::to_string(e.line());
-    const ConfigNode at = e.require("at_s");
-    // Entries after the end are valid and never fire (so --set duration_s can shorten any
-    // scenario, and a run with an entry past the end equals one without it).
-    entry.at_s = at.nonNegative();
-    // The first tick at or after at_s (within a nanosecond, so that 0.3 s fires at tick 300).
-    entry.tick = static_cast<int64_t>(std::ceil(entry.at_s * s->world.rate_hz - 1e-6));
-    if (!e.has("motors")) e.fail("needs an action (motors)");
-    const ConfigNode m = e.get("motors");
-    entry.motors = m.asDoubles();
-    if (entry.motors.size() != n_rotors)
-      m.fail("expected " + std::to_string(n_rotors) + " commands (one per rotor of " +
-             s->vehicle.name + "), got " + std::to_string(entry.motors.size()));
-    for (size_t k = 0; k < n_rotors; ++k) m[k].inRange(0, 1);
+    entry.key = e.keyPath();
+    if (e.has("at_s") == e.has("when")) e.fail("needs exactly one trigger: at_s or when");
+    if (e.has("at_s")) {
+      // Entries after the end are valid and never fire (so --set duration_s can shorten
+      // any scenario, and a run with an entry past the end equals one without it).
+      entry.at_s = e.get("at_s").nonNegative();
+      // The first tick at or after at_s (within a microtick, so 0.3 s fires at tick 300).
+      entry.tick = static_cast<int64_t>(std::ceil(entry.at_s * s->world.rate_hz - 1e-6));
+    } else {
+      entry.when = readWhen(e.get("when"));
+    }
+    std::string action;
+    for (const std::string& a : kActions) {
+      if (!e.has(a)) continue;
+      if (!action.empty()) e.fail("has two actions (" + action + " and " + a + "): use two entries");
+      action = a;
+    }
+    if (action.empty()) {
+      std::string list;
+      for (const auto& a : kActions) list.append(list.empty() ? "" : ", ").append(a);
+      e.fail("needs an action (" + list + ")");
+    }
+    entry.command = readCommand(e, action, *s, &entry.motors);
     s->timeline.push_back(entry);
   }
   std::stable_sort(s->timeline.begin(), s->timeline.end(),
                    [](const TimelineEntry& a, const TimelineEntry& b) { return a.tick < b.tick; });
+}
+
+void readExpectations(const ConfigNode& root, ScenarioConfig* s) {
+  if (!root.has("expect")) return;
+  const ConfigNode list = root.get("expect");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const ConfigNode e = list[i];
+    e.expectMap({"metric", "window_s", "below", "above", "equals", "within"});
+    Expectation x;
+    x.where = e.file() + ":" + std::to_string(e.line());
+    const ConfigNode metric = e.require("metric");
+    x.metric = metric.asString();
+    const auto& known = knownMetrics();
+    if (std::find(known.begin(), known.end(), x.metric) == known.end()) {
+      std::string names;
+      for (const auto& k : known) names.append(names.empty() ? "" : ", ").append(k);
+      metric.fail("unknown metric \"" + x.metric + "\" (known: " + names + ")");
+    }
+    if (e.has("window_s")) {
+      const ConfigNode w = e.get("window_s");
+      const std::vector<double> v = w.asDoubles();
+      if (v.size() != 2 || v[0] < 0 || v[1] <= v[0])
+        w.fail("expected [t0, t1] with 0 <= t0 < t1");
+      x.window_s = std::make_pair(v[0], v[1]);
+    }
+    int ops = 0;
+    for (const char* op : {"below", "above", "equals", "within"}) ops += e.has(op) ? 1 : 0;
+    if (ops != 1) e.fail("needs exactly one comparison: below, above, equals or within");
+    std::ostringstream text;
+    if (e.has("below")) {
+      x.op = Expectation::Op::kBelow;
+      x.value = e.get("below").asDouble();
+      text << "below " << x.value;
+    } else if (e.has("above")) {
+      x.op = Expectation::Op::kAbove;
+      x.value = e.get("above").asDouble();
+      text << "above " << x.value;
+    } else if (e.has("equals")) {
+      x.op = Expectation::Op::kEquals;
+      const ConfigNode v = e.get("equals");
+      const std::string raw = v.asString();
+      if (raw == "true" || raw == "false") {
+        x.value = raw == "true" ? 1 : 0;
+        text << "equals " << raw;
+      } else {
+        x.value = v.asDouble();
+        text << "equals " << x.value;
+      }
+    } else {
+      x.op = Expectation::Op::kWithin;
+      const ConfigNode w = e.get("within");
+      const std::vector<double> v = w.asDoubles();
+      if (v.size() != 2 || v[1] < v[0]) w.fail("expected [lo, hi] with lo <= hi");
+      x.lo = v[0];
+      x.hi = v[1];
+      text << "within [" << x.lo << ", " << x.hi << "]";
+    }
+    x.text = text.str();
+    s->expectations.push_back(x);
+  }
 }
 
 }  // namespace
@@ -149,7 +290,8 @@ bool looksLikeVehicle(const ConfigNode& root) { return root.isMap() && root.has(
 
 ScenarioConfig parseScenario(const ConfigNode& root) {
   root.expectMap({"name", "description", "vehicle", "duration_s", "seed", "world", "physics",
-                  "log", "initial", "controller", "timeline"});
+                  "log", "initial", "controller", "sensors", "timeline", "expect",
+                  "end_on_crash"});
   ScenarioConfig s;
   s.file = root.file();
   s.name = root.getString("name", fs::path(root.file()).stem().string());
@@ -187,15 +329,37 @@ ScenarioConfig parseScenario(const ConfigNode& root) {
   if (per_row < 1 || std::abs(per_row - std::round(per_row)) > 1e-9 * per_row) {
     s.log_rate_hz = s.world.rate_hz;  // the default 100 Hz does not fit: log every tick
   }
+  s.controller = ControllerType::kCascaded;  // the default (DESIGN.md §4)
   if (root.has("controller")) {
     const ConfigNode c = root.get("controller");
-    c.expectMap({"type"});
-    const ConfigNode type = c.require("type");
-    if (type.asString() != "open_loop")
-      type.fail("unknown controller \"" + type.asString() + "\" (available: open_loop)");
+    c.expectMap({"type", "estimator"});
+    const ConfigNode type = c.get("type");
+    const std::string t = type.isNull() ? "cascaded" : type.asString();
+    if (t == "open_loop") {
+      s.controller = ControllerType::kOpenLoop;
+    } else if (t == "cascaded") {
+      s.controller = ControllerType::kCascaded;
+    } else if (t == "pd") {
+      s.controller = ControllerType::kPd;
+    } else {
+      type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop)");
+    }
+    if (c.has("estimator")) {
+      const ConfigNode est = c.get("estimator");
+      const std::string e = est.asString();
+      if (e == "complementary") {
+        s.estimator = EstimatorType::kComplementary;
+      } else if (e == "truth") {
+        s.estimator = EstimatorType::kTruth;
+      } else {
+        est.fail("unknown estimator \"" + e + "\" (available: complementary, truth)");
+      }
+    }
   }
+  s.end_on_crash = root.getBool("end_on_crash", true);
   readInitial(root, &s);
   readTimeline(root, &s);
+  readExpectations(root, &s);
   return s;
 }
 

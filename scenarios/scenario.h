@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,7 +14,8 @@
 
 namespace quadsim {
 
-enum class ControllerType { kOpenLoop };
+enum class ControllerType { kOpenLoop, kCascaded, kPd };
+enum class EstimatorType { kComplementary, kTruth };
 
 /// Geodetic origin of the world frame (used by sensors and interop outputs).
 struct Home {
@@ -21,13 +24,51 @@ struct Home {
   double alt_m = 4;
 };
 
-/// A timeline entry, resolved to the physics tick at which it fires.
+/// A `when:` trigger: fires at the first tick on which every given condition holds
+/// (read on the true state after the previous physics step).
+struct WhenTrigger {
+  std::optional<double> altitude_above_m;
+  std::optional<double> altitude_below_m;
+  std::optional<double> speed_above_mps;
+  std::string after_event;  // an event kind that must have happened (crash, takeoff, ...)
+};
+
+/// What a timeline entry does.
+struct Command {
+  enum class Kind { kMotors, kArm, kDisarm, kTakeoff, kHold, kGoto, kLand, kSticks };
+  Kind kind = Kind::kMotors;
+  double altitude_m = 0;                                // takeoff
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // goto
+  std::optional<double> yaw_deg;                         // goto (default: keep)
+  double speed_mps = 0;                                  // goto, land (0 = default)
+  double throttle_deg = 0, roll_deg = 0, pitch_deg = 0, yaw_stick_deg = 0;  // sticks
+};
+
+/// A timeline entry: `at_s` resolved to the physics tick at which it fires, or a `when`.
 struct TimelineEntry {
   double at_s = 0;
-  int64_t tick = 0;
+  int64_t tick = std::numeric_limits<int64_t>::max();  // max for `when` entries
+  std::optional<WhenTrigger> when;
   std::string where;           // "file:line" for messages and events
-  std::vector<double> motors;  // open-loop throttle per channel
+  std::string key;             // "timeline[3]"
+  Command command;
+  std::vector<double> motors;  // kMotors: open-loop throttle per channel
 };
+
+/// One `expect:` entry: a metric over an optional window compared with a bound.
+struct Expectation {
+  enum class Op { kBelow, kAbove, kEquals, kWithin };
+  std::string metric;
+  std::optional<std::pair<double, double>> window_s;
+  Op op = Op::kBelow;
+  double value = 0;   // below, above, equals (booleans as 0/1)
+  double lo = 0, hi = 0;  // within
+  std::string where;  // "file:line"
+  std::string text;   // the comparison as written, for messages ("below 0.3")
+};
+
+/// The metrics a scenario can expect on (scenarios/metrics.h computes them).
+const std::vector<std::string>& knownMetrics();
 
 struct ScenarioConfig {
   std::string file;
@@ -41,9 +82,12 @@ struct ScenarioConfig {
   Home home;
   double log_rate_hz = 100;
   ControllerType controller = ControllerType::kOpenLoop;
+  EstimatorType estimator = EstimatorType::kComplementary;
+  bool end_on_crash = true;  // a crash ends the run (the outputs say so)
   BodyState initial;
   std::vector<double> initial_omega_radps;  // one per rotor
   std::vector<TimelineEntry> timeline;      // sorted by tick, file order kept for ties
+  std::vector<Expectation> expectations;
 
   int64_t totalTicks() const;
   int64_t ticksPerLogRow() const;

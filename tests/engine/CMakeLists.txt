@@ -1,7 +1,12 @@
 quadsim_add_test_suite(engine_tests
   config_node_test.cc
+  controller_test.cc
   mixer_test.cc
   rotor_test.cc
   world_test.cc
   rk4_crosscheck_test.cc
+  noise_test.cc
+  geodetic_test.cc
+  sensors_test.cc
+  wind_test.cc
 )

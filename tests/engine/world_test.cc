@@ -626,3 +626,23 @@ TEST(WorldContact, BoxObstacleStopsAFallingVehicleAtItsTopFace) {
 
 }  // namespace
 }  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+TEST(WorldContact, InContactReportsGroundTouchAndFlight) {
+  // GIVEN iris resting on the ground and a second one at 5 m, THEN only the first is in
+  // contact; WHEN the second has fallen for 1.2 s it touches down too.
+  const VehicleConfig c = iris();
+  World world(worldConfig(kG, true));
+  add(world, c, at(0, 0, c.collision.bottom_m()));
+  add(world, c, at(3, 0, 5));
+  run(world, 10);
+  EXPECT_TRUE(world.inContact(0));
+  EXPECT_FALSE(world.inContact(1));
+  run(world, 1200);
+  EXPECT_TRUE(world.inContact(1));
+}
+
+}  // namespace
+}  // namespace quadsim

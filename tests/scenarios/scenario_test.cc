@@ -204,9 +204,11 @@ TEST(ScenarioTimeline, AtSecondsRoundToTheFirstTickAtOrAfter) {
 TEST(ScenarioBadInput, UnknownKey) {
   EXPECT_EQ(scenarioError(scenarioText({}, {"colour: red"})),
             "scenarios/x.yaml:9: colour: unknown key (allowed: name, description, vehicle, "
-            "duration_s, seed, world, physics, log, initial, controller, timeline)");
+            "duration_s, seed, world, physics, log, initial, controller, sensors, timeline, "
+            "expect, end_on_crash)");
   EXPECT_EQ(scenarioError(scenarioText({{8, "  - {at_s: 1.0, motors: [0.7, 0.7, 0.7, 0.7], motor: 2}"}})),
-            "scenarios/x.yaml:8: timeline[1].motor: unknown key (allowed: at_s, motors)");
+            "scenarios/x.yaml:8: timeline[1].motor: unknown key (allowed: at_s, when, motors, arm, "
+            "disarm, takeoff, hold, goto, land, sticks)");
 }
 
 TEST(ScenarioBadInput, UnknownVehicleListsTheKnownOnes) {
@@ -249,9 +251,10 @@ TEST(ScenarioBadInput, CommandOutsideZeroOne) {
 
 TEST(ScenarioBadInput, EntryWithoutAnAction) {
   EXPECT_EQ(scenarioError(scenarioText({{8, "  - {at_s: 1.0}"}})),
-            "scenarios/x.yaml:8: timeline[1]: needs an action (motors)");
+            "scenarios/x.yaml:8: timeline[1]: needs an action (motors, arm, disarm, takeoff, hold, "
+            "goto, land, sticks)");
   EXPECT_EQ(scenarioError(scenarioText({{8, "  - {motors: [0, 0, 0, 0]}"}})),
-            "scenarios/x.yaml:8: timeline[1].at_s: missing (required)");
+            "scenarios/x.yaml:8: timeline[1]: needs exactly one trigger: at_s or when");
 }
 
 TEST(ScenarioBadInput, NegativeAtSeconds) {
@@ -289,9 +292,10 @@ TEST(ScenarioBadInput, PhysicsRateOutOfRange) {
 
 TEST(ScenarioBadInput, UnknownControllerType) {
   EXPECT_EQ(scenarioError(scenarioText({{5, "controller: {type: pid}"}})),
-            "scenarios/x.yaml:5: controller.type: unknown controller \"pid\" (available: open_loop)");
+            "scenarios/x.yaml:5: controller.type: unknown controller \"pid\" (available: cascaded, pd, "
+            "open_loop)");
   EXPECT_EQ(scenarioError(scenarioText({{5, "controller: {}"}})),
-            "scenarios/x.yaml:5: controller.type: missing (required)");
+            "scenarios/x.yaml:7: timeline[0].motors: motors commands need controller type open_loop");
 }
 
 TEST(ScenarioBadInput, InitialPositionInsideTheGround) {
@@ -545,7 +549,7 @@ TEST(Runner, DivergedStateExitsThree) {
   EXPECT_LT(r.sim_time_s, 1.0);
   const nlohmann::json j = nlohmann::json::parse(readFile(dir.path() / "out" / "summary.json"));
   EXPECT_EQ(j.at("exit_code"), 3);
-  EXPECT_EQ(j.at("status"), "failed");
+  EXPECT_EQ(j.at("status"), "error");
   EXPECT_NE(readFile(dir.path() / "out" / "events.csv").find(",diverged,"), std::string::npos);
 }
 

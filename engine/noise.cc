@@ -1,0 +1,121 @@
+#include "engine/noise.h"
+
+#include <cmath>
+#include <utility>
+
+#include "engine/errors.h"
+
+namespace quadsim {
+
+uint64_t fnv1a64(std::string_view text) {
+  // FNV-1a parameters from the FNV reference (Fowler, Noll, Vo; IETF draft-eastlake-fnv).
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : text) {
+    h ^= static_cast<uint8_t>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+uint64_t componentSeed(uint64_t scenario_seed, std::string_view name) {
+  return splitmix64(scenario_seed ^ fnv1a64(name));
+}
+
+NoiseSource::NoiseSource(uint64_t scenario_seed, std::string name)
+    : name_(std::move(name)), seed_(componentSeed(scenario_seed, name_)), engine_(seed_) {}
+
+double NoiseSource::uniform() {
+  // Top 53 bits -> [0, 1) with every value a multiple of 2^-53.
+  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+}
+
+double NoiseSource::normal() {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  // Marsaglia polar method: a point uniform in the unit disc gives two normals.
+  double u, v, s;
+  do {
+    u = 2 * uniform() - 1;
+    v = 2 * uniform() - 1;
+    s = u * u + v * v;
+  } while (s >= 1 || s == 0);
+  const double k = std::sqrt(-2 * std::log(s) / s);
+  spare_ = v * k;
+  has_spare_ = true;
+  return u * k;
+}
+
+Eigen::Vector3d NoiseSource::gaussian3(const Eigen::Vector3d& sigma) {
+  const double x = gaussian(sigma.x());
+  const double y = gaussian(sigma.y());
+  const double z = gaussian(sigma.z());
+  return {x, y, z};
+}
+
+double whiteSigma(double density_per_rthz, double dt_s) {
+  QUADSIM_DEMAND(dt_s > 0);
+  return density_per_rthz / std::sqrt(dt_s);
+}
+
+double biasStep(double bias, double random_walk_per_s_rthz, double correlation_time_s,
+                double dt_s, double w) {
+  if (correlation_time_s <= 0) return bias + random_walk_per_s_rthz * std::sqrt(dt_s) * w;
+  const double phi = std::exp(-dt_s / correlation_time_s);
+  // 1 - phi^2 = -expm1(-2 dt / tau), accurate when dt << tau.
+  const double one_minus_phi2 = -std::expm1(-2 * dt_s / correlation_time_s);
+  const double sigma = random_walk_per_s_rthz * std::sqrt(0.5 * correlation_time_s * one_minus_phi2);
+  return phi * bias + sigma * w;
+}
+
+namespace {
+void checkAxis(const AxisNoiseConfig& c) {
+  QUADSIM_DEMAND(c.density_per_rthz >= 0 && c.random_walk_per_s_rthz >= 0 &&
+                 c.correlation_time_s >= 0 && c.turn_on_sigma >= 0);
+}
+}  // namespace
+
+NoiseProcess3::NoiseProcess3(const NoiseConfig3& config, double dt_s, uint64_t scenario_seed,
+                             std::string name)
+    : config_(config), dt_s_(dt_s), source_(scenario_seed, std::move(name)) {
+  QUADSIM_DEMAND(dt_s > 0);
+  for (int i = 0; i < 3; ++i) {
+    checkAxis(config_.axis(i));
+    state_.turn_on_bias[i] = source_.gaussian(config_.axis(i).turn_on_sigma);
+  }
+}
+
+Eigen::Vector3d NoiseProcess3::corrupt(const Eigen::Vector3d& truth) {
+  for (int i = 0; i < 3; ++i) {
+    const AxisNoiseConfig& a = config_.axis(i);
+    state_.walk_bias[i] = biasStep(state_.walk_bias[i], a.random_walk_per_s_rthz,
+                                   a.correlation_time_s, dt_s_, source_.normal());
+  }
+  Eigen::Vector3d out = truth + state_.bias();
+  for (int i = 0; i < 3; ++i) out[i] += source_.gaussian(whiteSigma(config_.axis(i).density_per_rthz, dt_s_));
+  return out;
+}
+
+NoiseProcess1::NoiseProcess1(const AxisNoiseConfig& config, double dt_s,
+                             uint64_t scenario_seed, std::string name)
+    : config_(config), dt_s_(dt_s), source_(scenario_seed, std::move(name)) {
+  QUADSIM_DEMAND(dt_s > 0);
+  checkAxis(config_);
+  turn_on_bias_ = source_.gaussian(config_.turn_on_sigma);
+}
+
+double NoiseProcess1::corrupt(double truth) {
+  walk_bias_ = biasStep(walk_bias_, config_.random_walk_per_s_rthz, config_.correlation_time_s,
+                        dt_s_, source_.normal());
+  return truth + bias() + source_.gaussian(whiteSigma(config_.density_per_rthz, dt_s_));
+}
+
+}  // namespace quadsim

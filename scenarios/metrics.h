@@ -1,0 +1,74 @@
+// Flight metrics over optional time windows, and the scenario's expectations on them
+// (the metric list is in knownMetrics(); definitions in metrics.cc and the README).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scenarios/scenario.h"
+
+namespace quadsim {
+
+/// What the metrics need at one instant (sampled at a fixed rate, truth vs set point).
+struct MetricSample {
+  double t_s = 0;
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
+  double tilt_rad = 0;     // angle between body z and world z
+  bool flying = false;     // armed with a position or attitude set point
+  bool attitude_mode = false;
+  Eigen::Vector3d sp_p_W = Eigen::Vector3d::Zero();
+  double sp_roll_rad = 0, sp_pitch_rad = 0, sp_yaw_rad = 0;
+};
+
+struct Touchdown {
+  double t_s = 0;
+  double speed_mps = 0;           // |v| just before contact
+  double vertical_speed_mps = 0;  // -v_z just before contact
+};
+
+/// An altitude step asked for by takeoff or goto (for overshoot and settle time).
+struct AltitudeStep {
+  double t_s = 0;
+  double from_m = 0;
+  double to_m = 0;
+};
+
+struct CrashRecord {
+  double t_s = 0;
+  std::string reason;
+  double impact_speed_mps = 0;
+  double yaw_rate_radps = 0;
+};
+
+/// Everything recorded during a run that metrics are computed from.
+struct FlightRecord {
+  std::vector<MetricSample> samples;
+  std::vector<Touchdown> touchdowns;
+  std::vector<AltitudeStep> steps;
+  std::optional<CrashRecord> crash;
+};
+
+using Window = std::optional<std::pair<double, double>>;
+
+/// The value of a metric over a window (NaN when it has none, e.g. no touchdown in it).
+double computeMetric(const std::string& name, const FlightRecord& record, const Window& window);
+
+struct ExpectationResult {
+  const Expectation* expectation = nullptr;
+  double actual = 0;
+  bool passed = false;
+  std::string message;  // "rms_position_error_m = 0.42, not below 0.3 (by 0.12)"
+};
+
+std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
+                                                 const FlightRecord& record);
+
+/// Metrics whose values are booleans (crashed).
+bool isBooleanMetric(const std::string& name);
+
+}  // namespace quadsim
