@@ -3,7 +3,7 @@
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 JOBS ?= $(shell nproc)
-DEMO ?= scenarios/open_loop_hop.yaml
+DEMO ?= scenarios/takeoff_hover_land.yaml
 
 .PHONY: all deps configure build demo check test asan bench clean
 

@@ -129,11 +129,28 @@ int main() {
   const quadsim::ScenarioConfig sc = quadsim::loadScenario(scenario_file);
   quadsim::RunReport report;
   const double run_s = medianSeconds(5, [&] {
-    report = quadsim::runScenario(sc, quadsim::RunOptions{out.string(), false});
+    report = quadsim::runScenario(sc, quadsim::RunOptions{out.string(), false, nullptr});
   });
   const double per_tick = run_s / static_cast<double>(report.ticks);
   std::printf("open-loop iris run, 60 s, 100 Hz log   %7.3f us/tick  (%.2fx bare)  %.0fx real time\n",
               per_tick * 1e6, per_tick / bare_flight, sc.duration_s / run_s);
+
+  // The demo: closed loop on the estimator, sensors, light turbulence, logging.
+  const quadsim::ScenarioConfig demo = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml");
+  quadsim::RunReport demo_report;
+  const double demo_s = medianSeconds(5, [&] {
+    demo_report = quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, nullptr});
+  });
+  const double demo_tick = demo_s / static_cast<double>(demo_report.ticks);
+  std::printf("closed-loop takeoff_hover_land, %.0f s  %7.3f us/tick  (%.2fx bare)  %.0fx real time\n",
+              demo.duration_s, demo_tick * 1e6, demo_tick / bare_flight, demo.duration_s / demo_s);
+  quadsim::PhaseTimes ph;
+  quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, &ph});
+  const double n = static_cast<double>(demo_report.ticks);
+  std::printf("  per tick by phase (timed run, clock reads included):\n"
+              "    physics %.3f  wind %.3f  sensors %.3f  estimator %.3f  controller %.3f  logging %.3f us\n\n",
+              ph.physics_s / n * 1e6, ph.wind_s / n * 1e6, ph.sensors_s / n * 1e6,
+              ph.estimator_s / n * 1e6, ph.controller_s / n * 1e6, ph.logging_s / n * 1e6);
 
   const double world10 = worldStep_s(iris, 10, 60000);
   std::printf("10 iris in one world, no log           %7.3f us/tick  (%.3f us per vehicle)  %.0fx real time\n",

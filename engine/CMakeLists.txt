@@ -1,9 +1,13 @@
 add_library(quadsim_engine
+  altitude_filter.cc
+  attitude_filter.cc
+  axis_kalman_filter.cc
   barometer.cc
   cascaded_controller.cc
   config_node.cc
   dryden.cc
   errors.cc
+  estimator.cc
   flight_log.cc
   geodetic.cc
   gps.cc
@@ -13,6 +17,7 @@ add_library(quadsim_engine
   noise.cc
   output_file.cc
   pd_controller.cc
+  position_filter.cc
   rotor.cc
   sensor_context.cc
   sensors.cc

@@ -133,12 +133,20 @@ void CascadedController::update(const Setpoint& sp, const Estimate& est,
     Eigen::Vector3d v_sp;
     v_sp.head<2>() = config_.pos_p_xy_per_s * e_p.head<2>() + sp.v_ff_W.head<2>();
     const double v_xy_max = sp.speed_limit_mps > 0 ? sp.speed_limit_mps : config_.speed_xy_max_mps;
-    if (v_sp.head<2>().norm() > v_xy_max) v_sp.head<2>() *= v_xy_max / v_sp.head<2>().norm();
-    v_sp.z() = std::clamp(config_.pos_p_z_per_s * e_p.z() + sp.v_ff_W.z(),
-                          -config_.descent_max_mps, config_.climb_max_mps);
+    const bool xy_limited = v_sp.head<2>().norm() > v_xy_max;
+    if (xy_limited) v_sp.head<2>() *= v_xy_max / v_sp.head<2>().norm();
+    const double vz_raw = config_.pos_p_z_per_s * e_p.z() + sp.v_ff_W.z();
+    v_sp.z() = std::clamp(vz_raw, -config_.descent_max_mps, config_.climb_max_mps);
+    // d(v_sp)/dt of the unlimited P law for a fixed target: Kp (v_ff - v).
+    Eigen::Vector3d a_ff = Eigen::Vector3d::Zero();
+    if (config_.accel_feedforward) {
+      if (!xy_limited)
+        a_ff.head<2>() = config_.pos_p_xy_per_s * (sp.v_ff_W - est.v_WB_W).head<2>();
+      if (v_sp.z() == vz_raw) a_ff.z() = config_.pos_p_z_per_s * (sp.v_ff_W.z() - est.v_WB_W.z());
+    }
     // Thrust vector -> attitude (body z along it, yaw from the set point); the collective
     // is its projection on the current body z (what the rotors can deliver along it now).
-    const Eigen::Vector3d T_W = thrustVector_W(v_sp, est, true);
+    const Eigen::Vector3d T_W = thrustVector_W(v_sp, a_ff, est, true);
     q_sp_WB_ = attitudeFromBodyZ(T_W.normalized(), sp.yaw_rad);
     thrust_N = T_W.dot(z_B_W);
   } else {
@@ -150,10 +158,13 @@ void CascadedController::update(const Setpoint& sp, const Estimate& est,
         limitTilt(q_in * Eigen::Vector3d::UnitZ(), config_.tilt_max_rad, &limited);
     q_sp_WB_ = limited ? attitudeFromBodyZ(z_sp, sp.yaw_rad) : q_in;
     Eigen::Vector3d v_sp = Eigen::Vector3d::Zero();
-    v_sp.z() = sp.climb_rate_mode ? sp.climb_rate_mps
-                                  : config_.pos_p_z_per_s * (sp.p_W.z() - est.p_WB.z());
-    v_sp.z() = std::clamp(v_sp.z(), -config_.descent_max_mps, config_.climb_max_mps);
-    const Eigen::Vector3d T_W = thrustVector_W(v_sp, est, false);
+    const double vz_raw = sp.climb_rate_mode ? sp.climb_rate_mps
+                                             : config_.pos_p_z_per_s * (sp.p_W.z() - est.p_WB.z());
+    v_sp.z() = std::clamp(vz_raw, -config_.descent_max_mps, config_.climb_max_mps);
+    Eigen::Vector3d a_ff = Eigen::Vector3d::Zero();
+    if (config_.accel_feedforward && !sp.climb_rate_mode && v_sp.z() == vz_raw)
+      a_ff.z() = -config_.pos_p_z_per_s * est.v_WB_W.z();
+    const Eigen::Vector3d T_W = thrustVector_W(v_sp, a_ff, est, false);
     // Vertical component T_z needs T_z / cos(tilt) along the current body z.
     thrust_N = T_W.z() / std::max(z_B_W.z(), std::cos(config_.tilt_max_rad));
   }
@@ -165,6 +176,7 @@ void CascadedController::update(const Setpoint& sp, const Estimate& est,
 }
 
 Eigen::Vector3d CascadedController::thrustVector_W(const Eigen::Vector3d& v_sp_W,
+                                                   const Eigen::Vector3d& a_ff_W,
                                                    const Estimate& est, bool horizontal) {
   const CascadedConfig& c = config_;
   const Eigen::Vector3d e_v = v_sp_W - est.v_WB_W;
@@ -173,19 +185,20 @@ Eigen::Vector3d CascadedController::thrustVector_W(const Eigen::Vector3d& v_sp_W
   const double alpha = dt_s_ / (dt_s_ + 1.0 / (2 * kPi * c.vel_d_cutoff_hz));
   dv_filt_W_ += alpha * (dv_raw - dv_filt_W_);
 
-  // Drag at the velocity set point (body axes of the current attitude), as acceleration.
+  // Drag at the velocity set point as acceleration, with the body drag coefficients taken
+  // on the world axes (exact when level with equal x and y drag, as every shipped airframe;
+  // rotating by the current attitude instead couples a large horizontal set point into z).
   Eigen::Vector3d a_drag_W = Eigen::Vector3d::Zero();
   if (c.drag_feedforward) {
-    const Eigen::Vector3d v_sp_B = est.q_WB.conjugate() * v_sp_W;
-    const Eigen::Vector3d f_B = drag_linear_Nspm_.cwiseProduct(v_sp_B) +
-                                v_sp_B.norm() * drag_quadratic_Nspm2_.cwiseProduct(v_sp_B);
-    a_drag_W = est.q_WB * f_B / mass_kg_;
-    if (!horizontal) a_drag_W.head<2>().setZero();
+    Eigen::Vector3d v = v_sp_W;
+    if (!horizontal) v.head<2>().setZero();
+    a_drag_W = (drag_linear_Nspm_.cwiseProduct(v) +
+                v.norm() * drag_quadratic_Nspm2_.cwiseProduct(v)) / mass_kg_;
   }
 
   // Vertical first: gravity + PID, within the collective thrust limits.
   const double a_z = c.vel_p_z_per_s * e_v.z() + vel_i_mps2_.z() - c.vel_d_z * dv_filt_W_.z() +
-                     a_drag_W.z();
+                     a_drag_W.z() + a_ff_W.z();
   const double T_z_raw = mass_kg_ * (a_z + c.gravity_mps2);
   const double T_z = std::clamp(T_z_raw, thrust_min_N_, thrust_max_N_);
   sat_z_ = T_z_raw > thrust_max_N_ ? 1 : (T_z_raw < thrust_min_N_ ? -1 : 0);
@@ -201,13 +214,16 @@ Eigen::Vector3d CascadedController::thrustVector_W(const Eigen::Vector3d& v_sp_W
   // Horizontal with what the tilt limit and the thrust budget leave (vertical priority,
   // as PX4's PositionControl).
   const Eigen::Vector2d a_xy = c.vel_p_xy_per_s * e_v.head<2>() + vel_i_mps2_.head<2>() -
-                               c.vel_d_xy * dv_filt_W_.head<2>() + a_drag_W.head<2>();
+                               c.vel_d_xy * dv_filt_W_.head<2>() + a_drag_W.head<2>() +
+                               a_ff_W.head<2>();
   Eigen::Vector2d T_xy = mass_kg_ * a_xy;
   const double T_xy_max = std::min(T_z * std::tan(c.tilt_max_rad),
                                    std::sqrt(std::max(0.0, thrust_max_N_ * thrust_max_N_ - T_z * T_z)));
   sat_xy_ = T_xy.norm() > T_xy_max;
   if (sat_xy_) T_xy *= T_xy_max / T_xy.norm();
   // Freeze the horizontal integrator while limited, unless the error would unwind it.
+  // (PX4's tracking anti-windup, back-calculation with gain 2/Kp, was tried: it left the
+  // Crazyflie 0.11 m short of a 5 m step after 10 s.)
   if (!sat_xy_ || e_v.head<2>().dot(T_xy) < 0) {
     vel_i_mps2_.head<2>() += c.vel_i_xy_per_s2 * e_v.head<2>() * dt_s_;
   }

@@ -27,11 +27,11 @@ struct CascadedConfig {
   double pos_p_z_per_s = 1.0;
 
   // Velocity PID, output acceleration [m/s^2]. Vertical: PX4 MPC_Z_VEL_{P,I,D}_ACC 4, 2, 0.
-  // Horizontal: PX4 has P 1.8, I 0.4, D 0.2 behind a jerk-limited trajectory generator; fed
-  // raw position steps (as here) that overshot a 5 m step by 0.46 m and settled in 7 s, so P
-  // is raised to 3 (position loop zeta 0.69 -> 0.9 without I) and I halved: measured on
-  // iris 5 m step settled to 0.1 m in 2.7 s without overshoot. D acts on the measured
-  // velocity (no set-point kick), low-passed at vel_d_cutoff_hz.
+  // Horizontal: PX4 has P 1.8, I 0.4, D 0.2 behind a jerk-limited trajectory generator. Fed
+  // raw 5 m position steps (as here) those wound the integrator up while the tilt limit
+  // held the vehicle back: iris overshot by 0.17 m and settled to 0.1 m in 8.5 s. P 3 and
+  // I 0.2 measured 0.03 m overshoot and 4.2 s. D acts on the measured velocity (no
+  // set-point kick), low-passed at vel_d_cutoff_hz.
   double vel_p_xy_per_s = 3.0;
   double vel_i_xy_per_s2 = 0.2;
   double vel_d_xy = 0.2;
@@ -56,11 +56,18 @@ struct CascadedConfig {
   double thrust_min_fraction = 0.05;
   double thrust_max_fraction = 0.9;
   double gravity_mps2 = 9.80665;  // the hover feed-forward m g; integrators absorb the rest
-  // Adds the vehicle file's body drag at the velocity set point, f = R D R^T v_sp (+ the
+  // Adds the vehicle file's body drag at the velocity set point, f = D v_sp (+ the
   // quadratic term), to the thrust vector. Without it a strongly damped airframe (the
   // Crazyflie's rotor drag is 2 N s/m per kg) flies at half its velocity set point and the
   // integrators, slow by design, overshoot when they catch up.
   bool drag_feedforward = true;
+  // Adds the derivative of the position loop's velocity set point, d(v_sp)/dt =
+  // Kp (v_ff - v) while the set point is not speed-limited, as an acceleration feed-forward
+  // (PX4 gets one from its trajectory generator). The error then obeys
+  // (s + Kp)(s^2 + Kv s + Ki) = 0: a real position pole at -Kp (no overshoot) and nothing
+  // left for the integrator to wind up on once the vehicle tracks (without it the 10 m
+  // take-off crept in on the slow integrator pole: 2.5 cm short after 10 s, 0.8 mm with it).
+  bool accel_feedforward = true;
 
   // Attitude P on the quaternion error: body-rate set point per radian [1/s] (PX4 MC_ROLL_P,
   // MC_PITCH_P 6.5, MC_YAW_P 2.8), and the rate set-point limits (MC_*RATE_MAX 220, 200 deg/s).
@@ -96,6 +103,7 @@ class CascadedController : public Controller {
   void update(const Setpoint& setpoint, const Estimate& estimate,
               std::vector<double>* sigma) override;
   void reset() override;
+  std::optional<Eigen::Quaterniond> attitudeTarget() const override { return q_sp_WB_; }
 
   const CascadedConfig& config() const { return config_; }
   const Mixer& mixer() const { return mixer_; }
@@ -108,8 +116,8 @@ class CascadedController : public Controller {
  private:
   // Velocity PID + gravity -> limited thrust vector [N], world ENU; updates the velocity
   // integrators. With horizontal false only the vertical axis runs (x, y of the result 0).
-  Eigen::Vector3d thrustVector_W(const Eigen::Vector3d& v_sp_W, const Estimate& est,
-                                 bool horizontal);
+  Eigen::Vector3d thrustVector_W(const Eigen::Vector3d& v_sp_W, const Eigen::Vector3d& a_ff_W,
+                                 const Estimate& est, bool horizontal);
   // Attitude P (reduced attitude first, then yaw) -> body-rate set point [rad/s].
   Eigen::Vector3d rateSetpoint(const Eigen::Quaterniond& q_sp_WB, const Estimate& est) const;
   // Rate PID -> torque [N m], body FLU, then the Mixer; updates the rate integrators.

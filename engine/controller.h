@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <vector>
 
 #include "engine/estimate.h"
@@ -39,6 +40,9 @@ class Controller {
                       std::vector<double>* sigma) = 0;
   /// Forgets integrator and filter state (on arming).
   virtual void reset() = 0;
+  /// The attitude the last update() asked the inner loops for (R_WB), when the controller
+  /// has one: metrics measure attitude tracking error against it.
+  virtual std::optional<Eigen::Quaterniond> attitudeTarget() const { return std::nullopt; }
 };
 
 }  // namespace quadsim

@@ -135,26 +135,45 @@ DrydenTurbulence::DrydenTurbulence(const TurbulenceConfig& config, uint64_t seed
   z_w_.y() = normal_.next();
 }
 
+const DrydenParameters& DrydenTurbulence::parametersAt(double altitude_m) const {
+  // The intensities and scale lengths change slowly with altitude (powers of h): they are
+  // re-evaluated when the altitude has moved 5 cm from where they were last computed, not
+  // on every tick (std::pow dominated the tick before).
+  if (!(std::abs(altitude_m - params_altitude_m_) <= 0.05)) {
+    params_ = drydenParameters(config_, altitude_m);
+    params_altitude_m_ = altitude_m;
+  }
+  return params_;
+}
+
+namespace {
+// True when theta moved more than 0.1 % from the value the step was computed for.
+bool stale(double theta, double computed_for) {
+  return !(std::abs(theta - computed_for) <= 1e-3 * computed_for);
+}
+}  // namespace
+
 Eigen::Vector3d DrydenTurbulence::output(double altitude_m) const {
-  const DrydenParameters p = drydenParameters(config_, altitude_m);
+  const DrydenParameters& p = parametersAt(altitude_m);
   const Eigen::RowVector2d c = secondOrderOutput();
   return Eigen::Vector3d(p.sigma_mps.x() * z_u_, p.sigma_mps.y() * c.dot(z_v_),
                          p.sigma_mps.z() * c.dot(z_w_));
 }
 
 void DrydenTurbulence::advance(double altitude_m, double airspeed_mps) {
-  const DrydenParameters p = drydenParameters(config_, altitude_m);
+  const DrydenParameters& p = parametersAt(altitude_m);
   const double V = std::max(airspeed_mps, config_.min_airspeed_mps);
   const Eigen::Vector3d theta = (V * dt_s_) * p.length_m.cwiseInverse();
-  if (theta.x() != theta_u_) {
+  // The discrete steps are recomputed only when theta = V dt / L has moved by 0.1 %.
+  if (stale(theta.x(), theta_u_)) {
     step_u_ = FirstOrderStep(theta.x());
     theta_u_ = theta.x();
   }
-  if (theta.y() != theta_v_) {
+  if (stale(theta.y(), theta_v_)) {
     step_v_ = SecondOrderStep(theta.y());
     theta_v_ = theta.y();
   }
-  if (theta.z() != theta_w_) {
+  if (stale(theta.z(), theta_w_)) {
     step_w_ = SecondOrderStep(theta.z());
     theta_w_ = theta.z();
   }

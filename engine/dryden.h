@@ -128,7 +128,11 @@ class DrydenTurbulence {
   Eigen::Vector2d z_v_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d z_w_ = Eigen::Vector2d::Zero();
   // The discretisation of the last step, reused while theta is unchanged.
+  const DrydenParameters& parametersAt(double altitude_m) const;
+
   double theta_u_ = -1, theta_v_ = -1, theta_w_ = -1;
+  mutable DrydenParameters params_;
+  mutable double params_altitude_m_ = -1e300;
   FirstOrderStep step_u_{1.0};
   SecondOrderStep step_v_{1.0};
   SecondOrderStep step_w_{1.0};

@@ -15,15 +15,18 @@ std::vector<std::string> FlightLog::columns(size_t rotor_count) {
 }
 
 FlightLog::FlightLog(const std::string& path, const Vehicle& vehicle,
-                     const std::vector<std::string>& extra_columns)
-    : file_(path), extra_count_(extra_columns.size()) {
+                     const std::vector<LogColumn>& extra_columns)
+    : file_(path) {
   for (const std::string& c : columns(vehicle.rotorCount())) row_.add(c);
-  for (const std::string& c : extra_columns) row_.add(c);
+  for (const LogColumn& c : extra_columns) {
+    row_.add(c.name);
+    extra_decimals_.push_back(c.decimals);
+  }
   file_.write(row_.finish());
 }
 
 void FlightLog::append(double t_s, const Vehicle& vehicle, const std::vector<double>& extra) {
-  QUADSIM_DEMAND(extra.size() == extra_count_);
+  QUADSIM_DEMAND(extra.size() == extra_decimals_.size());
   const BodyState s = vehicle.state();
   const Eigen::Vector3d rpy = eulerFromQuat(s.q_WB);
   row_.clear();
@@ -35,7 +38,7 @@ void FlightLog::append(double t_s, const Vehicle& vehicle, const std::vector<dou
   for (size_t i = 0; i < vehicle.rotorCount(); ++i) row_.add(vehicle.rotor(i).state().sigma, 4);
   for (size_t i = 0; i < vehicle.rotorCount(); ++i)
     row_.add(vehicle.rotor(i).state().omega_radps, 3);
-  for (double v : extra) row_.add(v);
+  for (size_t i = 0; i < extra.size(); ++i) row_.add(extra[i], extra_decimals_[i]);
   file_.write(row_.finish());
   ++rows_;
 }

@@ -12,10 +12,16 @@ namespace quadsim {
 /// log.csv: one row per log tick with the required columns: truth in world ENU / body FLU,
 /// then per rotor cmd<i> (sigma) and omega<i>_radps, then the caller's extra columns
 /// (sensors, estimates, set points, fault flags) in the order named at construction.
+/// An extra log.csv column: its name and the decimals it is written with.
+struct LogColumn {
+  std::string name;
+  int decimals = 6;
+};
+
 class FlightLog {
  public:
   FlightLog(const std::string& path, const Vehicle& vehicle,
-            const std::vector<std::string>& extra_columns = {});
+            const std::vector<LogColumn>& extra_columns = {});
   /// `extra` holds one value per extra column.
   void append(double t_s, const Vehicle& vehicle, const std::vector<double>& extra = {});
   void commit() { file_.commit(); }
@@ -26,7 +32,7 @@ class FlightLog {
   OutputFile file_;
   CsvRow row_;
   size_t rows_ = 0;
-  size_t extra_count_ = 0;
+  std::vector<int> extra_decimals_;
 };
 
 /// events.csv: `t_s, kind, detail`.

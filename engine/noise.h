@@ -63,7 +63,11 @@ struct AxisNoiseConfig {
 struct NoiseConfig3 {
   AxisNoiseConfig x, y, z;
   /// The same figures on all three axes.
-  static NoiseConfig3 uniform(const AxisNoiseConfig& axis) { return {axis, axis, axis}; }
+  static NoiseConfig3 uniform(AxisNoiseConfig axis) {
+    NoiseConfig3 c;
+    c.x = c.y = c.z = axis;
+    return c;
+  }
   const AxisNoiseConfig& axis(int i) const { return i == 0 ? x : (i == 1 ? y : z); }
 };
 

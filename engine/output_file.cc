@@ -52,17 +52,41 @@ CsvRow& CsvRow::add(double value, int decimals) {
     text_ += std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
     return *this;
   }
-  if (value == 0) value = 0;  // no "-0.000000"
+  static constexpr double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+  const double scaled = decimals >= 0 && decimals <= 9 ? value * kPow10[decimals] : 1e300;
   char buf[64];
+  if (std::abs(scaled) < 9e15) {
+    // Fast path: the value rounded to an integer count of 10^-decimals, printed with the
+    // decimal point put back (several times cheaper than to_chars with a precision).
+    const long long units = std::llround(scaled);
+    const unsigned long long mag = units < 0 ? 0ULL - static_cast<unsigned long long>(units)
+                                             : static_cast<unsigned long long>(units);
+    char digits[24];
+    auto res = std::to_chars(digits, digits + sizeof digits, mag);
+    std::string_view d(digits, res.ptr - digits);
+    if (units < 0) text_ += '-';  // zero (and values rounding to it) print unsigned
+    const size_t n = static_cast<size_t>(decimals);
+    if (d.size() <= n) {
+      text_ += "0";
+      if (n > 0) {
+        text_ += '.';
+        text_.append(n - d.size(), '0');
+        text_ += d;
+      }
+    } else {
+      text_.append(d.substr(0, d.size() - n));
+      if (n > 0) {
+        text_ += '.';
+        text_.append(d.substr(d.size() - n));
+      }
+    }
+    return *this;
+  }
   auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
   if (res.ec != std::errc()) {
     res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::scientific, decimals);
   }
-  // A value that rounds to zero prints as "-0.000..." for tiny negatives: drop the sign.
-  std::string_view s(buf, res.ptr - buf);
-  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string_view::npos)
-    s.remove_prefix(1);
-  text_ += s;
+  text_.append(buf, res.ptr - buf);
   return *this;
 }
 

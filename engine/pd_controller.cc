@@ -115,6 +115,7 @@ void PdController::update(const Setpoint& sp, const Estimate& est, std::vector<d
   }
   roll_ref_rad_ = std::clamp(roll_ref_rad_, -c.angle_max_rad, c.angle_max_rad);
   pitch_ref_rad_ = std::clamp(pitch_ref_rad_, -c.angle_max_rad, c.angle_max_rad);
+  yaw_ref_rad_ = sp.yaw_rad;
 
   // U1: PD on the vertical-rate error around hover, tilt-compensated.
   const double dvz = (vz - vz_prev_mps_) / dt_s_;
@@ -129,6 +130,10 @@ void PdController::update(const Setpoint& sp, const Estimate& est, std::vector<d
               c.yaw_kp_Nmprad * wrapPi(sp.yaw_rad - rpy.z()) - c.yaw_kd_Nmsprad * w.z()};
   *sigma = mixer_.mix(u1_N_, u234_Nm_);
   vz_prev_mps_ = vz;
+}
+
+std::optional<Eigen::Quaterniond> PdController::attitudeTarget() const {
+  return quatFromEuler(roll_ref_rad_, pitch_ref_rad_, yaw_ref_rad_);
 }
 
 }  // namespace quadsim

@@ -49,9 +49,9 @@ struct PdConfig {
   // Outer horizontal loop of kPosition (not in document 002, which flew on pilot sticks):
   // P on position -> velocity reference (capped at speed_max_mps), P on velocity ->
   // acceleration -> roll/pitch references; closed loop s^2 + vel_p s + vel_p pos_p = 0,
-  // omega_n 0.71 rad/s, zeta 0.71, well below the attitude loop (dominant pole 6.2 rad/s).
-  double pos_p_per_s = 0.5;
-  double vel_p_per_s = 1.0;
+  // omega_n 0.85 rad/s, zeta 0.94, well below the attitude loop (dominant pole 6.2 rad/s).
+  double pos_p_per_s = 0.45;
+  double vel_p_per_s = 1.6;
   double speed_max_mps = 3.0;
   // Roll/pitch references are clamped to this (the rigs' +-20 deg stick range).
   double angle_max_rad = 20.0 * 3.14159265358979323846 / 180.0;
@@ -72,6 +72,8 @@ class PdController : public Controller {
   void update(const Setpoint& setpoint, const Estimate& estimate,
               std::vector<double>* sigma) override;
   void reset() override;
+  /// The roll and pitch references of the last update (yaw: the set point's).
+  std::optional<Eigen::Quaterniond> attitudeTarget() const override;
 
   const PdConfig& config() const { return config_; }
   /// The last U1 [N] and (U2, U3, U4) [N m] handed to the Mixer.
@@ -96,6 +98,7 @@ class PdController : public Controller {
   double vz_ref_mps_ = 0;
   double roll_ref_rad_ = 0;
   double pitch_ref_rad_ = 0;
+  double yaw_ref_rad_ = 0;
 };
 
 /// Roll and pitch [rad] (Z-Y-X, FLU) whose thrust direction gives the horizontal world

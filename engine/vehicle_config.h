@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/sensors.h"
+
 namespace quadsim {
 
 /// Rotation sense seen from above (+axis): ccw turns the rotor about +axis.
@@ -77,6 +79,7 @@ struct VehicleConfig {
   CrashConfig crash;
   std::vector<RotorConfig> rotors;
   ModelConfig model;
+  SensorsConfig sensors;  // defaults from shared/reference/sensors.md, overridden per vehicle
 };
 
 }  // namespace quadsim

@@ -49,11 +49,10 @@ double maxOf(const FlightRecord& r, const Window& w, bool flying_only,
   return m;
 }
 
-// Roll and pitch are compared with the commanded attitude in attitude (sticks) mode and
-// with level flight otherwise: in position mode the tilt the controller asks for is itself
-// the error a hover table reports.
-double rollError(const MetricSample& s) { return radToDeg(s.rpy_rad[0] - (s.attitude_mode ? s.sp_roll_rad : 0)); }
-double pitchError(const MetricSample& s) { return radToDeg(s.rpy_rad[1] - (s.attitude_mode ? s.sp_pitch_rad : 0)); }
+// Attitude tracking errors: roll and pitch against the attitude the controller asked its
+// inner loops for (what a rig's e_phi, e_theta are), yaw against the yaw set point.
+double rollError(const MetricSample& s) { return radToDeg(wrapPi(s.rpy_rad[0] - s.target_roll_rad)); }
+double pitchError(const MetricSample& s) { return radToDeg(wrapPi(s.rpy_rad[1] - s.target_pitch_rad)); }
 double yawError(const MetricSample& s) { return radToDeg(wrapPi(s.rpy_rad[2] - s.sp_yaw_rad)); }
 double positionError(const MetricSample& s) { return (s.p_WB - s.sp_p_W).norm(); }
 double altitudeError(const MetricSample& s) { return std::abs(s.p_WB.z() - s.sp_p_W.z()); }
@@ -116,7 +115,7 @@ const std::vector<std::string>& knownMetrics() {
       "rms_yaw_error_deg", "rms_position_error_m", "max_position_error_m",
       "max_altitude_error_m", "max_altitude_m",   "max_speed_mps",
       "overshoot_pct",    "settle_time_s",        "landing_speed_mps",
-      "time_to_ground_s"};
+      "time_to_ground_s", "final_speed_mps"};
   return names;
 }
 
@@ -131,6 +130,10 @@ double computeMetric(const std::string& name, const FlightRecord& r, const Windo
   if (name == "final_position_error_m") {
     const MetricSample* s = lastSample(r, w, true);
     return s ? positionError(*s) : kNaN;
+  }
+  if (name == "final_speed_mps") {
+    const MetricSample* s = lastSample(r, w, false);
+    return s ? s->v_WB_W.norm() : kNaN;
   }
   if (name == "max_tilt_deg") return maxOf(r, w, false, tiltDeg);
   if (name == "rms_roll_error_deg") return rms(r, w, rollError);

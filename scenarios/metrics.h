@@ -20,9 +20,11 @@ struct MetricSample {
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
   double tilt_rad = 0;     // angle between body z and world z
   bool flying = false;     // armed with a position or attitude set point
-  bool attitude_mode = false;
   Eigen::Vector3d sp_p_W = Eigen::Vector3d::Zero();
-  double sp_roll_rad = 0, sp_pitch_rad = 0, sp_yaw_rad = 0;
+  double sp_yaw_rad = 0;
+  // The roll and pitch the controller's inner loops were asked for (its attitude target, or
+  // the pilot's command); 0 = level when the controller reports none.
+  double target_roll_rad = 0, target_pitch_rad = 0;
 };
 
 struct Touchdown {

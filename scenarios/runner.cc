@@ -9,10 +9,13 @@
 
 #include "engine/cascaded_controller.h"
 #include "engine/errors.h"
+#include "engine/estimator.h"
 #include "engine/euler.h"
 #include "engine/flight_log.h"
 #include "engine/output_file.h"
 #include "engine/pd_controller.h"
+#include "engine/sensors.h"
+#include "engine/wind.h"
 #include "engine/world.h"
 #include "scenarios/commander.h"
 #include "scenarios/metrics.h"
@@ -74,6 +77,18 @@ std::unique_ptr<Controller> makeController(const ScenarioConfig& sc) {
   return nullptr;
 }
 
+// Extra log.csv columns after the required ones (DESIGN.md §5 order): sensor samples,
+// estimate, set point, air velocity.
+std::vector<LogColumn> logColumns() {
+  return {{"gyro_x_radps"}, {"gyro_y_radps"}, {"gyro_z_radps"}, {"accel_x_mps2"}, {"accel_y_mps2"},
+          {"accel_z_mps2"}, {"baro_alt_m", 4}, {"mag_x_gauss"}, {"mag_y_gauss"}, {"mag_z_gauss"},
+          {"gps_lat_deg", 9}, {"gps_lon_deg", 9}, {"gps_alt_m", 4},
+          {"est_pos_x_m"}, {"est_pos_y_m"}, {"est_pos_z_m"}, {"est_vel_x_mps"}, {"est_vel_y_mps"},
+          {"est_vel_z_mps"}, {"est_roll_deg", 4}, {"est_pitch_deg", 4}, {"est_yaw_deg", 4},
+          {"sp_pos_x_m"}, {"sp_pos_y_m"}, {"sp_pos_z_m"}, {"sp_yaw_deg", 4},
+          {"wind_x_mps", 4}, {"wind_y_mps", 4}, {"wind_z_mps", 4}};
+}
+
 Estimate truthEstimate(const BodyState& s) {
   Estimate e;
   e.p_WB = s.p_WB;
@@ -93,6 +108,24 @@ bool whenHolds(const WhenTrigger& w, const BodyState& s, const std::vector<std::
     return false;
   return true;
 }
+
+// Adds the time since the last lap to *slot when profiling (slot non-null).
+class PhaseClock {
+ public:
+  explicit PhaseClock(bool on) : on_(on) {
+    if (on_) last_ = std::chrono::steady_clock::now();
+  }
+  void lap(double* slot) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    *slot += std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point last_;
+};
 
 }  // namespace
 
@@ -114,9 +147,25 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   const int64_t per_metric =
       std::max<int64_t>(1, std::llround(sc.world.rate_hz / kMetricRate_hz));
 
-  const std::vector<std::string> extra_columns = {"sp_pos_x_m", "sp_pos_y_m", "sp_pos_z_m",
-                                                  "sp_yaw_deg"};
-  FlightLog log((dir / "log.csv").string(), vehicle, extra_columns);
+  // Sensors and wind, each drawing from its own seeded stream.
+  SensorContext sensor_context;
+  sensor_context.physics_rate_hz = sc.world.rate_hz;
+  sensor_context.scenario_seed = sc.seed;
+  sensor_context.home = GeodeticPoint{sc.home.lat_deg, sc.home.lon_deg, sc.home.alt_m};
+  sensor_context.gravity_mps2 = sc.world.gravity_mps2;
+  sensor_context.config_file = sc.file;
+  Sensors sensors(sc.sensors, sensor_context);
+  Wind wind(sc.wind, sc.seed, world.dt_s());
+  // The built-in controllers fly on the estimator's output unless `estimator: truth`.
+  std::unique_ptr<Estimator> estimator;
+  if (sc.estimator == EstimatorType::kComplementary) {
+    EstimatorConfig ec;
+    ec.initial_p_WB = sc.initial.p_WB;
+    ec.attitude.drag_per_s = (sc.vehicle.drag_linear_Nspm.head<2>() / sc.vehicle.mass_kg).eval();
+    estimator = std::make_unique<Estimator>(ec, sensor_context, sc.sensors.mag.field);
+  }
+
+  FlightLog log((dir / "log.csv").string(), vehicle, logColumns());
   EventLog events((dir / "events.csv").string());
   std::vector<std::string> event_kinds;  // for `when: {after_event: ...}`
   double now_s = 0;
@@ -141,11 +190,18 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   bool was_in_contact = sc.world.ground && sc.initial.p_WB.z() - rest_z < 2e-3;
   Eigen::Vector3d v_before = sc.initial.v_WB_W;
 
+  const SensorSamples* samples = &sensors.update(0, vehicle.state());
+  if (estimator) estimator->update(*samples);
+  std::vector<double> row;
+  PhaseTimes unused_phases;
+  PhaseTimes& phases = options.phases ? *options.phases : unused_phases;
+  PhaseClock clock(options.phases != nullptr);
   const auto wall_start = std::chrono::steady_clock::now();
   for (int64_t k = 0;; ++k) {
     now_s = static_cast<double>(k) * dt;
     const BodyState truth = vehicle.state();
-    const Estimate estimate = truthEstimate(truth);
+    const Estimate estimate = estimator ? estimator->estimate() : truthEstimate(truth);
+    const bool has_estimate = sc.estimator != EstimatorType::kNone;
 
     // 2. Timeline: timed entries due now (file order), then `when` entries that hold.
     auto fire = [&](size_t i) {
@@ -179,6 +235,8 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       vehicle.setMotorCommands(commands);
     }
 
+    clock.lap(&phases.controller_s);
+
     // 7. Log and metrics read the state of this tick.
     const Setpoint& sp = commander.setpoint();
     const bool flying = controller && commander.armed() && sp.mode != Setpoint::Mode::kIdle;
@@ -189,9 +247,24 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         event("diverged", report.error);
         break;
       }
-      log.append(now_s, vehicle,
-                 {flying ? sp.p_W.x() : truth.p_WB.x(), flying ? sp.p_W.y() : truth.p_WB.y(),
-                  flying ? sp.p_W.z() : truth.p_WB.z(), radToDeg(flying ? sp.yaw_rad : eulerFromQuat(truth.q_WB)[2])});
+      constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+      const Eigen::Vector3d est_rpy = has_estimate ? Eigen::Vector3d(eulerFromQuat(estimate.q_WB)) : Eigen::Vector3d::Constant(kNaN);
+      const Eigen::Vector3d est_p = has_estimate ? estimate.p_WB : Eigen::Vector3d::Constant(kNaN);
+      const Eigen::Vector3d est_v = has_estimate ? estimate.v_WB_W : Eigen::Vector3d::Constant(kNaN);
+      const Eigen::Vector3d& gyro = samples->imu.gyro_B_radps;
+      const Eigen::Vector3d& accel = samples->imu.accel_B_mps2;
+      const Eigen::Vector3d& mag = samples->mag.mag_B_gauss;
+      const Eigen::Vector3d& air = vehicle.airVelocity();
+      // Without a set point (open loop, disarmed) the set-point columns repeat the truth.
+      const Eigen::Vector3d sp_p = flying ? sp.p_W : truth.p_WB;
+      const double sp_yaw = flying ? sp.yaw_rad : eulerFromQuat(truth.q_WB)[2];
+      row = {gyro.x(), gyro.y(), gyro.z(), accel.x(), accel.y(), accel.z(),
+             samples->baro.baro_alt_m, mag.x(), mag.y(), mag.z(),
+             samples->gps.position.lat_deg, samples->gps.position.lon_deg, samples->gps.position.alt_m,
+             est_p.x(), est_p.y(), est_p.z(), est_v.x(), est_v.y(), est_v.z(),
+             radToDeg(est_rpy[0]), radToDeg(est_rpy[1]), radToDeg(est_rpy[2]),
+             sp_p.x(), sp_p.y(), sp_p.z(), radToDeg(sp_yaw), air.x(), air.y(), air.z()};
+      log.append(now_s, vehicle, row);
     }
     if (k % per_metric == 0) {
       MetricSample m;
@@ -201,18 +274,31 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       m.rpy_rad = eulerFromQuat(truth.q_WB);
       m.tilt_rad = tiltOf(truth.q_WB);
       m.flying = flying;
-      m.attitude_mode = sp.mode == Setpoint::Mode::kAttitude;
       m.sp_p_W = sp.p_W;
-      m.sp_roll_rad = sp.roll_rad;
-      m.sp_pitch_rad = sp.pitch_rad;
       m.sp_yaw_rad = sp.yaw_rad;
+      if (const auto q = controller ? controller->attitudeTarget() : std::nullopt) {
+        const Eigen::Vector3d target = eulerFromQuat(*q);
+        m.target_roll_rad = target[0];
+        m.target_pitch_rad = target[1];
+      } else if (sp.mode == Setpoint::Mode::kAttitude) {
+        m.target_roll_rad = sp.roll_rad;
+        m.target_pitch_rad = sp.pitch_rad;
+      }
       record.samples.push_back(m);
     }
+    clock.lap(&phases.logging_s);
     if (k == total || (record.crash && sc.end_on_crash)) break;
 
     // 5.-6. Motors, forces, one Bullet step.
     v_before = truth.v_WB_W;
+    vehicle.setAirVelocity(wind.velocity(k, truth.p_WB, truth.v_WB_W));
+    clock.lap(&phases.wind_s);
     world.step();
+    clock.lap(&phases.physics_s);
+    samples = &sensors.update(world.tick(), vehicle.state());
+    clock.lap(&phases.sensors_s);
+    if (estimator) estimator->update(*samples);
+    clock.lap(&phases.estimator_s);
 
     // 7. Contact: touchdown on its onset; a crash on a hard impact or a tilt beyond the limit.
     const bool in_contact = world.inContact(id);
@@ -240,6 +326,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       }
     }
     was_in_contact = in_contact;
+    clock.lap(&phases.physics_s);
     progress.update(static_cast<double>(k) * dt, sc.duration_s, "s");
   }
   const double wall_s =

@@ -8,9 +8,20 @@
 
 namespace quadsim {
 
+/// Wall time spent in each phase of the tick (DESIGN.md §2), for make bench.
+struct PhaseTimes {
+  double physics_s = 0;     // motors, forces, Bullet step, contacts
+  double wind_s = 0;
+  double sensors_s = 0;
+  double estimator_s = 0;
+  double controller_s = 0;  // timeline, commander, controller, mixer
+  double logging_s = 0;     // log.csv rows and metric samples
+};
+
 struct RunOptions {
   std::string out_dir;    // created if missing
   bool progress = false;  // a single updating line on stderr
+  PhaseTimes* phases = nullptr;  // when set, the runner times each phase (costs ~0.2 us/tick)
 };
 
 struct RunReport {

@@ -8,6 +8,7 @@
 #include "engine/config_node.h"
 #include "engine/errors.h"
 #include "engine/euler.h"
+#include "vehicles/sensor_overrides.h"
 #include "vehicles/vehicle_file.h"
 
 namespace quadsim {
@@ -26,8 +27,71 @@ int64_t divisorOf(const ConfigNode& n, double rate_hz, double physics_hz) {
   return k;
 }
 
+void readWind(const ConfigNode& w, WindConfig* c) {
+  w.expectMap({"mean_mps", "turbulence", "gusts"});
+  c->mean_mps = w.getVector3("mean_mps", Eigen::Vector3d::Zero());
+  if (w.has("turbulence")) {
+    const ConfigNode t = w.get("turbulence");
+    TurbulenceConfig& tc = c->turbulence;
+    if (!t.isMap()) {
+      const std::string kind = t.asString();
+      if (kind == "none") {
+        tc.kind = TurbulenceKind::kNone;
+      } else if (kind == "light") {
+        tc.kind = TurbulenceKind::kLight;
+      } else if (kind == "moderate") {
+        tc.kind = TurbulenceKind::kModerate;
+      } else if (kind == "severe") {
+        tc.kind = TurbulenceKind::kSevere;
+      } else {
+        t.fail("expected none, light, moderate, severe or {sigma_mps: [u, v, w]}, got \"" + kind + "\"");
+      }
+    } else {
+      t.expectMap({"sigma_mps", "length_m"});
+      tc.kind = TurbulenceKind::kExplicit;
+      const ConfigNode sig = t.require("sigma_mps");
+      const Eigen::Vector3d sigma = sig.asVector3();
+      if ((sigma.array() < 0).any()) sig.fail("must not be negative");
+      tc.sigma_u_mps = sigma.x();
+      tc.sigma_v_mps = sigma.y();
+      tc.sigma_w_mps = sigma.z();
+      if (t.has("length_m")) {
+        const ConfigNode len = t.get("length_m");
+        const Eigen::Vector3d L = len.asVector3();
+        if (!(L.array() > 0).all()) len.fail("scale lengths must be positive");
+        tc.length_u_m = L.x();
+        tc.length_v_m = L.y();
+        tc.length_w_m = L.z();
+      }
+    }
+  }
+  if (w.has("gusts")) {
+    const ConfigNode gusts = w.get("gusts");
+    for (size_t i = 0; i < gusts.size(); ++i) {
+      const ConfigNode g = gusts[i];
+      g.expectMap({"start_s", "duration_s", "ramp_s", "peak_mps"});
+      GustConfig gc;
+      gc.start_s = g.require("start_s").nonNegative();
+      gc.duration_s = g.require("duration_s").positive();
+      gc.ramp_s = g.has("ramp_s") ? g.get("ramp_s").nonNegative() : 0.0;
+      gc.peak_mps = g.require("peak_mps").asVector3();
+      c->gusts.push_back(gc);
+    }
+  }
+  if (const auto problem = findWindConfigProblem(*c)) {
+    // Name the offending key at the closest line we know.
+    ConfigNode at = w;
+    if (problem->key.rfind("gusts[", 0) == 0 && w.has("gusts")) {
+      const size_t i = std::stoul(problem->key.substr(6));
+      if (i < w.get("gusts").size()) at = w.get("gusts")[i];
+    }
+    throw InputError(w.file(), at.line(), w.keyPath() + "." + problem->key, problem->problem);
+  }
+}
+
 void readWorld(const ConfigNode& w, ScenarioConfig* s) {
-  w.expectMap({"gravity_mps2", "ground", "friction", "restitution", "obstacles", "home"});
+  w.expectMap({"gravity_mps2", "ground", "friction", "restitution", "obstacles", "home", "wind"});
+  if (w.has("wind")) readWind(w.get("wind"), &s->wind);
   WorldConfig& wc = s->world;
   if (w.has("gravity_mps2")) wc.gravity_mps2 = w.get("gravity_mps2").nonNegative();
   wc.ground = w.getBool("ground", true);
@@ -301,6 +365,8 @@ ScenarioConfig parseScenario(const ConfigNode& root) {
   s.vehicle_file =
       resolveVehicleFile(vehicle.asString(), fs::path(root.file()).parent_path().string(), vehicle);
   s.vehicle = loadVehicleFile(s.vehicle_file);
+  s.sensors = s.vehicle.sensors;
+  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &s.sensors);
 
   const ConfigNode duration = root.require("duration_s");
   s.duration_s = duration.positive();
@@ -356,6 +422,8 @@ ScenarioConfig parseScenario(const ConfigNode& root) {
       }
     }
   }
+  const bool estimator_given = root.has("controller") && root.get("controller").has("estimator");
+  if (s.controller == ControllerType::kOpenLoop && !estimator_given) s.estimator = EstimatorType::kNone;
   s.end_on_crash = root.getBool("end_on_crash", true);
   readInitial(root, &s);
   readTimeline(root, &s);

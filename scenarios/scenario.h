@@ -10,12 +10,13 @@
 #include "engine/body_state.h"
 #include "engine/config_node.h"
 #include "engine/vehicle_config.h"
+#include "engine/wind.h"
 #include "engine/world.h"
 
 namespace quadsim {
 
 enum class ControllerType { kOpenLoop, kCascaded, kPd };
-enum class EstimatorType { kComplementary, kTruth };
+enum class EstimatorType { kNone, kComplementary, kTruth };
 
 /// Geodetic origin of the world frame (used by sensors and interop outputs).
 struct Home {
@@ -79,9 +80,13 @@ struct ScenarioConfig {
   double duration_s = 0;
   uint64_t seed = 0;
   WorldConfig world;
+  WindConfig wind;
+  SensorsConfig sensors;  // the vehicle's, with the scenario's `sensors:` on top
   Home home;
   double log_rate_hz = 100;
   ControllerType controller = ControllerType::kOpenLoop;
+  // Default: complementary for the built-in controllers, none for open loop (nothing
+  // consumes an estimate; its log columns then read nan).
   EstimatorType estimator = EstimatorType::kComplementary;
   bool end_on_crash = true;  // a crash ends the run (the outputs say so)
   BodyState initial;

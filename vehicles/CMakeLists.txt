@@ -1,5 +1,6 @@
 add_library(quadsim_vehicles
   airframe_builder.cc
+  sensor_overrides.cc
   vehicle_file.cc
 )
 target_include_directories(quadsim_vehicles PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "engine/errors.h"
+#include "vehicles/sensor_overrides.h"
 
 namespace quadsim {
 namespace fs = std::filesystem;
@@ -127,7 +128,7 @@ CollisionConfig readCollision(const ConfigNode& n) {
 
 VehicleConfig parseVehicle(const ConfigNode& root) {
   root.expectMap({"name", "source", "mass_kg", "inertia_kgm2", "collision", "drag_linear_Nspm",
-                  "drag_quadratic_Nspm2", "crash", "motor", "rotors", "model"});
+                  "drag_quadratic_Nspm2", "crash", "motor", "rotors", "model", "sensors"});
   VehicleConfig v;
   v.file = root.file();
   v.name = root.require("name").asString();
@@ -155,6 +156,8 @@ VehicleConfig parseVehicle(const ConfigNode& root) {
     v.model.file = m.require("file").asString();
     if (m.has("scale")) v.model.scale = m.get("scale").positive();
   }
+
+  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &v.sensors);
 
   MotorConfig defaults;
   MotorKeysSet defaults_set;

@@ -1,4 +1,5 @@
 quadsim_add_test_suite(engine_tests
+  estimator_test.cc
   config_node_test.cc
   controller_test.cc
   mixer_test.cc

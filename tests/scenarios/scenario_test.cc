@@ -326,8 +326,7 @@ TEST(ScenarioBadInput, WorldValues) {
   EXPECT_EQ(scenarioError(scenarioText({}, {"world: {home: {lat_deg: 91}}"})),
             "scenarios/x.yaml:9: world.home.lat_deg: must be within [-90, 90], got 91");
   EXPECT_EQ(scenarioError(scenarioText({}, {"world: {wind: calm}"})),
-            "scenarios/x.yaml:9: world.wind: unknown key (allowed: gravity_mps2, ground, friction, "
-            "restitution, obstacles, home)");
+            "scenarios/x.yaml:9: world.wind: expected a map, got \"calm\"");
   EXPECT_EQ(scenarioError(scenarioText({}, {"world: {obstacles: [{box_m: [1, 0, 1], position_m: [5, 0, 0.5]}]}"})),
             "scenarios/x.yaml:9: world.obstacles[0].box_m: edge lengths must be positive");
 }
@@ -517,17 +516,35 @@ TEST_F(RunnerOutputs, TwoRunsAreByteIdentical) {
   EXPECT_FALSE(readFile(a() / "log.csv").empty());
 }
 
-TEST(Runner, SeedChangesNothingInANoiselessOpenLoopRun) {
-  // Open loop, no sensors or wind yet: the seed feeds no random source, so the flight is
-  // the same. (When noise arrives this test should become "differs, and reproducibly".)
+// The first n comma-separated fields of every line.
+std::string firstColumns(const std::string& csv, size_t n) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    size_t pos = 0;
+    for (size_t i = 0; i < n && pos != std::string::npos; ++i) pos = line.find(',', pos + 1);
+    out.append(line.substr(0, pos)).append("\n");
+  }
+  return out;
+}
+
+TEST(Runner, SeedChangesTheSensorNoiseButNotAnOpenLoopFlight) {
+  // GIVEN the open-loop hop flown with two seeds: sensors feed nothing back in open loop,
+  // THEN the truth and motor columns (the first 21) are identical, the noisy sensor
+  // columns are not; and with noise off the whole log is identical.
   TempDir dir;
   const std::string file = sourcePath("scenarios/open_loop_hop.yaml");
   RunOptions o;
-  o.out_dir = (dir.path() / "s1").string();
-  runScenario(loadScenario(file, {"seed=1"}), o);
-  o.out_dir = (dir.path() / "s2").string();
-  runScenario(loadScenario(file, {"seed=12345"}), o);
-  EXPECT_EQ(readFile(dir.path() / "s1" / "log.csv"), readFile(dir.path() / "s2" / "log.csv"));
+  auto run = [&](const std::string& name, std::vector<std::string> sets) {
+    o.out_dir = (dir.path() / name).string();
+    runScenario(loadScenario(file, sets), o);
+    return readFile(dir.path() / name / "log.csv");
+  };
+  const std::string a = run("s1", {"seed=1"});
+  const std::string b = run("s2", {"seed=12345"});
+  EXPECT_EQ(firstColumns(a, 21), firstColumns(b, 21));
+  EXPECT_NE(a, b);
+  EXPECT_EQ(run("q1", {"seed=1", "sensors.noise=false"}), run("q2", {"seed=12345", "sensors.noise=false"}));
   const nlohmann::json j = nlohmann::json::parse(readFile(dir.path() / "s2" / "summary.json"));
   EXPECT_EQ(j.at("seed"), 12345);
 }

@@ -1,0 +1,105 @@
+#include "engine/position_filter.h"
+
+#include <cmath>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+
+namespace quadsim {
+namespace {
+void require(bool ok, const char* field, double value, const char* what) {
+  if (ok) return;
+  std::string msg("PositionFilterConfig.");
+  msg.append(field).append(": expected ").append(what).append(", got ").append(
+      std::to_string(value));
+  throw std::invalid_argument(msg);
+}
+}  // namespace
+
+void PositionFilterConfig::validate() const {
+  require(noise.accel_noise_mps2_rthz > 0, "noise.accel_noise_mps2_rthz",
+          noise.accel_noise_mps2_rthz, "> 0");
+  require(noise.bias_rw_mps3_rthz >= 0, "noise.bias_rw_mps3_rthz", noise.bias_rw_mps3_rthz,
+          ">= 0");
+  require(gps_pos_sigma_m > 0, "gps_pos_sigma_m", gps_pos_sigma_m, "> 0");
+  require(gps_vel_sigma_mps > 0, "gps_vel_sigma_mps", gps_vel_sigma_mps, "> 0");
+  require(history_s > 0, "history_s", history_s, "> 0");
+  require(initial_sigma_b_mps2 >= 0, "initial_sigma_b_mps2", initial_sigma_b_mps2, ">= 0");
+}
+
+PositionFilter::PositionFilter(const PositionFilterConfig& config,
+                               const Eigen::Vector2d& initial_p_xy_m, double physics_dt_s)
+    : config_(config),
+      initial_p_xy_m_(initial_p_xy_m),
+      history_ticks_(static_cast<int64_t>(std::ceil(config.history_s / physics_dt_s))) {
+  config_.validate();
+  for (int i = 0; i < 2; ++i) held_[i].reset(initial_p_xy_m(i), 0, 0, 0, 0, 0);
+}
+
+void PositionFilter::step(const Entry& previous, Entry* e) const {
+  for (int i = 0; i < 2; ++i) {
+    e->kf[i] = previous.kf[i];
+    e->kf[i].shiftBias(e->shift(i));
+    e->kf[i].predict(e->a_xy(i), e->dt_s, config_.noise);
+  }
+}
+
+void PositionFilter::predict(int64_t tick, const Eigen::Vector2d& a_xy_W, double dt_s,
+                             const Eigen::Vector2d& bias_shift) {
+  Entry e;
+  e.tick = tick;
+  e.a_xy = a_xy_W;
+  e.shift = bias_shift;
+  e.dt_s = dt_s;
+  if (!has_fix_ || history_.empty()) {
+    e.kf[0] = held_[0];
+    e.kf[1] = held_[1];
+  } else {
+    step(history_.back(), &e);
+  }
+  history_.push_back(e);
+  while (!history_.empty() && history_.front().tick < tick - history_ticks_)
+    history_.pop_front();
+}
+
+void PositionFilter::updateGps(int64_t measured_tick, const Eigen::Vector2d& p_xy_W,
+                               const Eigen::Vector2d& v_xy_W) {
+  // The last stored tick at or before the measurement.
+  auto it = history_.end();
+  while (it != history_.begin() && std::prev(it)->tick > measured_tick) --it;
+  if (it == history_.begin()) {
+    ++dropped_;
+    return;
+  }
+  --it;
+  for (int i = 0; i < 2; ++i) {
+    AxisKalmanFilter& kf = it->kf[i];
+    if (!has_fix_) {
+      kf.reset(p_xy_W(i), v_xy_W(i), 0, config_.gps_pos_sigma_m, config_.gps_vel_sigma_mps,
+               config_.initial_sigma_b_mps2);
+    } else {
+      kf.updatePosition(p_xy_W(i), config_.gps_pos_sigma_m);
+      kf.updateVelocity(v_xy_W(i), config_.gps_vel_sigma_mps);
+    }
+  }
+  has_fix_ = true;
+  // Replay the later ticks with their stored inputs.
+  for (auto next = std::next(it); next != history_.end(); ++next) step(*std::prev(next), &*next);
+}
+
+Eigen::Vector2d PositionFilter::p_xy() const {
+  if (history_.empty()) return {held_[0].p(), held_[1].p()};
+  return {history_.back().kf[0].p(), history_.back().kf[1].p()};
+}
+
+Eigen::Vector2d PositionFilter::v_xy() const {
+  if (history_.empty()) return {held_[0].v(), held_[1].v()};
+  return {history_.back().kf[0].v(), history_.back().kf[1].v()};
+}
+
+Eigen::Vector2d PositionFilter::accelError_xy() const {
+  if (!has_fix_ || history_.empty()) return Eigen::Vector2d::Zero();
+  return {history_.back().kf[0].b(), history_.back().kf[1].b()};
+}
+
+}  // namespace quadsim
