@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include "engine/fault_hooks.h"
 #include "engine/vehicle_config.h"
 
 namespace quadsim {
@@ -11,7 +12,8 @@ namespace quadsim {
 /// What changes per tick.
 struct RotorState {
   double sigma = 0;             // throttle command in [0, 1]
-  double omega_radps = 0;       // rotor speed (magnitude, >= 0 for a normal motor)
+  double sigma_applied = 0;     // the throttle the motor got (differs under a motor fault)
+  double omega_radps = 0;       // rotor speed along s a (>= 0; < 0 when a fault reverses it)
   double omega_dot_radps2 = 0;  // mean acceleration over the last step
   double angle_rad = 0;         // rotor angle about its axis, in [0, 2 pi), for rendering
 };
@@ -31,7 +33,13 @@ class Rotor {
   /// Sets the speed directly (initial state).
   void setSpeed(double omega_radps);
 
-  /// omega_cmd = clamp(cr sigma + omega_b, omega_min, omega_max).
+  /// Applies a motor fault for the next advance() and wrench (until set again or cleared).
+  void setFault(const RotorFaultEffect& effect);
+  void clearFault() { faulted_ = false; }
+  bool faulted() const { return faulted_; }
+
+  /// omega_cmd = clamp(cr sigma + omega_b, omega_min, omega_max), of the applied throttle,
+  /// capped by a fault's limit and negated when a fault reverses the rotor.
   double commandedSpeed() const;
 
   /// Advances the motor by one dt with the exact solution of tau dW/dt = W_cmd - W
@@ -62,6 +70,9 @@ class Rotor {
   double decay_up_;    // exp(-dt / tau_up)
   double decay_down_;  // exp(-dt / tau_down)
   RotorState state_;
+  bool faulted_ = false;
+  RotorFaultEffect fault_;
+  Eigen::Vector3d radial1_B_, radial2_B_;  // unit vectors spanning the rotor plane
 };
 
 }  // namespace quadsim

@@ -52,11 +52,13 @@ void Vehicle::setState(const BodyState& s) {
   b.updateInertiaTensor();
 }
 
-void Vehicle::applyForces() {
+void Vehicle::applyForces(int64_t tick) {
   const BodyState s = state();
   const Eigen::Matrix3d R_WB = s.q_WB.toRotationMatrix();
   Wrench w;
-  for (Rotor& r : rotors_) {
+  for (size_t i = 0; i < rotors_.size(); ++i) {
+    Rotor& r = rotors_[i];
+    if (motor_faults_ != nullptr) r.setFault(motor_faults_->motorEffect(i, tick, r.state().sigma));
     r.advance();
     r.addWrench(s.w_WB_B, &w);
   }

@@ -47,9 +47,13 @@ class Vehicle {
   void setAirVelocity(const Eigen::Vector3d& v_air_W) { v_air_W_ = v_air_W; }
   const Eigen::Vector3d& airVelocity() const { return v_air_W_; }
 
-  /// Force phase of one tick: advances every motor by dt, then applies the wrench of the
-  /// rotors and body drag to the Bullet body (which clears it after its step).
-  void applyForces();
+  /// Motor faults (faults/ implements the hook); nullptr: healthy motors. Not owned.
+  void setMotorFaultHook(MotorFaultHook* hook) { motor_faults_ = hook; }
+
+  /// Force phase of tick `tick`: asks the fault hook for each rotor's effect, advances every
+  /// motor by dt, then applies the wrench of the rotors and body drag to the Bullet body
+  /// (which clears it after its step).
+  void applyForces(int64_t tick);
 
   /// The wrench applyForces() applied last, body frame, about the CoM (without gravity).
   const Wrench& lastWrench() const { return last_wrench_; }
@@ -62,6 +66,7 @@ class Vehicle {
   std::vector<Rotor> rotors_;
   Wrench last_wrench_;
   Eigen::Vector3d v_air_W_ = Eigen::Vector3d::Zero();
+  MotorFaultHook* motor_faults_ = nullptr;
 };
 
 }  // namespace quadsim

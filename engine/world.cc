@@ -76,7 +76,7 @@ bool World::inContact(size_t i) const {
 }
 
 void World::step() {
-  for (auto& v : vehicles_) v->applyForces();
+  for (auto& v : vehicles_) v->applyForces(tick_);
   // fixedTimeStep = dt and maxSubSteps = 1: exactly one internal step of dt per call.
   const int substeps = world_->stepSimulation(dt_s_, 1, dt_s_);
   QUADSIM_DEMAND(substeps == 1);

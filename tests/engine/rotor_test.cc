@@ -369,3 +369,109 @@ TEST(RotorAngle, AdvancesBySpinTimesMeanSpeedAndWraps) {
 
 }  // namespace
 }  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+// Tests of a motor fault's effect applied in the rotor pipeline (faults/ decides the
+// effect; these check that the rotor applies it exactly).
+
+RotorFaultEffect healthy(double sigma) {
+  RotorFaultEffect e;
+  e.sigma = sigma;
+  return e;
+}
+
+TEST(RotorFault, AppliedThrottleReplacesTheCommandButTheCommandIsKept) {
+  Rotor r(simpleRotor(), kDt);
+  r.setCommand(0.8);
+  r.setFault(healthy(0.3));  // e.g. stuck at 0.3
+  r.advance();
+  EXPECT_DOUBLE_EQ(r.state().sigma, 0.8);
+  EXPECT_DOUBLE_EQ(r.state().sigma_applied, 0.3);
+  EXPECT_DOUBLE_EQ(r.commandedSpeed(), 300.0);
+  r.clearFault();
+  r.advance();
+  EXPECT_DOUBLE_EQ(r.state().sigma_applied, 0.8);
+}
+
+TEST(RotorFault, LossScalesThrustAndTorqueExactly) {
+  Rotor healthy_rotor(simpleRotor(), kDt), lossy(simpleRotor(), kDt);
+  healthy_rotor.setSpeed(600);
+  lossy.setSpeed(600);
+  RotorFaultEffect e = healthy(0);
+  e.thrust_scale = 0.6;
+  e.torque_scale = 0.6;
+  lossy.setFault(e);
+  Wrench a, b;
+  healthy_rotor.addWrench(Eigen::Vector3d::Zero(), &a);
+  lossy.addWrench(Eigen::Vector3d::Zero(), &b);
+  EXPECT_NEAR(b.f_B.z(), 0.6 * a.f_B.z(), 1e-12);
+  EXPECT_NEAR(b.tau_B.z(), 0.6 * a.tau_B.z(), 1e-15);
+  EXPECT_NEAR(b.tau_B.x(), 0.6 * a.tau_B.x(), 1e-15);
+}
+
+TEST(RotorFault, LimitCapsTheSpeed) {
+  Rotor r(simpleRotor(), kDt);
+  r.setCommand(1.0);
+  RotorFaultEffect e = healthy(1.0);
+  e.omega_max_radps = 400;
+  r.setFault(e);
+  for (int i = 0; i < 2000; ++i) r.advance();
+  EXPECT_NEAR(r.state().omega_radps, 400, 1e-9);
+}
+
+TEST(RotorFault, LagScalesTheTimeConstant) {
+  // tau_up 0.02 s x 3 = 0.06 s: after 60 ticks the speed is 1 - e^{-1} of the command.
+  Rotor r(simpleRotor(), kDt);
+  r.setCommand(0.5);
+  RotorFaultEffect e = healthy(0.5);
+  e.tau_scale = 3;
+  r.setFault(e);
+  for (int i = 0; i < 60; ++i) r.advance();
+  EXPECT_NEAR(r.state().omega_radps, 500 * (1 - std::exp(-1.0)), 1e-9);
+}
+
+TEST(RotorFault, ReversedRotorPushesDownAndFlipsItsTorque) {
+  Rotor r(simpleRotor(), kDt);
+  RotorFaultEffect e = healthy(0.5);
+  e.reversed = true;
+  r.setCommand(0.5);
+  r.setFault(e);
+  for (int i = 0; i < 3000; ++i) r.advance();
+  EXPECT_NEAR(r.state().omega_radps, -500, 1e-6);
+  const double kf = 6e-6, km = 4e-7;
+  EXPECT_NEAR(r.thrust_N(), -kf * 500 * 500, 1e-9);
+  Wrench w;
+  r.addWrench(Eigen::Vector3d::Zero(), &w);
+  EXPECT_NEAR(w.f_B.z(), -kf * 500 * 500, 1e-9);
+  // ccw rotor normally gives -km W^2 about +z; turning backwards it gives +km W^2.
+  EXPECT_NEAR(w.tau_B.z(), km * 500 * 500, 1e-9);
+}
+
+TEST(RotorFault, ImbalanceIsARadialForceTurningWithTheRotor) {
+  Rotor r(simpleRotor(), kDt);
+  RotorFaultEffect e = healthy(0);
+  e.imbalance_N = 0.5;
+  r.setFault(e);
+  r.setSpeed(0);
+  Wrench w;
+  r.addWrench(Eigen::Vector3d::Zero(), &w);  // angle 0, no thrust
+  EXPECT_NEAR(w.f_B.norm(), 0.5, 1e-12);
+  EXPECT_NEAR(w.f_B.z(), 0, 1e-12);  // in the rotor plane
+  EXPECT_NEAR(w.tau_B.x(), (simpleRotor().p_BR_B.cross(w.f_B)).x(), 1e-12);
+  // A quarter turn later the force has turned a quarter turn about the axis.
+  const Eigen::Vector3d f0 = w.f_B;
+  r.setFault(healthy(0.5));
+  r.setSpeed(100);
+  for (int i = 0; i < 200 && r.state().angle_rad < kTwoPi / 4; ++i) r.advance();
+  const double angle = r.state().angle_rad;
+  r.setSpeed(0);
+  r.setFault(e);
+  Wrench w2;
+  r.addWrench(Eigen::Vector3d::Zero(), &w2);
+  EXPECT_NEAR(std::acos(std::clamp(f0.normalized().dot(w2.f_B.normalized()), -1.0, 1.0)), angle, 1e-9);
+}
+
+}  // namespace
+}  // namespace quadsim
