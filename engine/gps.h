@@ -23,6 +23,11 @@ namespace quadsim {
 /// vertically, far beyond any real receiver; quadsim's default is assumed instead: xy 0.02,
 /// z 0.04, a stationary wander of 0.11 m and 0.22 m (a good single-band receiver over
 /// minutes). Raise pos_*.random_walk_per_s_rthz to model a poorer one.
+// Default rate: 5 Hz as the reference GPS, not DESIGN.md §2's 10 Hz: the velocity noise is a
+// density, so 10 Hz doubles the per-sample variance, and the estimator's GPS weights
+// (PositionFilterConfig) are fixed numbers tuned at 5 Hz; at 10 Hz takeoff_hover_land's
+// roll/pitch RMS rose from 0.53-0.61 to 0.65-0.74 deg. Derive those weights from this
+// config before moving the default.
 struct GpsConfig {
   double rate_hz = 5;       // 5..10 Hz
   double latency_s = 0.120; // whole number of physics ticks
