@@ -14,6 +14,7 @@ add_library(quadsim_engine
   imu.cc
   magnetometer.cc
   mixer.cc
+  motor_failure_detector.cc
   noise.cc
   output_file.cc
   pd_controller.cc

@@ -293,4 +293,14 @@ void CascadedController::mixOut(double thrust_N, const Eigen::Vector3d& w_sp_B,
     (*sigma)[i] = mixer_.throttleForThrust(i, f[static_cast<Eigen::Index>(i)]);
 }
 
+bool CascadedController::motorFailed(size_t channel) {
+  if (motor_available_.empty()) motor_available_.assign(static_cast<size_t>(mixer_.allocation().cols()), true);
+  if (channel >= motor_available_.size() || !motor_available_[channel]) return false;
+  std::vector<bool> next = motor_available_;
+  next[channel] = false;
+  if (!mixer_.setAvailable(next)) return false;
+  motor_available_ = next;
+  return true;
+}
+
 }  // namespace quadsim

@@ -104,6 +104,8 @@ class CascadedController : public Controller {
               std::vector<double>* sigma) override;
   void reset() override;
   std::optional<Eigen::Quaterniond> attitudeTarget() const override { return q_sp_WB_; }
+  /// Takes the motor out of the mixer (if the rest can still control the vehicle).
+  bool motorFailed(size_t channel) override;
 
   const CascadedConfig& config() const { return config_; }
   const Mixer& mixer() const { return mixer_; }
@@ -126,6 +128,7 @@ class CascadedController : public Controller {
 
   CascadedConfig config_;
   Mixer mixer_;
+  std::vector<bool> motor_available_;
   double mass_kg_;
   Eigen::Matrix3d I_B_;
   Eigen::Vector3d drag_linear_Nspm_;

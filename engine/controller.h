@@ -40,6 +40,9 @@ class Controller {
                       std::vector<double>* sigma) = 0;
   /// Forgets integrator and filter state (on arming).
   virtual void reset() = 0;
+  /// The flight software learnt that a motor has failed (motor-failure detection): a
+  /// controller that can, re-allocates over the rest. Returns true if it did.
+  virtual bool motorFailed(size_t /*channel*/) { return false; }
   /// The attitude the last update() asked the inner loops for (R_WB), when the controller
   /// has one: metrics measure attitude tracking error against it.
   virtual std::optional<Eigen::Quaterniond> attitudeTarget() const { return std::nullopt; }

@@ -68,14 +68,42 @@ Mixer::Mixer(const VehicleConfig& vehicle) {
                                 "independently (allocation rank " +
                                 std::to_string(cod.rank()) + " < 4)");
   B_pinv_ = cod.pseudoInverse();
+  f_max_nominal_ = f_max_;
+  rebuild(B_);
+}
+
+void Mixer::rebuild(const Eigen::MatrixXd& B) {
+  const Eigen::MatrixXd B3 = B.topRows(3);
+  B3_pinv_ = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(B3).pseudoInverse();
+  const Eigen::VectorXd y = B.row(3).transpose();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(B.cols(), B.cols());
+  yaw_null_ = (I - B3_pinv_ * B3) * y;
+  const double g = y.dot(yaw_null_);
+  yaw_gain_ = g > 1e-12 ? g : 0.0;
+}
+
+bool Mixer::setAvailable(const std::vector<bool>& available) {
+  if (available.size() != static_cast<size_t>(B_.cols())) return false;
+  Eigen::MatrixXd B = B_;
+  Eigen::VectorXd f_max = f_max_nominal_;
+  for (size_t i = 0; i < available.size(); ++i) {
+    if (available[i]) continue;
+    B.col(static_cast<Eigen::Index>(i)).setZero();
+    f_max[static_cast<Eigen::Index>(i)] = 0;
+  }
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(B);
+  if (cod.rank() < 4) return false;
+  B_pinv_ = cod.pseudoInverse();
+  f_max_ = f_max;
+  rebuild(B);
+  return true;
 }
 
 double Mixer::maxCollectiveThrust_N() const { return B_.row(0).dot(f_max_); }
 
 Eigen::VectorXd Mixer::allocate(double thrust_N, const Eigen::Vector3d& tau_B) const {
-  const Eigen::VectorXd u = B_pinv_.col(0);  // rotor thrusts per newton of collective
-  const Eigen::VectorXd f_rp = B_pinv_.col(1) * tau_B.x() + B_pinv_.col(2) * tau_B.y();
-  const Eigen::VectorXd f_yaw = B_pinv_.col(3) * tau_B.z();
+  const Eigen::VectorXd u = B3_pinv_.col(0);  // rotor thrusts per newton of collective
+  const Eigen::VectorXd f_rp = B3_pinv_.col(1) * tau_B.x() + B3_pinv_.col(2) * tau_B.y();
 
   // 1. Collective + roll/pitch: shift the collective as little as possible; if no shift
   //    fits, shrink roll/pitch until one does (bisection on the scale).
@@ -95,8 +123,13 @@ Eigen::VectorXd Mixer::allocate(double thrust_N, const Eigen::Vector3d& tau_B) c
   f += std::clamp(0.0, lo, hi) * u;
   f = f.cwiseMax(0.0).cwiseMin(f_max_);
 
-  // 2. Yaw with what headroom is left.
-  f += largestFittingScale(f, f_yaw, f_max_) * f_yaw;
+  // 2. Yaw with what headroom is left, in the null space of thrust, roll and pitch; it also
+  //    cancels the yaw torque the thrust distribution itself makes (asymmetric frames).
+  if (yaw_gain_ > 0) {
+    const double yaw_now = B_.row(3).dot(f);
+    const Eigen::VectorXd f_yaw = yaw_null_ * ((tau_B.z() - yaw_now) / yaw_gain_);
+    f += largestFittingScale(f, f_yaw, f_max_) * f_yaw;
+  }
   return f.cwiseMax(0.0).cwiseMin(f_max_);
 }
 

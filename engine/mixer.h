@@ -26,6 +26,11 @@ class Mixer {
   /// Rotor thrusts [N] for the same demand (what mix() converts to throttle).
   Eigen::VectorXd allocate(double thrust_N, const Eigen::Vector3d& tau_B) const;
 
+  /// Takes failed rotors out of the allocation (available[i] false): their columns are
+  /// removed and the pseudo-inverse rebuilt over the rest. Returns false (and keeps the
+  /// previous allocation) if the remaining rotors cannot control thrust, roll, pitch and yaw.
+  bool setAvailable(const std::vector<bool>& available);
+
   /// Throttle that makes rotor i produce thrust f_N in steady state.
   double throttleForThrust(size_t i, double f_N) const;
 
@@ -38,7 +43,16 @@ class Mixer {
   std::vector<MotorConfig> motors_;
   Eigen::MatrixXd B_;       // 4 x N
   Eigen::MatrixXd B_pinv_;  // N x 4
-  Eigen::VectorXd f_max_;   // per rotor
+  // Thrust, roll and pitch are allocated with the pseudo-inverse of B's first three rows;
+  // yaw acts in their null space (it cannot disturb them) along yaw_null_, yaw_gain_ = the
+  // yaw torque per unit of it. With a rotor out, a hexarotor keeps thrust, roll and pitch
+  // while its yaw gives way.
+  Eigen::MatrixXd B3_pinv_;  // N x 3
+  Eigen::VectorXd yaw_null_;
+  double yaw_gain_ = 0;
+  void rebuild(const Eigen::MatrixXd& B);
+  Eigen::VectorXd f_max_;   // per rotor, 0 for a rotor taken out
+  Eigen::VectorXd f_max_nominal_;
 };
 
 }  // namespace quadsim

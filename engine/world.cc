@@ -66,8 +66,12 @@ bool World::inContact(size_t i) const {
   const btCollisionObject* body = &vehicles_.at(i)->body();
   const int n = dispatcher_->getNumManifolds();
   for (int m = 0; m < n; ++m) {
-    const btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
     if (manifold->getBody0() != body && manifold->getBody1() != body) continue;
+    // The narrowphase ran before this step's integration: measure at the poses after it,
+    // else contact is seen a tick late, after the solver has already slowed the body.
+    manifold->refreshContactPoints(manifold->getBody0()->getWorldTransform(),
+                                   manifold->getBody1()->getWorldTransform());
     for (int c = 0; c < manifold->getNumContacts(); ++c) {
       if (manifold->getContactPoint(c).getDistance() < 1e-3) return true;
     }

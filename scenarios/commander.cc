@@ -34,7 +34,9 @@ void Commander::apply(const Command& c, const Estimate& est) {
   };
   switch (c.kind) {
     case Kind::kMotors:
-      return;  // open loop: the runner sets the motors itself
+    case Kind::kFault:
+    case Kind::kClearFault:
+      return;  // the runner applies these itself
     case Kind::kArm:
       arm();
       return;
@@ -90,7 +92,7 @@ void Commander::apply(const Command& c, const Estimate& est) {
       }
       setpoint_.p_W = est.p_WB;
       land_speed_mps_ = c.speed_mps > 0 ? c.speed_mps : kDefaultLandSpeed_mps;
-      ground_time_s_ = 0;
+      ground_updates_ = 0;
       phase_ = Phase::kLanding;
       event_("land", "at " + fmt(land_speed_mps_) + " m/s");
       return;
@@ -138,8 +140,9 @@ void Commander::update(double dt_s, const Estimate& est, bool on_ground) {
     // Descend from where the vehicle is, never more than 1 m ahead of it.
     setpoint_.p_W.z() = std::max(setpoint_.p_W.z() - land_speed_mps_ * dt_s, est.p_WB.z() - 1.0);
     setpoint_.v_ff_W = {0, 0, -land_speed_mps_};
-    ground_time_s_ = on_ground ? ground_time_s_ + dt_s : 0.0;
-    if (ground_time_s_ >= kLandedAfter_s) {
+    // Counted in updates (time = count x dt, never a sum of dt).
+    ground_updates_ = on_ground ? ground_updates_ + 1 : 0;
+    if (static_cast<double>(ground_updates_) * dt_s >= kLandedAfter_s - 1e-9) {
       event_("landed", "");
       disarm("landed");
     }

@@ -50,7 +50,7 @@ class Commander {
   Eigen::Vector3d goto_target_ = Eigen::Vector3d::Zero();
   double goto_speed_mps_ = 0;
   double land_speed_mps_ = 0;
-  double ground_time_s_ = 0;  // continuous time on the ground while landing
+  int ground_updates_ = 0;  // consecutive updates on the ground while landing
   bool step_pending_ = false;
   double step_from_m_ = 0, step_to_m_ = 0;
 };

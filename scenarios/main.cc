@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "engine/config_node.h"
 #include "engine/errors.h"
+#include "scenarios/campaign.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "vehicles/vehicle_file.h"
@@ -31,6 +33,8 @@ const char* kUsage =
     "  run SCENARIO      fly a scenario headless; writes log.csv, events.csv, summary.json\n"
     "  check FILE...     validate scenario and vehicle files\n"
     "  list WHAT         list shipped vehicles or scenarios\n"
+    "  campaign PLAN     run a matrix of scenarios x fault values x seeds in parallel\n"
+    "  campaign merge DIR...  join the outputs of sharded campaign runs\n"
     "\n"
     "`quadsim VERB --help` describes a verb. Exit codes: 0 ok, 1 an expectation failed,\n"
     "2 bad input (the message names file, line and key), 3 runtime failure.\n";
@@ -197,6 +201,145 @@ int listVerb(const std::vector<std::string>& args) {
   return kExitBadInput;
 }
 
+
+const char* kPlanFormat =
+    "\nplan format (YAML; paths relative to the plan file):\n"
+    "  name: motor_loss_sweep            # default: the plan file's name\n"
+    "  scenarios: [hover_fault.yaml]     # one or more scenario files\n"
+    "  matrix:                           # every combination; the first axis varies slowest\n"
+    "    - {key: \"timeline[2].fault.motor\", values: [0, 1, 2, 3], label: channel}\n"
+    "    - {key: \"timeline[2].fault.effectiveness\", label: effectiveness,\n"
+    "       range: {from: 1.0, to: 0.0, step: -0.1}}   # inclusive, from + i*step\n"
+    "  seeds: [1, 2]                     # optional; default: each scenario's own seed\n"
+    "  metrics: [crashed, max_position_error_m]   # summary.json metrics shown as columns\n"
+    "`key` is a --set key path of the scenario; `label` (default: the key's last name)\n"
+    "names the column and the case-id part. Cases are numbered scenario, then matrix axes,\n"
+    "then seed: 0034_channel-1_effectiveness-0.4_seed-1.\n";
+
+// Reads a positive count (`--jobs`).
+unsigned positiveCount(const std::string& option, const std::string& text) {
+  if (text.empty() || text.size() > 6 || text.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoul(text) == 0)
+    throw InputError(option, 0, "", "expected a positive integer, got \"" + text + "\"");
+  return static_cast<unsigned>(std::stoul(text));
+}
+
+void printCampaignResult(const std::string& name, const CampaignReport& r, const std::string& out,
+                         bool quiet) {
+  for (const std::string& p : r.problems) std::cerr << p << "\n";
+  if (quiet) return;
+  std::printf("%s: %zu cases: %zu pass, %zu fail, %zu error", name.c_str(), r.pass + r.fail + r.error,
+              r.pass, r.fail, r.error);
+  if (r.wall_time_s > 0) std::printf(" in %.1f s wall", r.wall_time_s);
+  std::printf(" -> %s\n", (fs::path(out) / "campaign.md").string().c_str());
+}
+
+int campaignMergeVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim campaign merge DIR... --out OUT [--partial]\n\n"
+      "Joins the outputs of `quadsim campaign PLAN --shard K/N` runs (one DIR per shard) into\n"
+      "OUT: campaign.csv with every row in case order (byte-identical to the campaign.csv of\n"
+      "the unsharded run), campaign.md and campaign.json. The per-case folders stay where\n"
+      "they are. Fails (exit 2) when a DIR holds no campaign outputs, when the DIRs come from\n"
+      "different plans (campaign.json's plan name and case-list fingerprint), when a case is\n"
+      "in two DIRs, or when cases are missing (unless --partial). Otherwise exits 0 when\n"
+      "every case passed, 1 when one failed an expectation, 3 when one errored.\n\noptions");
+  opts.add_options()("help,h", "show this help")("out,o", po::value<std::string>(),
+                                                 "output folder (required)")(
+      "partial", "merge even when some cases are missing (campaign.md says so)")(
+      "quiet,q", "no result line");
+  po::options_description hidden;
+  hidden.add_options()("dirs", po::value<std::vector<std::string>>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  const Parsed p = parseVerb(args, all, "dirs", -1);
+  if (p.help) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!p.vm.count("dirs")) {
+    std::cerr << "quadsim campaign merge: no folders given (see quadsim campaign merge --help)\n";
+    return kExitBadInput;
+  }
+  if (!p.vm.count("out")) {
+    std::cerr << "quadsim campaign merge: missing --out OUT (see quadsim campaign merge --help)\n";
+    return kExitBadInput;
+  }
+  const std::string out = p.vm["out"].as<std::string>();
+  const CampaignReport r = mergeCampaigns(p.vm["dirs"].as<std::vector<std::string>>(), out,
+                                          p.vm.count("partial") > 0);
+  printCampaignResult("merged", r, out, p.vm.count("quiet") > 0);
+  return r.exit_code;
+}
+
+int campaignVerb(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "merge")
+    return campaignMergeVerb(std::vector<std::string>(args.begin() + 1, args.end()));
+  const std::string usage =
+      std::string(
+          "usage: quadsim campaign PLAN [options]\n"
+          "       quadsim campaign merge DIR... --out OUT   (see quadsim campaign merge --help)\n\n"
+          "Runs every case of PLAN (scenarios x matrix values x seeds) as a child `quadsim run`,\n"
+          "at most --jobs at a time, and writes into the output folder one folder per case\n"
+          "(<case id>/: log.csv, events.csv, summary.json, run.log with the run's messages),\n"
+          "campaign.csv (one row per case in case order: case, id, scenario, one column per\n"
+          "matrix label, seed, exit_code, verdict pass/fail/error, then the plan's metrics),\n"
+          "campaign.md (the same as a table, with a count line) and campaign.json (plan name and\n"
+          "case-list fingerprint, for merge). The plan and every case's scenario are validated\n"
+          "before anything runs. campaign.csv holds no wall-clock values and is byte-identical\n"
+          "whatever --jobs is. A progress bar shows on stderr when it is a terminal.\n"
+          "Exits 0 when every case passed, 1 when a case failed an expectation, 2 on bad input\n"
+          "(naming the plan file, line and key, and the case), 3 when a case errored.\n") +
+      kPlanFormat + "\noptions";
+  po::options_description opts(usage);
+  opts.add_options()("help,h", "show this help")(
+      "out,o", po::value<std::string>(), "output folder (default: runs/<plan name>)")(
+      "jobs,j", po::value<std::string>(), "cases run at once (default: the number of cores)")(
+      "shard", po::value<std::string>(),
+      "run only slice K of N (cases with index % N == K-1), e.g. --shard 2/4 in a job array; "
+      "join the slices with quadsim campaign merge")(
+      "list", "print the cases (id and run command) of this shard, run nothing")(
+      "quiet,q", "no progress bar, no result line");
+  po::options_description hidden;
+  hidden.add_options()("plan", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  const Parsed p = parseVerb(args, all, "plan", 1);
+  if (p.help) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!p.vm.count("plan")) {
+    std::cerr << "quadsim campaign: missing PLAN (see quadsim campaign --help)\n";
+    return kExitBadInput;
+  }
+  const CampaignPlan plan = loadCampaignPlan(p.vm["plan"].as<std::string>());
+  CampaignOptions co;
+  co.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>() : "runs/" + plan.name;
+  co.jobs = std::max(1u, std::thread::hardware_concurrency());
+  if (p.vm.count("jobs")) co.jobs = positiveCount("--jobs", p.vm["jobs"].as<std::string>());
+  if (p.vm.count("shard"))
+    parseShard(p.vm["shard"].as<std::string>(), &co.shard_index, &co.shard_count);
+  const bool quiet = p.vm.count("quiet") > 0;
+  co.progress = !quiet;
+  if (p.vm.count("list")) {
+    const std::vector<CampaignCase> all_cases = enumerateCases(plan);
+    validateCases(plan, all_cases);
+    for (const CampaignCase& c : shardCases(all_cases, co.shard_index, co.shard_count)) {
+      std::cout << c.id << "  quadsim run " << plan.scenario_paths[c.scenario];
+      for (const std::string& o : c.overrides) std::cout << " --set '" << o << "'";
+      std::cout << "\n";
+    }
+    return kExitOk;
+  }
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) co.binary = self.string();
+  const CampaignReport r = runCampaign(plan, co);
+  printCampaignResult(plan.name, r, co.out_dir, quiet);
+  return r.exit_code;
+}
+
 }  // namespace
 }  // namespace quadsim
 
@@ -217,6 +360,7 @@ int main(int argc, char** argv) {
     if (verb == "run") return runVerb(args);
     if (verb == "check") return checkVerb(args);
     if (verb == "list") return listVerb(args);
+    if (verb == "campaign") return campaignVerb(args);
     std::cerr << "quadsim: unknown verb \"" << verb << "\"\n\n" << kUsage;
     return kExitBadInput;
   } catch (const InputError& e) {

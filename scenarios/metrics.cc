@@ -88,15 +88,17 @@ double settleTime(const FlightRecord& r, const Window& w) {
   if (step == nullptr) return kNaN;
   const double band = std::max(0.05 * std::abs(step->to_m - step->from_m), 0.05);
   double last_outside = step->t_s;
+  double last_t = step->t_s;
   bool any = false;
   for (const MetricSample& s : r.samples) {
     if (s.t_s < step->t_s || !inWindow(s.t_s, w)) continue;
     any = true;
+    last_t = s.t_s;
     if (std::abs(s.p_WB.z() - step->to_m) > band) last_outside = s.t_s;
   }
   if (!any) return kNaN;
-  const double end = w ? w->second : r.samples.back().t_s;
-  if (last_outside >= end - 1e-9) return std::numeric_limits<double>::infinity();
+  // Settled only if some sample after the last excursion shows it inside the band.
+  if (last_outside >= last_t - 1e-9) return std::numeric_limits<double>::infinity();
   return last_outside - step->t_s;
 }
 
@@ -115,8 +117,39 @@ const std::vector<std::string>& knownMetrics() {
       "rms_yaw_error_deg", "rms_position_error_m", "max_position_error_m",
       "max_altitude_error_m", "max_altitude_m",   "max_speed_mps",
       "overshoot_pct",    "settle_time_s",        "landing_speed_mps",
-      "time_to_ground_s", "final_speed_mps"};
+      "time_to_ground_s", "final_speed_mps",
+      "max_yaw_rate_dps", "rms_accel_vibration_mps2", "max_estimate_position_error_m",
+      "max_estimate_altitude_error_m", "rms_estimate_attitude_error_deg",
+      // Per rotor, with the channel in place of <i>: mean_cmd0, mean_omega3_radps, ...
+      "mean_cmd<i>", "mean_omega<i>_radps", "std_omega<i>_radps"};
   return names;
+}
+
+namespace {
+// "mean_cmd2" -> ("mean_cmd", 2); "std_omega1_radps" -> ("std_omega", 1); else channel -1.
+std::pair<std::string, int> perRotorMetric(const std::string& name) {
+  for (const char* prefix : {"mean_cmd", "mean_omega", "std_omega"}) {
+    const std::string p = prefix;
+    if (name.rfind(p, 0) != 0) continue;
+    std::string rest = name.substr(p.size());
+    const std::string suffix = p == "mean_cmd" ? "" : "_radps";
+    if (rest.size() <= suffix.size() || rest.compare(rest.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    rest = rest.substr(0, rest.size() - suffix.size());
+    if (rest.empty() || rest.size() > 2 || rest.find_first_not_of("0123456789") != std::string::npos) continue;
+    return {p, std::stoi(rest)};
+  }
+  return {"", -1};
+}
+}  // namespace
+
+bool isKnownMetric(const std::string& name, size_t rotor_count) {
+  const auto& known = knownMetrics();
+  if (name.find('<') == std::string::npos &&
+      std::find(known.begin(), known.end(), name) != known.end())
+    return true;
+  const auto [prefix, channel] = perRotorMetric(name);
+  return channel >= 0 && static_cast<size_t>(channel) < rotor_count;
 }
 
 bool isBooleanMetric(const std::string& name) { return name == "crashed"; }
@@ -130,6 +163,52 @@ double computeMetric(const std::string& name, const FlightRecord& r, const Windo
   if (name == "final_position_error_m") {
     const MetricSample* s = lastSample(r, w, true);
     return s ? positionError(*s) : kNaN;
+  }
+  if (const auto [prefix, ch] = perRotorMetric(name); ch >= 0) {
+    const auto c = static_cast<size_t>(ch);
+    double sum = 0, sum2 = 0;
+    size_t n = 0;
+    forSamples(r, w, prefix == "mean_cmd", [&](const MetricSample& s) {
+      if (c >= s.cmd.size()) return;
+      const double v = prefix == "mean_cmd" ? s.cmd[c] : s.omega_radps[c];
+      sum += v;
+      sum2 += v * v;
+      ++n;
+    });
+    if (n == 0) return kNaN;
+    const double mean = sum / static_cast<double>(n);
+    if (prefix != "std_omega") return mean;
+    return std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - mean * mean));
+  }
+  if (name == "max_yaw_rate_dps") {
+    return maxOf(r, w, false, [](const MetricSample& s) { return radToDeg(std::abs(s.yaw_rate_radps)); });
+  }
+  if (name == "rms_accel_vibration_mps2") {
+    // RMS of the accelerometer's deviation from its mean over the window: vibration.
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    size_t n = 0;
+    forSamples(r, w, false, [&](const MetricSample& s) { sum += s.accel_B_mps2; ++n; });
+    if (n == 0) return kNaN;
+    const Eigen::Vector3d mean = sum / static_cast<double>(n);
+    double ss = 0;
+    forSamples(r, w, false, [&](const MetricSample& s) { ss += (s.accel_B_mps2 - mean).squaredNorm(); });
+    return std::sqrt(ss / static_cast<double>(n));
+  }
+  if (name == "max_estimate_position_error_m" || name == "max_estimate_altitude_error_m" ||
+      name == "rms_estimate_attitude_error_deg") {
+    double worst = kNaN, ss = 0;
+    size_t n = 0;
+    forSamples(r, w, false, [&](const MetricSample& s) {
+      if (!s.has_estimate) return;
+      const double e = name == "max_estimate_position_error_m" ? (s.est_p_WB - s.p_WB).norm()
+                       : name == "max_estimate_altitude_error_m" ? std::abs(s.est_p_WB.z() - s.p_WB.z())
+                                                                 : radToDeg(s.est_attitude_error_rad);
+      worst = std::isnan(worst) ? e : std::max(worst, e);
+      ss += e * e;
+      ++n;
+    });
+    if (name == "rms_estimate_attitude_error_deg") return n ? std::sqrt(ss / static_cast<double>(n)) : kNaN;
+    return worst;
   }
   if (name == "final_speed_mps") {
     const MetricSample* s = lastSample(r, w, false);

@@ -25,6 +25,13 @@ struct MetricSample {
   // The roll and pitch the controller's inner loops were asked for (its attitude target, or
   // the pilot's command); 0 = level when the controller reports none.
   double target_roll_rad = 0, target_pitch_rad = 0;
+  double yaw_rate_radps = 0;                           // true body rate r
+  Eigen::Vector3d accel_B_mps2 = Eigen::Vector3d::Zero();  // IMU sample as the estimator saw it
+  bool has_estimate = false;
+  Eigen::Vector3d est_p_WB = Eigen::Vector3d::Zero();
+  double est_attitude_error_rad = 0;                   // angle between estimate and truth
+  std::vector<double> cmd;                             // throttle commanded per channel
+  std::vector<double> omega_radps;                     // rotor speed per channel
 };
 
 struct Touchdown {
@@ -69,6 +76,10 @@ struct ExpectationResult {
 
 std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
                                                  const FlightRecord& record);
+
+/// True for a name in knownMetrics() or a per-rotor metric (mean_cmd2, std_omega0_radps)
+/// whose channel exists.
+bool isKnownMetric(const std::string& name, size_t rotor_count);
 
 /// Metrics whose values are booleans (crashed).
 bool isBooleanMetric(const std::string& name);

@@ -12,10 +12,12 @@
 #include "engine/estimator.h"
 #include "engine/euler.h"
 #include "engine/flight_log.h"
+#include "engine/motor_failure_detector.h"
 #include "engine/output_file.h"
 #include "engine/pd_controller.h"
 #include "engine/sensors.h"
 #include "engine/wind.h"
+#include "faults/fault_set.h"
 #include "engine/world.h"
 #include "scenarios/commander.h"
 #include "scenarios/metrics.h"
@@ -109,6 +111,20 @@ bool whenHolds(const WhenTrigger& w, const BodyState& s, const std::vector<std::
   return true;
 }
 
+nlohmann::json firedFaults(const FaultSet& faults) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const FiredFault& f : faults.fired()) {
+    nlohmann::json j = {{"flag", f.flag}, {"detail", f.detail}, {"on_t_s", f.on_t_s}};
+    if (!f.id.empty()) j["id"] = f.id;
+    if (f.off_tick >= 0) {
+      j["off_t_s"] = f.off_t_s;
+      j["off_reason"] = f.off_reason;
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
 // Adds the time since the last lap to *slot when profiling (slot non-null).
 class PhaseClock {
  public:
@@ -144,6 +160,8 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   std::unique_ptr<Controller> controller = makeController(sc);
   const int64_t per_control = controller ? ticksPer(controller->rate_hz(), sc, "controller") : 1;
   const double control_dt = static_cast<double>(per_control) * world.dt_s();
+  MotorFailureDetector motor_detector(sc.vehicle, MotorFailureDetectorConfig{});
+  std::vector<double> rotor_speeds(vehicle.rotorCount(), 0.0);
   const int64_t per_metric =
       std::max<int64_t>(1, std::llround(sc.world.rate_hz / kMetricRate_hz));
 
@@ -165,7 +183,16 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     estimator = std::make_unique<Estimator>(ec, sensor_context, sc.sensors.mag.field);
   }
 
-  FlightLog log((dir / "log.csv").string(), vehicle, logColumns());
+  // Faults: every timeline fault is declared up front (its log flag exists from tick 0).
+  FaultSet faults(sc.vehicle, sc.seed, world.dt_s(),
+                  GeodeticPoint{sc.home.lat_deg, sc.home.lon_deg, sc.home.alt_m});
+  for (const TimelineEntry& e : sc.timeline)
+    if (e.command.kind == Command::Kind::kFault) faults.declare(*e.command.fault);
+  vehicle.setMotorFaultHook(&faults);
+  std::vector<LogColumn> columns = logColumns();
+  for (const std::string& flag : faults.flagNames()) columns.push_back({flag, 3});
+
+  FlightLog log((dir / "log.csv").string(), vehicle, columns);
   EventLog events((dir / "events.csv").string());
   std::vector<std::string> event_kinds;  // for `when: {after_event: ...}`
   double now_s = 0;
@@ -190,7 +217,10 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   bool was_in_contact = sc.world.ground && sc.initial.p_WB.z() - rest_z < 2e-3;
   Eigen::Vector3d v_before = sc.initial.v_WB_W;
 
-  const SensorSamples* samples = &sensors.update(0, vehicle.state());
+  // The samples the flight software sees: the sensors' output after the sensor faults.
+  SensorSamples seen = sensors.update(0, vehicle.state());
+  faults.corruptSensors(0, &seen);
+  const SensorSamples* samples = &seen;
   if (estimator) estimator->update(*samples);
   std::vector<double> row;
   PhaseTimes unused_phases;
@@ -211,6 +241,11 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         commands = e.motors;
         vehicle.setMotorCommands(commands);
         event("motors", joinNumbers(e.motors));
+      } else if (e.command.kind == Command::Kind::kFault) {
+        faults.activate(*e.command.fault, k);
+      } else if (e.command.kind == Command::Kind::kClearFault) {
+        if (faults.clear(e.command.clear, k) == 0)
+          event("rejected", "clear_fault " + e.command.clear + ": no such active fault");
       } else {
         commander.apply(e.command, estimate);
       }
@@ -223,8 +258,23 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       if (!fired[i] && e.when && whenHolds(*e.when, truth, event_kinds)) fire(i);
     }
 
+    for (const FaultEvent& f : faults.update(k)) {
+      events.append(f.t_s, f.kind, f.detail);
+      event_kinds.push_back(f.kind);
+      if (f.kind == "fault_on") event_kinds.push_back("fault");
+    }
+
     // 4. Controller at its rate, on the estimate.
     if (controller && k % per_control == 0) {
+      // The flight software's motor-failure detection, on ESC speed telemetry.
+      for (size_t i = 0; i < vehicle.rotorCount(); ++i) rotor_speeds[i] = vehicle.rotor(i).state().omega_radps;
+      if (commander.armed()) {
+        for (size_t failed : motor_detector.update(control_dt, commands, rotor_speeds)) {
+          const bool reallocated = controller->motorFailed(failed);
+          event("motor_failure_detected", "motor " + std::to_string(failed) +
+                                              (reallocated ? ", re-allocated over the others" : ""));
+        }
+      }
       commander.update(control_dt, estimate, was_in_contact);
       if (commander.armed()) {
         controller->update(commander.setpoint(), estimate, &commands);
@@ -264,6 +314,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
              est_p.x(), est_p.y(), est_p.z(), est_v.x(), est_v.y(), est_v.z(),
              radToDeg(est_rpy[0]), radToDeg(est_rpy[1]), radToDeg(est_rpy[2]),
              sp_p.x(), sp_p.y(), sp_p.z(), radToDeg(sp_yaw), air.x(), air.y(), air.z()};
+      for (double flag : faults.flagValues(k)) row.push_back(flag);
       log.append(now_s, vehicle, row);
     }
     if (k % per_metric == 0) {
@@ -276,6 +327,14 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       m.flying = flying;
       m.sp_p_W = sp.p_W;
       m.sp_yaw_rad = sp.yaw_rad;
+      m.yaw_rate_radps = truth.w_WB_B.z();
+      m.accel_B_mps2 = samples->imu.accel_B_mps2;
+      m.has_estimate = has_estimate;
+      m.est_p_WB = estimate.p_WB;
+      m.est_attitude_error_rad = estimate.q_WB.angularDistance(truth.q_WB);
+      m.cmd = commands;
+      m.omega_radps.resize(vehicle.rotorCount());
+      for (size_t i = 0; i < vehicle.rotorCount(); ++i) m.omega_radps[i] = vehicle.rotor(i).state().omega_radps;
       if (const auto q = controller ? controller->attitudeTarget() : std::nullopt) {
         const Eigen::Vector3d target = eulerFromQuat(*q);
         m.target_roll_rad = target[0];
@@ -295,7 +354,8 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     clock.lap(&phases.wind_s);
     world.step();
     clock.lap(&phases.physics_s);
-    samples = &sensors.update(world.tick(), vehicle.state());
+    seen = sensors.update(world.tick(), vehicle.state());
+    faults.corruptSensors(world.tick(), &seen);
     clock.lap(&phases.sensors_s);
     if (estimator) estimator->update(*samples);
     clock.lap(&phases.estimator_s);
@@ -343,6 +403,15 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   // Metrics over the whole run, and the expectations.
   nlohmann::json metrics = nlohmann::json::object();
   for (const std::string& name : knownMetrics()) {
+    const auto open = name.find("<i>");
+    if (open != std::string::npos) {
+      for (size_t i = 0; i < vehicle.rotorCount(); ++i) {
+        std::string per = name;
+        per.replace(open, 3, std::to_string(i));
+        metrics[per] = number(computeMetric(per, record, std::nullopt));
+      }
+      continue;
+    }
     const double v = computeMetric(name, record, std::nullopt);
     metrics[name] = isBooleanMetric(name) ? nlohmann::json(v != 0) : number(v);
   }
@@ -396,6 +465,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       {"log_rows", report.log_rows},
       {"events", events.count()},
       {"crashed", report.crashed},
+      {"faults", firedFaults(faults)},
       {"crash", crash},
       {"max_altitude_m", metrics["max_altitude_m"]},
       {"metrics", metrics},

@@ -8,6 +8,7 @@
 #include "engine/config_node.h"
 #include "engine/errors.h"
 #include "engine/euler.h"
+#include "scenarios/metrics.h"
 #include "vehicles/sensor_overrides.h"
 #include "vehicles/vehicle_file.h"
 
@@ -196,6 +197,17 @@ Command readCommand(const ConfigNode& e, const std::string& action, const Scenar
   const ConfigNode a = e.get(action);
   Command c;
   const bool open_loop = s.controller == ControllerType::kOpenLoop;
+  if (action == "fault") {
+    c.kind = Command::Kind::kFault;
+    c.fault = parseFault(a, s.vehicle);
+    return c;
+  }
+  if (action == "clear_fault") {
+    c.kind = Command::Kind::kClearFault;
+    c.clear = a.asString();
+    if (c.clear.empty()) a.fail("expected a fault id or all");
+    return c;
+  }
   if (action == "motors") {
     if (!open_loop) a.fail("motors commands need controller type open_loop");
     c.kind = Command::Kind::kMotors;
@@ -242,7 +254,8 @@ Command readCommand(const ConfigNode& e, const std::string& action, const Scenar
 void readTimeline(const ConfigNode& root, ScenarioConfig* s) {
   if (!root.has("timeline")) return;
   static const std::vector<std::string> kActions = {"motors", "arm",  "disarm", "takeoff",
-                                                    "hold",   "goto", "land",   "sticks"};
+                                                    "hold",   "goto", "land",   "sticks",
+                                                    "fault",  "clear_fault"};
   std::vector<std::string> allowed = {"at_s", "when"};
   allowed.insert(allowed.end(), kActions.begin(), kActions.end());
   const ConfigNode tl = root.get("timeline");
@@ -291,7 +304,7 @@ void readExpectations(const ConfigNode& root, ScenarioConfig* s) {
     const ConfigNode metric = e.require("metric");
     x.metric = metric.asString();
     const auto& known = knownMetrics();
-    if (std::find(known.begin(), known.end(), x.metric) == known.end()) {
+    if (!isKnownMetric(x.metric, s->vehicle.rotors.size())) {
       std::string names;
       for (const auto& k : known) names.append(names.empty() ? "" : ", ").append(k);
       metric.fail("unknown metric \"" + x.metric + "\" (known: " + names + ")");

@@ -11,6 +11,7 @@
 #include "engine/config_node.h"
 #include "engine/vehicle_config.h"
 #include "engine/wind.h"
+#include "faults/fault_spec.h"
 #include "engine/world.h"
 
 namespace quadsim {
@@ -36,13 +37,15 @@ struct WhenTrigger {
 
 /// What a timeline entry does.
 struct Command {
-  enum class Kind { kMotors, kArm, kDisarm, kTakeoff, kHold, kGoto, kLand, kSticks };
+  enum class Kind { kMotors, kArm, kDisarm, kTakeoff, kHold, kGoto, kLand, kSticks, kFault, kClearFault };
   Kind kind = Kind::kMotors;
   double altitude_m = 0;                                // takeoff
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // goto
   std::optional<double> yaw_deg;                         // goto (default: keep)
   double speed_mps = 0;                                  // goto, land (0 = default)
   double throttle_deg = 0, roll_deg = 0, pitch_deg = 0, yaw_stick_deg = 0;  // sticks
+  std::optional<FaultSpec> fault;  // kFault
+  std::string clear;               // kClearFault: a fault id, or "all"
 };
 
 /// A timeline entry: `at_s` resolved to the physics tick at which it fires, or a `when`.

@@ -13,4 +13,5 @@ endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(vehicles)
+add_subdirectory(faults)
 add_subdirectory(scenarios)
