@@ -1,5 +1,5 @@
-# White noise of sigma 0.1 on motor 0's throttle: the vehicle shakes (IMU vibration rises)
-# but holds position.
+# White noise of sigma 0.1 on motor 0's throttle: the rotor's speed scatters, the vehicle
+# holds position.
 name: motor_noise
 vehicle: iris
 duration_s: 30
@@ -12,3 +12,4 @@ timeline:
 expect:
   - {metric: crashed, equals: false}
   - {metric: max_position_error_m, window_s: [15, 30], below: 0.5}
+  - {metric: std_omega0_radps, window_s: [18, 30], above: 10}

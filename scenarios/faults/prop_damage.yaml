@@ -12,3 +12,4 @@ timeline:
 expect:
   - {metric: crashed, equals: false}
   - {metric: max_position_error_m, window_s: [15, 30], below: 0.5}
+  - {metric: rms_accel_vibration_mps2, window_s: [18, 30], above: 1.0}   # healthy: 0.24
