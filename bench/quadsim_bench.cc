@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -29,16 +30,16 @@ namespace {
 constexpr double kDt = 0.001;
 constexpr double kG = 9.80665;
 
-// Median over repeats of the wall time of fn(), in seconds.
+// Best (least disturbed) wall time of fn() over repeats, in seconds: on a shared machine
+// other load only ever adds time, so the minimum is the steadiest estimate of the cost.
 double medianSeconds(int repeats, const std::function<void()>& fn) {
-  std::vector<double> t;
+  double best = 1e300;
   for (int i = 0; i < repeats; ++i) {
     const auto start = Clock::now();
     fn();
-    t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - start).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return best;
 }
 
 // Bare Bullet: one iris-sized box over a static plane, the world settings quadsim uses,
@@ -116,7 +117,7 @@ int main() {
   const fs::path out = fs::temp_directory_path() / "quadsim-bench";
   const quadsim::VehicleConfig iris = quadsim::loadVehicleFile(src + "/vehicles/iris.yaml");
 
-  std::printf("quadsim bench (physics 1 kHz, double precision; median of 5)\n\n");
+  std::printf("quadsim bench (physics 1 kHz, double precision; best of 5)\n\n");
   const double bare_flight = bareBulletStep_s(false, 60000);
   const double bare_contact = bareBulletStep_s(true, 60000);
   std::printf("bare Bullet step, box in flight        %7.3f us\n", bare_flight * 1e6);
@@ -138,12 +139,18 @@ int main() {
   // The demo: closed loop on the estimator, sensors, light turbulence, logging.
   const quadsim::ScenarioConfig demo = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml");
   quadsim::RunReport demo_report;
-  const double demo_s = medianSeconds(5, [&] {
-    demo_report = quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, nullptr});
-  });
+  // Interleaved with bare steps, so both see the same machine conditions.
+  double demo_s = 1e300, bare_again = 1e300;
+  for (int i = 0; i < 5; ++i) {
+    bare_again = std::min(bare_again, bareBulletStep_s(false, 20000));
+    demo_s = std::min(demo_s, medianSeconds(1, [&] {
+      demo_report = quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, nullptr});
+    }));
+  }
+  const double bare_ref = std::min(bare_flight, bare_again);
   const double demo_tick = demo_s / static_cast<double>(demo_report.ticks);
-  std::printf("closed-loop takeoff_hover_land, %.0f s  %7.3f us/tick  (%.2fx bare)  %.0fx real time\n",
-              demo.duration_s, demo_tick * 1e6, demo_tick / bare_flight, demo.duration_s / demo_s);
+  std::printf("closed-loop takeoff_hover_land, %.0f s  %7.3f us/tick  (%.2fx bare %.3f us, interleaved)  %.0fx real time\n",
+              demo.duration_s, demo_tick * 1e6, demo_tick / bare_ref, bare_ref * 1e6, demo.duration_s / demo_s);
   quadsim::PhaseTimes ph;
   quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, &ph});
   const double n = static_cast<double>(demo_report.ticks);
@@ -155,6 +162,18 @@ int main() {
   const double world10 = worldStep_s(iris, 10, 60000);
   std::printf("10 iris in one world, no log           %7.3f us/tick  (%.3f us per vehicle)  %.0fx real time\n",
               world10 * 1e6, world10 * 1e6 / 10, kDt / world10);
+
+  // The motor-loss sweep: 44 cases x 20 s, in parallel child processes.
+  {
+    const std::string plan = src + "/scenarios/campaigns/motor_loss_sweep.yaml";
+    const std::string cmd = std::string(QUADSIM_BINARY) + " campaign " + plan + " --quiet --out " +
+                            (out / "sweep").string() + " > /dev/null 2>&1";
+    const auto start = Clock::now();
+    const int rc = std::system(cmd.c_str());
+    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    std::printf("motor_loss_sweep campaign, 44 x 20 s   %7.2f s wall (exit %d: some cases crash by design)\n",
+                wall, WEXITSTATUS(rc));
+  }
 
   const double peak = childPeakMiB(QUADSIM_BINARY, scenario_file, (out / "child").string());
   std::printf("peak memory of `quadsim run` (60 s)    %7.1f MiB\n", peak);

@@ -88,19 +88,29 @@ NoiseProcess3::NoiseProcess3(const NoiseConfig3& config, double dt_s, uint64_t s
     : config_(config), dt_s_(dt_s), source_(scenario_seed, std::move(name)) {
   QUADSIM_DEMAND(dt_s > 0);
   for (int i = 0; i < 3; ++i) {
-    checkAxis(config_.axis(i));
-    state_.turn_on_bias[i] = source_.gaussian(config_.axis(i).turn_on_sigma);
+    const AxisNoiseConfig& a = config_.axis(i);
+    checkAxis(a);
+    state_.turn_on_bias[i] = source_.gaussian(a.turn_on_sigma);
+    // The same numbers biasStep() computes, once: a bias step is phi b + sigma w.
+    if (a.correlation_time_s <= 0) {
+      walk_sigma_[i] = a.random_walk_per_s_rthz * std::sqrt(dt_s_);
+    } else {
+      walk_phi_[i] = std::exp(-dt_s_ / a.correlation_time_s);
+      const double one_minus_phi2 = -std::expm1(-2 * dt_s_ / a.correlation_time_s);
+      walk_sigma_[i] = a.random_walk_per_s_rthz * std::sqrt(0.5 * a.correlation_time_s * one_minus_phi2);
+    }
+    white_sigma_[i] = whiteSigma(a.density_per_rthz, dt_s_);
   }
 }
 
 Eigen::Vector3d NoiseProcess3::corrupt(const Eigen::Vector3d& truth) {
   for (int i = 0; i < 3; ++i) {
-    const AxisNoiseConfig& a = config_.axis(i);
-    state_.walk_bias[i] = biasStep(state_.walk_bias[i], a.random_walk_per_s_rthz,
-                                   a.correlation_time_s, dt_s_, source_.normal());
+    const double w = source_.normal();
+    const double b = state_.walk_bias[i];
+    state_.walk_bias[i] = walk_phi_[i] == 1 ? b + walk_sigma_[i] * w : walk_phi_[i] * b + walk_sigma_[i] * w;
   }
   Eigen::Vector3d out = truth + state_.bias();
-  for (int i = 0; i < 3; ++i) out[i] += source_.gaussian(whiteSigma(config_.axis(i).density_per_rthz, dt_s_));
+  for (int i = 0; i < 3; ++i) out[i] += source_.gaussian(white_sigma_[i]);
   return out;
 }
 

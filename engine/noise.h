@@ -113,6 +113,10 @@ class NoiseProcess3 {
   double dt_s_;
   NoiseSource source_;
   NoiseState3 state_;
+  // Per axis, fixed for a run (computed once: exp/expm1 per sample was a measurable cost).
+  double walk_phi_[3] = {1, 1, 1};  // bias decay per sample (1: pure random walk)
+  double walk_sigma_[3] = {0, 0, 0};  // bias increment sigma per sample
+  double white_sigma_[3] = {0, 0, 0};
 };
 
 /// Single-axis version (barometer): same order of draws with one axis.

@@ -57,29 +57,23 @@ CsvRow& CsvRow::add(double value, int decimals) {
   char buf[64];
   if (std::abs(scaled) < 9e15) {
     // Fast path: the value rounded to an integer count of 10^-decimals, printed with the
-    // decimal point put back (several times cheaper than to_chars with a precision).
+    // decimal point put back, in one local buffer (several times cheaper than to_chars with
+    // a precision). Zero, and values rounding to it, print unsigned.
     const long long units = std::llround(scaled);
-    const unsigned long long mag = units < 0 ? 0ULL - static_cast<unsigned long long>(units)
-                                             : static_cast<unsigned long long>(units);
-    char digits[24];
-    auto res = std::to_chars(digits, digits + sizeof digits, mag);
-    std::string_view d(digits, res.ptr - digits);
-    if (units < 0) text_ += '-';  // zero (and values rounding to it) print unsigned
-    const size_t n = static_cast<size_t>(decimals);
-    if (d.size() <= n) {
-      text_ += "0";
-      if (n > 0) {
-        text_ += '.';
-        text_.append(n - d.size(), '0');
-        text_ += d;
-      }
-    } else {
-      text_.append(d.substr(0, d.size() - n));
-      if (n > 0) {
-        text_ += '.';
-        text_.append(d.substr(d.size() - n));
-      }
-    }
+    unsigned long long mag = units < 0 ? 0ULL - static_cast<unsigned long long>(units)
+                                       : static_cast<unsigned long long>(units);
+    const int n = decimals;
+    char* end = buf + sizeof buf;
+    char* p = end;
+    int written = 0;
+    do {
+      *--p = static_cast<char>('0' + mag % 10);
+      mag /= 10;
+      if (++written == n) *--p = '.';
+    } while (mag != 0 || written < n);
+    if (written == n && n > 0) *--p = '0';  // "0.xxx": a leading zero before the point
+    if (units < 0) *--p = '-';
+    text_.append(p, static_cast<size_t>(end - p));
     return *this;
   }
   auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);

@@ -173,7 +173,13 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   sensor_context.gravity_mps2 = sc.world.gravity_mps2;
   sensor_context.config_file = sc.file;
   Sensors sensors(sc.sensors, sensor_context);
-  Wind wind(sc.wind, sc.seed, world.dt_s());
+  // The wind is updated at 100 Hz (or the physics rate if lower) and held in between:
+  // Dryden turbulence has its power far below 50 Hz (V / L ~ 0.02-0.5 1/s here), and its
+  // filters are discretised exactly at that period.
+  const int64_t per_wind = std::max<int64_t>(1, std::llround(sc.world.rate_hz / 100.0));
+  Wind wind(sc.wind, sc.seed, static_cast<double>(per_wind) * world.dt_s());
+  const bool has_wind = !sc.wind.mean_mps.isZero() || !sc.wind.gusts.empty() ||
+                        sc.wind.turbulence.kind != TurbulenceKind::kNone;
   // The built-in controllers fly on the estimator's output unless `estimator: truth`.
   std::unique_ptr<Estimator> estimator;
   if (sc.estimator == EstimatorType::kComplementary) {
@@ -188,7 +194,8 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
                   GeodeticPoint{sc.home.lat_deg, sc.home.lon_deg, sc.home.alt_m});
   for (const TimelineEntry& e : sc.timeline)
     if (e.command.kind == Command::Kind::kFault) faults.declare(*e.command.fault);
-  vehicle.setMotorFaultHook(&faults);
+  const bool any_faults = !faults.flagNames().empty();
+  if (any_faults) vehicle.setMotorFaultHook(&faults);
   std::vector<LogColumn> columns = logColumns();
   for (const std::string& flag : faults.flagNames()) columns.push_back({flag, 3});
 
@@ -202,6 +209,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   };
   Commander commander(event);
   FlightRecord record;
+  record.samples.reserve(static_cast<size_t>(sc.totalTicks() / per_metric + 2));
   RunReport report;
 
   const int64_t total = sc.totalTicks();
@@ -218,9 +226,21 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   Eigen::Vector3d v_before = sc.initial.v_WB_W;
 
   // The samples the flight software sees: the sensors' output after the sensor faults.
-  SensorSamples seen = sensors.update(0, vehicle.state());
-  faults.corruptSensors(0, &seen);
+  // Without sensor simulation the sample columns stay nan.
+  SensorSamples seen;
+  if (!sc.simulate_sensors) {
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    seen.imu.gyro_B_radps.setConstant(kNaN);
+    seen.imu.accel_B_mps2.setConstant(kNaN);
+    seen.mag.mag_B_gauss.setConstant(kNaN);
+    seen.baro.baro_alt_m = kNaN;
+    seen.gps.position = GeodeticPoint{kNaN, kNaN, kNaN};
+  } else {
+    seen = sensors.update(0, vehicle.state());
+    if (any_faults) faults.corruptSensors(0, &seen);
+  }
   const SensorSamples* samples = &seen;
+  BodyState current = vehicle.state();  // the state after the last step, read once per tick
   if (estimator) estimator->update(*samples);
   std::vector<double> row;
   PhaseTimes unused_phases;
@@ -229,7 +249,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   for (int64_t k = 0;; ++k) {
     now_s = static_cast<double>(k) * dt;
-    const BodyState truth = vehicle.state();
+    const BodyState truth = current;
     const Estimate estimate = estimator ? estimator->estimate() : truthEstimate(truth);
     const bool has_estimate = sc.estimator != EstimatorType::kNone;
 
@@ -343,19 +363,27 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         m.target_roll_rad = sp.roll_rad;
         m.target_pitch_rad = sp.pitch_rad;
       }
-      record.samples.push_back(m);
+      record.samples.push_back(std::move(m));
     }
     clock.lap(&phases.logging_s);
     if (k == total || (record.crash && sc.end_on_crash)) break;
 
     // 5.-6. Motors, forces, one Bullet step.
     v_before = truth.v_WB_W;
-    vehicle.setAirVelocity(wind.velocity(k, truth.p_WB, truth.v_WB_W));
+    if (has_wind && k % per_wind == 0)
+      vehicle.setAirVelocity(wind.velocity(k / per_wind, truth.p_WB, truth.v_WB_W));
     clock.lap(&phases.wind_s);
     world.step();
+    current = vehicle.state();
     clock.lap(&phases.physics_s);
-    seen = sensors.update(world.tick(), vehicle.state());
-    faults.corruptSensors(world.tick(), &seen);
+    if (sc.simulate_sensors) {
+      if (any_faults) {
+        seen = sensors.update(world.tick(), current);
+        faults.corruptSensors(world.tick(), &seen);
+      } else {
+        samples = &sensors.update(world.tick(), current);
+      }
+    }
     clock.lap(&phases.sensors_s);
     if (estimator) estimator->update(*samples);
     clock.lap(&phases.estimator_s);
@@ -363,7 +391,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     // 7. Contact: touchdown on its onset; a crash on a hard impact or a tilt beyond the limit.
     const bool in_contact = world.inContact(id);
     if (in_contact && !record.crash) {
-      const BodyState after = vehicle.state();
+      const BodyState& after = current;
       const double tilt_deg = radToDeg(tiltOf(after.q_WB));
       const double t_contact = world.time_s();
       if (!was_in_contact) {

@@ -437,6 +437,8 @@ ScenarioConfig parseScenario(const ConfigNode& root) {
   }
   const bool estimator_given = root.has("controller") && root.get("controller").has("estimator");
   if (s.controller == ControllerType::kOpenLoop && !estimator_given) s.estimator = EstimatorType::kNone;
+  s.simulate_sensors = s.controller != ControllerType::kOpenLoop || root.has("sensors") ||
+                       s.estimator == EstimatorType::kComplementary;
   s.end_on_crash = root.getBool("end_on_crash", true);
   readInitial(root, &s);
   readTimeline(root, &s);

@@ -85,6 +85,9 @@ struct ScenarioConfig {
   WorldConfig world;
   WindConfig wind;
   SensorsConfig sensors;  // the vehicle's, with the scenario's `sensors:` on top
+  // Whether the sensors are simulated: always with a flight controller; in open loop only
+  // when asked (a `sensors:` block or an estimator), since nothing else reads them.
+  bool simulate_sensors = true;
   Home home;
   double log_rate_hz = 100;
   ControllerType controller = ControllerType::kOpenLoop;

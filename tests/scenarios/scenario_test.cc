@@ -529,9 +529,10 @@ std::string firstColumns(const std::string& csv, size_t n) {
 }
 
 TEST(Runner, SeedChangesTheSensorNoiseButNotAnOpenLoopFlight) {
-  // GIVEN the open-loop hop flown with two seeds: sensors feed nothing back in open loop,
-  // THEN the truth and motor columns (the first 21) are identical, the noisy sensor
-  // columns are not; and with noise off the whole log is identical.
+  // GIVEN the open-loop hop flown with two seeds, its sensors asked for (open loop does not
+  // simulate them otherwise): they feed nothing back in open loop, THEN the truth and motor
+  // columns (the first 21) are identical, the noisy sensor columns are not; and with noise
+  // off the whole log is identical.
   TempDir dir;
   const std::string file = sourcePath("scenarios/open_loop_hop.yaml");
   RunOptions o;
@@ -540,8 +541,8 @@ TEST(Runner, SeedChangesTheSensorNoiseButNotAnOpenLoopFlight) {
     runScenario(loadScenario(file, sets), o);
     return readFile(dir.path() / name / "log.csv");
   };
-  const std::string a = run("s1", {"seed=1"});
-  const std::string b = run("s2", {"seed=12345"});
+  const std::string a = run("s1", {"seed=1", "sensors={}"});
+  const std::string b = run("s2", {"seed=12345", "sensors={}"});
   EXPECT_EQ(firstColumns(a, 21), firstColumns(b, 21));
   EXPECT_NE(a, b);
   EXPECT_EQ(run("q1", {"seed=1", "sensors.noise=false"}), run("q2", {"seed=12345", "sensors.noise=false"}));
