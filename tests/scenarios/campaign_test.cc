@@ -3,6 +3,8 @@
 // with the real binary (QUADSIM_BINARY): determinism across --jobs, shards + merge equal to
 // the unsharded run, exit codes, per-case folders.
 #include <gtest/gtest.h>
+
+#include "tests/test_support.h"
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -21,37 +23,9 @@
 namespace quadsim {
 namespace {
 namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    std::string templ = (fs::temp_directory_path() / "quadsim_campaign_test_XXXXXX").string();
-    if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = templ;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string str(const std::string& child) const { return (path_ / child).string(); }
-
- private:
-  fs::path path_;
-};
-
-std::string readFile(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const std::string& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+using test::readFile;
+using test::TempDir;
+using test::writeFile;
 
 // An open-loop iris hop of 2 s: the motors go to 0.8 at timeline[0].at_s. The later the
 // start, the lower the hop, so `max_altitude_m above 1.0` passes for early starts only.

@@ -2,6 +2,8 @@
 // (0 ok, 2 bad input, 3 runtime failure), messages on stderr, and the output files.
 // Runs the real binary (QUADSIM_BINARY) from the source tree with its output captured.
 #include <gtest/gtest.h>
+
+#include "tests/test_support.h"
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -15,38 +17,9 @@
 namespace quadsim {
 namespace {
 namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    std::string templ = (fs::temp_directory_path() / "quadsim_cli_test_XXXXXX").string();
-    if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = templ;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  std::string str(const std::string& child) const { return (path_ / child).string(); }
-
- private:
-  fs::path path_;
-};
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+using test::readFile;
+using test::TempDir;
+using test::writeFile;
 
 size_t countLines(const std::string& text) {
   size_t n = 0;

@@ -3,6 +3,8 @@
 // expectations (exit 1 and their messages), determinism (DESIGN.md §2), ideal sensors,
 // and the validation messages of the scenario keys these flights use.
 #include <gtest/gtest.h>
+
+#include "tests/test_support.h"
 #include <sys/wait.h>
 
 #include <cmath>
@@ -22,40 +24,9 @@
 namespace quadsim {
 namespace {
 namespace fs = std::filesystem;
-
-// A fresh, empty folder under the system temp dir, removed when the test ends.
-class TempDir {
- public:
-  TempDir() {
-    std::string templ = (fs::temp_directory_path() / "quadsim_flight_test_XXXXXX").string();
-    if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = templ;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  std::string str(const std::string& child) const { return (path_ / child).string(); }
-
- private:
-  fs::path path_;
-};
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void writeFile(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+using test::readFile;
+using test::TempDir;
+using test::writeFile;
 
 std::vector<std::string> splitLines(const std::string& text) {
   std::vector<std::string> lines;
