@@ -7,28 +7,12 @@
 #include <string_view>
 
 #include "engine/errors.h"
+#include "engine/noise.h"
 
 namespace quadsim {
 namespace {
 
 // FNV-1a, 64 bit (Fowler, Noll, Vo): a stable hash of a component name.
-uint64_t fnv1a64(std::string_view text) {
-  uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
-// splitmix64 finaliser (Steele, Lea, Flood 2014): spreads nearby seeds apart.
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 std::string num(double v) {
   std::ostringstream s;
   s << v;
@@ -120,7 +104,7 @@ Eigen::Vector3d gustVelocity_W(const std::vector<GustConfig>& gusts, double t_s)
 }
 
 uint64_t windTurbulenceSeed(uint64_t scenario_seed) {
-  return splitmix64(scenario_seed ^ fnv1a64("wind.turbulence"));
+  return componentSeed(scenario_seed, "wind.turbulence");
 }
 
 Eigen::Matrix3d meanWindAxes_R_WT(const Eigen::Vector3d& mean_mps) {

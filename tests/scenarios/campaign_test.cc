@@ -26,6 +26,9 @@ namespace fs = std::filesystem;
 using test::readFile;
 using test::TempDir;
 using test::writeFile;
+using test::quadsim;
+using test::Result;
+using test::shellQuote;
 
 // An open-loop iris hop of 2 s: the motors go to 0.8 at timeline[0].at_s. The later the
 // start, the lower the hop, so `max_altitude_m above 1.0` passes for early starts only.
@@ -69,34 +72,6 @@ std::string planError(const PlanDir& d) {
     return e.what();
   }
   return "(no error)";
-}
-
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs `quadsim ARGS...` from the source tree (where it finds vehicles/).
-Result quadsim(const std::vector<std::string>& args) {
-  TempDir capture;
-  std::string cmd = "cd ";
-  cmd.append(shellQuote(QUADSIM_SOURCE_DIR)).append(" && ").append(shellQuote(QUADSIM_BINARY));
-  for (const std::string& a : args) cmd.append(" ").append(shellQuote(a));
-  cmd.append(" >").append(shellQuote(capture.str("out")));
-  cmd.append(" 2>").append(shellQuote(capture.str("err")));
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = readFile(capture.str("out"));
-  r.err = readFile(capture.str("err"));
-  return r;
 }
 
 // The metric names as the unknown-metric message lists them.

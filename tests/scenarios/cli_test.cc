@@ -20,42 +20,14 @@ namespace fs = std::filesystem;
 using test::readFile;
 using test::TempDir;
 using test::writeFile;
+using test::quadsim;
+using test::Result;
+using test::shellQuote;
 
 size_t countLines(const std::string& text) {
   size_t n = 0;
   for (char c : text) n += c == '\n';
   return n;
-}
-
-// Single-quotes an argument for /bin/sh.
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs `quadsim ARGS...` with the source tree as working directory, so that relative
-// paths like scenarios/open_loop_hop.yaml name the shipped files.
-Result quadsim(const std::vector<std::string>& args) {
-  TempDir capture;
-  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
-  std::string cmd = "cd ";
-  cmd.append(shellQuote(QUADSIM_SOURCE_DIR)).append(" && ").append(shellQuote(QUADSIM_BINARY));
-  for (const std::string& a : args) cmd.append(" ").append(shellQuote(a));
-  cmd.append(" >").append(shellQuote(capture.str("out")));
-  cmd.append(" 2>").append(shellQuote(capture.str("err")));
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = readFile(capture.path() / "out");
-  r.err = readFile(capture.path() / "err");
-  return r;
 }
 
 bool contains(const std::string& text, const std::string& part) {

@@ -27,6 +27,9 @@ namespace fs = std::filesystem;
 using test::readFile;
 using test::TempDir;
 using test::writeFile;
+using test::quadsim;
+using test::Result;
+using test::shellQuote;
 
 std::vector<std::string> splitLines(const std::string& text) {
   std::vector<std::string> lines;
@@ -355,35 +358,6 @@ TEST(FlightWhen, SpeedAboveAltitudeBelowAndAfterCrashInFreeFall) {
 }
 
 // ------------------------------------------------------------ failed expectations (binary)
-
-std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs `quadsim ARGS...` from the source tree with stdout and stderr captured.
-Result quadsim(const std::vector<std::string>& args) {
-  TempDir capture;
-  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
-  std::string cmd = "cd ";
-  cmd.append(shellQuote(QUADSIM_SOURCE_DIR)).append(" && ").append(shellQuote(QUADSIM_BINARY));
-  for (const std::string& a : args) cmd.append(" ").append(shellQuote(a));
-  cmd.append(" >").append(shellQuote(capture.str("out")));
-  cmd.append(" 2>").append(shellQuote(capture.str("err")));
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = readFile(capture.path() / "out");
-  r.err = readFile(capture.path() / "err");
-  return r;
-}
 
 TEST(FlightExpect, ImpossibleExpectationsExit1NamingLineMetricValueAndMargin) {
   // GIVEN an iris taking off to 10 m, expected to reach 100 m within 10 s and to hold its
