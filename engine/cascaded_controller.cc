@@ -273,7 +273,7 @@ void CascadedController::mixOut(double thrust_N, const Eigen::Vector3d& w_sp_B,
   // Euler's equation: tau = I dw/dt + w x I w.
   const Eigen::Vector3d tau_B = I_B_ * alpha + w.cross(I_B_ * w);
 
-  const Eigen::VectorXd f = mixer_.allocate(thrust_N, tau_B);
+  const RotorVector f = mixer_.allocate(thrust_N, tau_B);
   const Eigen::Vector4d got = mixer_.allocation() * f;
   // What the mixer could not deliver, with its sign, for the integrators' anti-windup.
   for (int i = 0; i < 3; ++i) {

@@ -12,7 +12,7 @@ namespace {
 
 // Largest g in [0, 1] such that base + g * delta stays within [0, f_max] per element,
 // assuming base already does.
-double largestFittingScale(const Eigen::VectorXd& base, const Eigen::VectorXd& delta,
+double largestFittingScale(const RotorVector& base, const RotorVector& delta,
                            const Eigen::VectorXd& f_max) {
   double g = 1.0;
   for (Eigen::Index i = 0; i < base.size(); ++i) {
@@ -23,7 +23,7 @@ double largestFittingScale(const Eigen::VectorXd& base, const Eigen::VectorXd& d
 }
 
 // The interval of c for which f + c u stays within [0, f_max]; empty when lo > hi.
-void collectiveRange(const Eigen::VectorXd& f, const Eigen::VectorXd& u,
+void collectiveRange(const RotorVector& f, const RotorVector& u,
                      const Eigen::VectorXd& f_max, double* lo, double* hi) {
   *lo = -std::numeric_limits<double>::infinity();
   *hi = std::numeric_limits<double>::infinity();
@@ -45,6 +45,9 @@ void collectiveRange(const Eigen::VectorXd& f, const Eigen::VectorXd& u,
 
 Mixer::Mixer(const VehicleConfig& vehicle) {
   const size_t n = vehicle.rotors.size();
+  if (n > static_cast<size_t>(kMaxRotors))
+    throw std::invalid_argument("vehicle " + vehicle.name + ": " + std::to_string(n) +
+                                " rotors, at most " + std::to_string(kMaxRotors));
   B_.resize(4, static_cast<Eigen::Index>(n));
   f_max_.resize(static_cast<Eigen::Index>(n));
   for (size_t i = 0; i < n; ++i) {
@@ -101,13 +104,13 @@ bool Mixer::setAvailable(const std::vector<bool>& available) {
 
 double Mixer::maxCollectiveThrust_N() const { return B_.row(0).dot(f_max_); }
 
-Eigen::VectorXd Mixer::allocate(double thrust_N, const Eigen::Vector3d& tau_B) const {
-  const Eigen::VectorXd u = B3_pinv_.col(0);  // rotor thrusts per newton of collective
-  const Eigen::VectorXd f_rp = B3_pinv_.col(1) * tau_B.x() + B3_pinv_.col(2) * tau_B.y();
+RotorVector Mixer::allocate(double thrust_N, const Eigen::Vector3d& tau_B) const {
+  const RotorVector u = B3_pinv_.col(0);  // rotor thrusts per newton of collective
+  const RotorVector f_rp = B3_pinv_.col(1) * tau_B.x() + B3_pinv_.col(2) * tau_B.y();
 
   // 1. Collective + roll/pitch: shift the collective as little as possible; if no shift
   //    fits, shrink roll/pitch until one does (bisection on the scale).
-  Eigen::VectorXd f = u * thrust_N + f_rp;
+  RotorVector f = u * thrust_N + f_rp;
   double lo = 0, hi = 0;
   collectiveRange(f, u, f_max_, &lo, &hi);
   if (lo > hi) {
@@ -127,7 +130,7 @@ Eigen::VectorXd Mixer::allocate(double thrust_N, const Eigen::Vector3d& tau_B) c
   //    cancels the yaw torque the thrust distribution itself makes (asymmetric frames).
   if (yaw_gain_ > 0) {
     const double yaw_now = B_.row(3).dot(f);
-    const Eigen::VectorXd f_yaw = yaw_null_ * ((tau_B.z() - yaw_now) / yaw_gain_);
+    const RotorVector f_yaw = yaw_null_ * ((tau_B.z() - yaw_now) / yaw_gain_);
     f += largestFittingScale(f, f_yaw, f_max_) * f_yaw;
   }
   return f.cwiseMax(0.0).cwiseMin(f_max_);
@@ -146,10 +149,16 @@ double Mixer::throttleForThrust(size_t i, double f_N) const {
 }
 
 std::vector<double> Mixer::mix(double thrust_N, const Eigen::Vector3d& tau_B) const {
-  const Eigen::VectorXd f = allocate(thrust_N, tau_B);
-  std::vector<double> sigma(static_cast<size_t>(f.size()));
-  for (size_t i = 0; i < sigma.size(); ++i) sigma[i] = throttleForThrust(i, f[static_cast<Eigen::Index>(i)]);
+  std::vector<double> sigma;
+  mix(thrust_N, tau_B, &sigma);
   return sigma;
+}
+
+void Mixer::mix(double thrust_N, const Eigen::Vector3d& tau_B, std::vector<double>* sigma) const {
+  const RotorVector f = allocate(thrust_N, tau_B);
+  sigma->resize(static_cast<size_t>(f.size()));
+  for (size_t i = 0; i < sigma->size(); ++i)
+    (*sigma)[i] = throttleForThrust(i, f[static_cast<Eigen::Index>(i)]);
 }
 
 }  // namespace quadsim

@@ -9,6 +9,10 @@
 
 namespace quadsim {
 
+/// Per-rotor values with at most kMaxRotors entries, held without heap allocation (the
+/// mixer runs every controller tick).
+using RotorVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxRotors, 1>;
+
 class Mixer {
  public:
   /// Builds the 4 x N allocation matrix B with column i = [a_z; r x a - s kappa a] per unit
@@ -22,9 +26,11 @@ class Mixer {
   /// torque first (scaled down only if no collective thrust makes them fit), then the
   /// collective thrust (shifted as little as possible), then yaw torque (scaled down).
   std::vector<double> mix(double thrust_N, const Eigen::Vector3d& tau_B) const;
+  /// The same into *sigma (resized to the rotor count), for callers that reuse a buffer.
+  void mix(double thrust_N, const Eigen::Vector3d& tau_B, std::vector<double>* sigma) const;
 
   /// Rotor thrusts [N] for the same demand (what mix() converts to throttle).
-  Eigen::VectorXd allocate(double thrust_N, const Eigen::Vector3d& tau_B) const;
+  RotorVector allocate(double thrust_N, const Eigen::Vector3d& tau_B) const;
 
   /// Takes failed rotors out of the allocation (available[i] false): their columns are
   /// removed and the pseudo-inverse rebuilt over the rest. Returns false (and keeps the

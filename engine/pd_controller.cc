@@ -128,7 +128,7 @@ void PdController::update(const Setpoint& sp, const Estimate& est, std::vector<d
   u234_Nm_ = {c.roll_kp_Nmprad * (roll_ref_rad_ - rpy.x()) - c.roll_kd_Nmsprad * w.x(),
               c.pitch_kp_Nmprad * (pitch_ref_rad_ - rpy.y()) - c.pitch_kd_Nmsprad * w.y(),
               c.yaw_kp_Nmprad * wrapPi(sp.yaw_rad - rpy.z()) - c.yaw_kd_Nmsprad * w.z()};
-  *sigma = mixer_.mix(u1_N_, u234_Nm_);
+  mixer_.mix(u1_N_, u234_Nm_, sigma);
   vz_prev_mps_ = vz;
 }
 

@@ -67,6 +67,9 @@ struct ModelConfig {
   double scale = 1.0;
 };
 
+/// Most rotors one airframe may have (the mixer keeps its per-rotor vectors on the stack).
+inline constexpr int kMaxRotors = 16;
+
 struct VehicleConfig {
   std::string name;
   std::string source;  // where the numbers come from

@@ -169,6 +169,9 @@ VehicleConfig parseVehicle(const ConfigNode& root) {
 
   const ConfigNode rotors = root.require("rotors");
   if (rotors.size() == 0) rotors.fail("at least one rotor is needed");
+  if (rotors.size() > static_cast<size_t>(kMaxRotors))
+    rotors.fail(std::to_string(rotors.size()) + " rotors, at most " +
+                std::to_string(kMaxRotors));
   std::vector<std::string> rotor_keys = {"position_m", "spin", "axis_body"};
   rotor_keys.insert(rotor_keys.end(), kMotorKeys.begin(), kMotorKeys.end());
   for (size_t i = 0; i < rotors.size(); ++i) {

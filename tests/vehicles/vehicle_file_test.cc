@@ -323,6 +323,19 @@ TEST(VehicleBadInput, EmptyRotorList) {
             "vehicles/x.yaml:18: rotors: at least one rotor is needed");
 }
 
+TEST(VehicleBadInput, MoreRotorsThanTheMixerHolds) {
+  // 17 rotors in a flow list on line 18 (the mixer keeps at most 16 on the stack)
+  std::string list = "rotors: [";
+  for (int i = 0; i < 17; ++i) {
+    if (i) list += ", ";
+    list += "{position_m: [" + std::to_string(0.1 * std::cos(i)) + ", " +
+            std::to_string(0.1 * std::sin(i)) + ", 0], spin: " + (i % 2 ? "cw" : "ccw") + "}";
+  }
+  list += "]";
+  EXPECT_EQ(vehicleError(vehicleText({{18, list}, {19, ""}, {20, ""}, {21, ""}, {22, ""}})),
+            "vehicles/x.yaml:18: rotors: 17 rotors, at most 16");
+}
+
 TEST(VehicleBadInput, BadSpin) {
   EXPECT_EQ(vehicleError(vehicleText({{21, "  - {position_m: [0.13, 0.22, 0.02], spin: cc}"}})),
             "vehicles/x.yaml:21: rotors[2].spin: expected cw or ccw, got \"cc\"");
