@@ -10,24 +10,34 @@ void AxisKalmanFilter::reset(double p, double v, double b, double sigma_p, doubl
 
 void AxisKalmanFilter::predict(double a_in, double dt_s, const AxisKalmanNoise& noise) {
   const double dt = dt_s;
-  const double dt2 = dt * dt;
-  // x+ = F x + G a_in with a_true = a_in - b.
-  Eigen::Matrix3d F;
-  F << 1, dt, -0.5 * dt2,
-       0, 1, -dt,
-       0, 0, 1;
-  const Eigen::Vector3d G(0.5 * dt2, dt, 0);
-  x_ = F * x_ + G * a_in;
+  const double h = 0.5 * dt * dt;
+  // x+ = F x + G a_in with a_true = a_in - b:
+  //   F = [1 dt -h; 0 1 -dt; 0 0 1], G = [h; dt; 0], h = dt^2 / 2.
+  const double u = a_in - x_(2);
+  x_(0) += dt * x_(1) + h * u;
+  x_(1) += dt * u;
+  // P+ = F P F' + Q, written out for this F (it runs three times per IMU sample): first the
+  // rows M = F P, then the columns M F'. P stays symmetric, so only the upper half is formed.
+  const Eigen::Matrix3d& P = P_;
+  const double m00 = P(0, 0) + dt * P(1, 0) - h * P(2, 0);
+  const double m01 = P(0, 1) + dt * P(1, 1) - h * P(2, 1);
+  const double m02 = P(0, 2) + dt * P(1, 2) - h * P(2, 2);
+  const double m11 = P(1, 1) - dt * P(2, 1);
+  const double m12 = P(1, 2) - dt * P(2, 2);
+  const double m22 = P(2, 2);
   // Q: white acceleration of density q_a on (p, v) (Bar-Shalom eq. 6.2.2-12), and a random
   // walk of density q_b on b.
   const double qa = noise.accel_noise_mps2_rthz * noise.accel_noise_mps2_rthz;
   const double qb = noise.bias_rw_mps3_rthz * noise.bias_rw_mps3_rthz;
-  Eigen::Matrix3d Q = Eigen::Matrix3d::Zero();
-  Q(0, 0) = qa * dt2 * dt / 3;
-  Q(0, 1) = Q(1, 0) = qa * dt2 / 2;
-  Q(1, 1) = qa * dt;
-  Q(2, 2) = qb * dt;
-  P_ = F * P_ * F.transpose() + Q;
+  const double p00 = m00 + dt * m01 - h * m02 + qa * dt * h * (2.0 / 3.0);
+  const double p01 = m01 - dt * m02 + qa * h;
+  const double p02 = m02;
+  const double p11 = m11 - dt * m12 + qa * dt;
+  const double p12 = m12;
+  const double p22 = m22 + qb * dt;
+  P_ << p00, p01, p02,
+        p01, p11, p12,
+        p02, p12, p22;
 }
 
 void AxisKalmanFilter::updatePosition(double p_meas, double sigma_m) {

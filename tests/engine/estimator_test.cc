@@ -158,6 +158,34 @@ TEST(AxisKalmanFilter, PredictIntegratesAccelerationExactly) {
   EXPECT_NEAR(kf.b(), 0.5, 1e-12);
 }
 
+TEST(AxisKalmanFilter, CovariancePredictEqualsMatrixForm) {
+  // GIVEN a correlated covariance (from an update) and the discrete model written as
+  // matrices: F = [1 dt -dt^2/2; 0 1 -dt; 0 0 1], Q from Bar-Shalom eq. 6.2.2-12 plus the
+  // bias random walk
+  AxisKalmanFilter kf;
+  kf.reset(0.3, -0.2, 0.1, 1.5, 0.7, 0.2);
+  kf.updatePosition(1.0, 0.5);
+  kf.updateVelocity(0.4, 0.3);
+  const AxisKalmanNoise noise{0.3, 0.05};
+  const double dt = 0.02;
+  Eigen::Matrix3d F;
+  F << 1, dt, -0.5 * dt * dt, 0, 1, -dt, 0, 0, 1;
+  const double qa = noise.accel_noise_mps2_rthz * noise.accel_noise_mps2_rthz;
+  const double qb = noise.bias_rw_mps3_rthz * noise.bias_rw_mps3_rthz;
+  Eigen::Matrix3d Q = Eigen::Matrix3d::Zero();
+  Q(0, 0) = qa * dt * dt * dt / 3;
+  Q(0, 1) = Q(1, 0) = qa * dt * dt / 2;
+  Q(1, 1) = qa * dt;
+  Q(2, 2) = qb * dt;
+  const Eigen::Matrix3d expected = F * kf.P() * F.transpose() + Q;
+  const Eigen::Vector3d x_expected = F * kf.x() + Eigen::Vector3d(0.5 * dt * dt, dt, 0) * 2.5;
+  // WHEN the filter predicts one step with input 2.5
+  kf.predict(2.5, dt, noise);
+  // THEN state and covariance equal the matrix form
+  EXPECT_LT((kf.x() - x_expected).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((kf.P() - expected).cwiseAbs().maxCoeff(), 1e-14);
+}
+
 TEST(AxisKalmanFilter, ScalarUpdateMatchesClosedForm) {
   // GIVEN prior sigma_p 2, measurement sigma 1: gain 4 / 5, posterior variance 4 / 5
   AxisKalmanFilter kf;
