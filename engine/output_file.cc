@@ -42,13 +42,41 @@ void OutputFile::commit() {
                          std::strerror(errno));
 }
 
+namespace {
+
+// Writes v in decimal ending just before `end`, at least min_digits long (zero-padded), two
+// digits per step; returns the first character.
+char* writeDigits(unsigned long long v, int min_digits, char* end) {
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  char* p = end;
+  while (v >= 100) {
+    const unsigned pair = static_cast<unsigned>(v % 100);
+    v /= 100;
+    *--p = kPairs[2 * pair + 1];
+    *--p = kPairs[2 * pair];
+  }
+  if (v >= 10) {
+    *--p = kPairs[2 * v + 1];
+    *--p = kPairs[2 * v];
+  } else {
+    *--p = static_cast<char>('0' + v);
+  }
+  while (end - p < min_digits) *--p = '0';
+  return p;
+}
+
+}  // namespace
+
 void CsvRow::separator() {
   if (!text_.empty()) text_ += ',';
 }
 
 CsvRow& CsvRow::add(double value, int decimals) {
-  separator();
   if (!std::isfinite(value)) {
+    separator();
     text_ += std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
     return *this;
   }
@@ -60,22 +88,26 @@ CsvRow& CsvRow::add(double value, int decimals) {
     // decimal point put back, in one local buffer (several times cheaper than to_chars with
     // a precision). Zero, and values rounding to it, print unsigned.
     const long long units = std::llround(scaled);
-    unsigned long long mag = units < 0 ? 0ULL - static_cast<unsigned long long>(units)
-                                       : static_cast<unsigned long long>(units);
-    const int n = decimals;
+    const unsigned long long mag = units < 0 ? 0ULL - static_cast<unsigned long long>(units)
+                                             : static_cast<unsigned long long>(units);
+    static constexpr unsigned long long kPow10Int[] = {1,         10,         100,
+                                                        1000,      10000,      100000,
+                                                        1000000,   10000000,   100000000,
+                                                        1000000000};
     char* end = buf + sizeof buf;
     char* p = end;
-    int written = 0;
-    do {
-      *--p = static_cast<char>('0' + mag % 10);
-      mag /= 10;
-      if (++written == n) *--p = '.';
-    } while (mag != 0 || written < n);
-    if (written == n && n > 0) *--p = '0';  // "0.xxx": a leading zero before the point
+    if (decimals > 0) {
+      // The fraction as exactly `decimals` digits, then the point.
+      p = writeDigits(mag % kPow10Int[decimals], decimals, p);
+      *--p = '.';
+    }
+    p = writeDigits(mag / kPow10Int[decimals], 1, p);
     if (units < 0) *--p = '-';
+    if (!text_.empty()) *--p = ',';  // the separator goes in with the number: one append
     text_.append(p, static_cast<size_t>(end - p));
     return *this;
   }
+  separator();
   auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
   if (res.ec != std::errc()) {
     res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::scientific, decimals);

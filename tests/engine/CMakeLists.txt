@@ -10,4 +10,5 @@ quadsim_add_test_suite(engine_tests
   geodetic_test.cc
   sensors_test.cc
   wind_test.cc
+  output_file_test.cc
 )
