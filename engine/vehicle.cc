@@ -29,17 +29,20 @@ void Vehicle::setRotorSpeeds(std::span<const double> omega_radps) {
 }
 
 BodyState Vehicle::state() const {
+  if (state_valid_) return state_;
   const btRigidBody& b = *parts_.body;
   const btTransform& X_WP = b.getWorldTransform();
-  BodyState s;
+  BodyState& s = state_;
   s.p_WB = toEigen(X_WP.getOrigin());
   s.q_WB = (toEigen(X_WP.getRotation()) * parts_.q_BP.conjugate()).normalized();
   s.v_WB_W = toEigen(b.getLinearVelocity());
   s.w_WB_B = s.q_WB.conjugate() * toEigen(b.getAngularVelocity());
+  state_valid_ = true;
   return s;
 }
 
 void Vehicle::setState(const BodyState& s) {
+  state_valid_ = false;
   btRigidBody& b = *parts_.body;
   const Eigen::Quaterniond q_WP = s.q_WB.normalized() * parts_.q_BP;
   btTransform X_WP(toBt(q_WP), toBt(s.p_WB));

@@ -39,8 +39,12 @@ class Vehicle {
   void setMotorCommands(std::span<const double> sigma);
   void setRotorSpeeds(std::span<const double> omega_radps);
 
+  /// The state after the last step, computed from the Bullet body once and then reused
+  /// until the body changes (a step, setState or a mutable body() access).
   BodyState state() const;
   void setState(const BodyState& state);
+  /// Called by World after each step: the body has moved.
+  void invalidateState() { state_valid_ = false; }
 
   /// Velocity of the air at the vehicle, world ENU [m/s]; body drag acts on the velocity
   /// relative to it. Zero (still air) until set; holds until set again.
@@ -58,7 +62,11 @@ class Vehicle {
   /// The wrench applyForces() applied last, body frame, about the CoM (without gravity).
   const Wrench& lastWrench() const { return last_wrench_; }
 
-  btRigidBody& body() { return *parts_.body; }
+  btRigidBody& body() {
+    state_valid_ = false;  // the caller may move it
+    return *parts_.body;
+  }
+  const btRigidBody& body() const { return *parts_.body; }
 
  private:
   VehicleConfig config_;
@@ -67,6 +75,8 @@ class Vehicle {
   Wrench last_wrench_;
   Eigen::Vector3d v_air_W_ = Eigen::Vector3d::Zero();
   MotorFaultHook* motor_faults_ = nullptr;
+  mutable BodyState state_;
+  mutable bool state_valid_ = false;
 };
 
 }  // namespace quadsim

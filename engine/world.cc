@@ -3,6 +3,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <cmath>
+#include <utility>
 
 #include "engine/bullet_convert.h"
 #include "engine/errors.h"
@@ -63,7 +64,7 @@ size_t World::addVehicle(std::unique_ptr<Vehicle> vehicle) {
 }
 
 bool World::inContact(size_t i) const {
-  const btCollisionObject* body = &vehicles_.at(i)->body();
+  const btCollisionObject* body = &std::as_const(*vehicles_.at(i)).body();
   const int n = dispatcher_->getNumManifolds();
   for (int m = 0; m < n; ++m) {
     btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
@@ -84,6 +85,7 @@ void World::step() {
   // fixedTimeStep = dt and maxSubSteps = 1: exactly one internal step of dt per call.
   const int substeps = world_->stepSimulation(dt_s_, 1, dt_s_);
   QUADSIM_DEMAND(substeps == 1);
+  for (auto& v : vehicles_) v->invalidateState();
   ++tick_;
 }
 
