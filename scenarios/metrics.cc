@@ -119,7 +119,7 @@ const std::vector<std::string>& knownMetrics() {
       "overshoot_pct",    "settle_time_s",        "landing_speed_mps",
       "time_to_ground_s", "final_speed_mps",
       "max_yaw_rate_dps", "rms_accel_vibration_mps2", "max_estimate_position_error_m",
-      "max_estimate_altitude_error_m", "rms_estimate_attitude_error_deg",
+      "max_estimate_altitude_error_m", "rms_estimate_attitude_error_deg", "gps_fixes_dropped",
       // Per rotor, with the channel in place of <i>: mean_cmd0, mean_omega3_radps, ...
       "mean_cmd<i>", "mean_omega<i>_radps", "std_omega<i>_radps"};
   return names;
@@ -209,6 +209,18 @@ double computeMetric(const std::string& name, const FlightRecord& r, const Windo
     });
     if (name == "rms_estimate_attitude_error_deg") return n ? std::sqrt(ss / static_cast<double>(n)) : kNaN;
     return worst;
+  }
+  if (name == "gps_fixes_dropped") {
+    // Fixes dropped between the window's first and last samples (the whole flight without
+    // a window).
+    const MetricSample* first = nullptr;
+    const MetricSample* last = nullptr;
+    forSamples(r, w, false, [&](const MetricSample& s) {
+      if (!first) first = &s;
+      last = &s;
+    });
+    if (!last) return kNaN;
+    return static_cast<double>(last->gps_fixes_dropped - (w ? first->gps_fixes_dropped : 0));
   }
   if (name == "final_speed_mps") {
     const MetricSample* s = lastSample(r, w, false);

@@ -30,6 +30,7 @@ struct MetricSample {
   bool has_estimate = false;
   Eigen::Vector3d est_p_WB = Eigen::Vector3d::Zero();
   double est_attitude_error_rad = 0;                   // angle between estimate and truth
+  int gps_fixes_dropped = 0;  // GPS fixes the estimator has dropped so far (too old to replay)
   std::vector<double> cmd;                             // throttle commanded per channel
   std::vector<double> omega_radps;                     // rotor speed per channel
 };

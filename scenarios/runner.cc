@@ -352,6 +352,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       m.has_estimate = has_estimate;
       m.est_p_WB = estimate.p_WB;
       m.est_attitude_error_rad = estimate.q_WB.angularDistance(truth.q_WB);
+      if (estimator) m.gps_fixes_dropped = estimator->position().droppedSamples();
       m.cmd = commands;
       m.omega_radps.resize(vehicle.rotorCount());
       for (size_t i = 0; i < vehicle.rotorCount(); ++i) m.omega_radps[i] = vehicle.rotor(i).state().omega_radps;
