@@ -36,22 +36,61 @@ double NoiseSource::uniform() {
   return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
 }
 
+namespace {
+
+// Ziggurat for the standard normal (Marsaglia and Tsang, "The Ziggurat Method for Generating
+// Random Variables", J. Stat. Softw. 5(8), 2000), 128 layers of equal area V under
+// f(x) = exp(-x^2 / 2); R is where the base layer's tail begins. The base layer's uniform
+// and its index come from disjoint bits of one draw, and the wedge and tail tests use fresh
+// uniforms, as in Doornik, "An Improved Ziggurat Method to Generate Normal Random Samples"
+// (2005), which removes the correlation of the original's shared bits.
+constexpr int kZigLayers = 128;
+constexpr double kZigR = 3.442619855899;
+constexpr double kZigV = 9.91256303526217e-3;
+
+struct ZigguratTables {
+  double x[kZigLayers + 1];  // x[0] = V / f(R) (base width), x[1] = R, ..., x[128] = 0
+  double f[kZigLayers + 1];  // f(x[i])
+};
+
+const ZigguratTables& zigguratTables() {
+  static const ZigguratTables t = [] {
+    ZigguratTables z{};
+    const auto f = [](double x) { return std::exp(-0.5 * x * x); };
+    z.x[0] = kZigV / f(kZigR);
+    z.x[1] = kZigR;
+    for (int i = 1; i < kZigLayers - 1; ++i)
+      z.x[i + 1] = std::sqrt(-2 * std::log(kZigV / z.x[i] + f(z.x[i])));
+    z.x[kZigLayers] = 0;
+    for (int i = 0; i <= kZigLayers; ++i) z.f[i] = f(z.x[i]);
+    return z;
+  }();
+  return t;
+}
+
+}  // namespace
+
 double NoiseSource::normal() {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
+  const ZigguratTables& z = zigguratTables();
+  for (;;) {
+    const uint64_t bits = engine_();
+    const int i = static_cast<int>(bits & (kZigLayers - 1));                // bits 0..6
+    const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;     // bits 11..63
+    const double x = u * z.x[i];
+    // Inside the rectangle that lies wholly under the curve: most draws end here.
+    if (std::abs(x) < z.x[i + 1]) return x;
+    if (i == 0) {
+      // The tail beyond R, by Marsaglia's exponential rejection.
+      double a, b;
+      do {
+        a = -std::log(1.0 - uniform()) / kZigR;
+        b = -std::log(1.0 - uniform());
+      } while (2 * b < a * a);
+      return u < 0 ? -(kZigR + a) : kZigR + a;
+    }
+    // The wedge between this layer's rectangle and the curve.
+    if (z.f[i] + uniform() * (z.f[i + 1] - z.f[i]) < std::exp(-0.5 * x * x)) return x;
   }
-  // Marsaglia polar method: a point uniform in the unit disc gives two normals.
-  double u, v, s;
-  do {
-    u = 2 * uniform() - 1;
-    v = 2 * uniform() - 1;
-    s = u * u + v * v;
-  } while (s >= 1 || s == 0);
-  const double k = std::sqrt(-2 * std::log(s) / s);
-  spare_ = v * k;
-  has_spare_ = true;
-  return u * k;
 }
 
 Eigen::Vector3d NoiseSource::gaussian3(const Eigen::Vector3d& sigma) {

@@ -21,10 +21,10 @@ uint64_t splitmix64(uint64_t x);
 /// Seed of component `name` in a run with `scenario_seed`: splitmix64(seed ^ fnv1a64(name)).
 uint64_t componentSeed(uint64_t scenario_seed, std::string_view name);
 
-/// A component's own random stream. Normal deviates come from Marsaglia's polar method over
-/// 53-bit uniforms taken from std::mt19937_64 (whose output the standard fixes), not from
-/// std::normal_distribution (whose algorithm is left to the library), so a stream is the
-/// same with any standard library.
+/// A component's own random stream. Normal deviates come from a ziggurat (noise.cc) over
+/// std::mt19937_64 (whose output the standard fixes), not from std::normal_distribution
+/// (whose algorithm is left to the library), so a stream is the same with any standard
+/// library.
 class NoiseSource {
  public:
   NoiseSource(uint64_t scenario_seed, std::string name);
@@ -46,8 +46,6 @@ class NoiseSource {
   std::string name_;
   uint64_t seed_;
   std::mt19937_64 engine_;
-  bool has_spare_ = false;
-  double spare_ = 0;
 };
 
 /// Error figures of one sensor axis, in the unit u of the signal (rad/s for a gyro, m/s^2

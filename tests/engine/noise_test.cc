@@ -61,6 +61,32 @@ TEST(NoiseSource, NormalHasUnitVariance) {
   EXPECT_NEAR(st.std, 1, 0.01);
 }
 
+TEST(NoiseSource, NormalFollowsTheGaussianCdfIntoTheTails) {
+  // GIVEN 10^6 draws, WHEN counted below points of the body, the ziggurat's layer edges
+  // (0.2, 3.44 = where its tail starts) and deep in the tail
+  NoiseSource s(3, "cdf");
+  constexpr int kN = 1000000;
+  const std::vector<double> points = {-4.0, -3.442619855899, -2.5, -1.0, -0.2, 0.0,
+                                      0.2,  0.7,             1.5,  3.0,  3.442619855899, 4.0};
+  std::vector<int> below(points.size(), 0);
+  double m3 = 0, m4 = 0;
+  for (int k = 0; k < kN; ++k) {
+    const double x = s.normal();
+    m3 += x * x * x;
+    m4 += x * x * x * x;
+    for (size_t j = 0; j < points.size(); ++j) below[j] += x < points[j];
+  }
+  // THEN each fraction is the normal CDF within 5 binomial standard errors
+  for (size_t j = 0; j < points.size(); ++j) {
+    const double phi = 0.5 * std::erfc(-points[j] / std::sqrt(2.0));
+    const double se = std::sqrt(phi * (1 - phi) / kN);
+    EXPECT_NEAR(static_cast<double>(below[j]) / kN, phi, 5 * se + 1e-7) << "at " << points[j];
+  }
+  // and third moment 0, fourth moment 3 (standard errors sqrt(6/N), sqrt(96/N))
+  EXPECT_NEAR(m3 / kN, 0.0, 5 * std::sqrt(6.0 / kN));
+  EXPECT_NEAR(m4 / kN, 3.0, 5 * std::sqrt(96.0 / kN));
+}
+
 TEST(NoiseWhite, SampleStdIsDensityOverRootDt) {
   // GIVEN the ADIS16448 gyro density at 1 kHz: sigma = 3.3948e-4 / sqrt(1e-3) = 1.0735e-2
   AxisNoiseConfig a;
