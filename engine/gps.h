@@ -15,21 +15,19 @@
 
 namespace quadsim {
 
-/// Defaults: PX4 Gazebo classic iris GPS (shared/reference/sensors.md, GPS row): 5 Hz,
-/// 120 ms latency, white position noise (density xy 2e-4, z 4e-4 m/sqrt(Hz)), velocity noise
+/// Defaults: PX4 Gazebo classic iris GPS (shared/reference/sensors.md, GPS row): 120 ms
+/// latency, white position noise (density xy 2e-4, z 4e-4 m/sqrt(Hz)), velocity noise
 /// density xy 0.2, z 0.4 m/s/sqrt(Hz), a position bias with 60 s correlation. The page's bias
 /// random walk (xy 2.0, z 4.0 m/s/sqrt(Hz)) taken at face value with this discretisation
 /// (noise.h, biasStep: stationary sigma rw sqrt(tau / 2)) wanders 11 m horizontally and 22 m
 /// vertically, far beyond any real receiver; quadsim's default is assumed instead: xy 0.02,
 /// z 0.04, a stationary wander of 0.11 m and 0.22 m (a good single-band receiver over
 /// minutes). Raise pos_*.random_walk_per_s_rthz to model a poorer one.
-// Default rate: 5 Hz as the reference GPS, not DESIGN.md §2's 10 Hz: the velocity noise is a
-// density, so 10 Hz doubles the per-sample variance, and the estimator's GPS weights
-// (PositionFilterConfig) are fixed numbers tuned at 5 Hz; at 10 Hz takeoff_hover_land's
-// roll/pitch RMS rose from 0.53-0.61 to 0.65-0.74 deg. Derive those weights from this
-// config before moving the default.
+/// Rate: DESIGN.md §2's 10 Hz (the reference receiver runs at 5 Hz; either is allowed). The
+/// velocity noise is a density, so its per-sample sigma grows with the rate; the
+/// estimator's GPS weights follow it (PositionFilterConfig::setGpsWeights).
 struct GpsConfig {
-  double rate_hz = 5;       // 5..10 Hz
+  double rate_hz = 10;      // 5..10 Hz
   double latency_s = 0.120; // whole number of physics ticks
   AxisNoiseConfig pos_xy = {2e-4, 0.02, 60.0, 0.0};  // east and north [m]
   AxisNoiseConfig pos_z = {4e-4, 0.04, 60.0, 0.0};   // up [m]

@@ -1,5 +1,6 @@
 #include "engine/position_filter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
@@ -25,6 +26,14 @@ void PositionFilterConfig::validate() const {
   require(gps_vel_sigma_mps > 0, "gps_vel_sigma_mps", gps_vel_sigma_mps, "> 0");
   require(history_s > 0, "history_s", history_s, "> 0");
   require(initial_sigma_b_mps2 >= 0, "initial_sigma_b_mps2", initial_sigma_b_mps2, ">= 0");
+}
+
+void PositionFilterConfig::setGpsWeights(const GpsConfig& gps) {
+  constexpr double kRefRate_hz = 5.0;
+  constexpr double kPosSigmaAtRef_m = 0.05;
+  gps_pos_sigma_m = kPosSigmaAtRef_m * std::sqrt(gps.rate_hz / kRefRate_hz);
+  const double vel_density = std::max(gps.vel_xy.density_per_rthz, 1e-3);
+  gps_vel_sigma_mps = 1.1 * vel_density * std::sqrt(gps.rate_hz);
 }
 
 PositionFilter::PositionFilter(const PositionFilterConfig& config,

@@ -17,22 +17,30 @@
 #include <deque>
 
 #include "engine/axis_kalman_filter.h"
+#include "engine/gps.h"
 
 namespace quadsim {
 
-/// Defaults: GPS sigmas a little above the default receiver's (velocity 0.2 m/s/sqrt(Hz) at
-/// 5 Hz is 0.45 m/s; position white noise is sub-millimetre but its 60 s wander moves
-/// ~1 cm per sample, so 5 cm keeps that out of the velocity); acceleration figures cover
+/// Defaults: GPS sigmas a little above the default receiver's at its 10 Hz, as
+/// setGpsWeights gives them (velocity 0.2 m/s/sqrt(Hz) at 10 Hz is 0.63 m/s per sample;
+/// position white noise is sub-millimetre but the 60 s wander moves ~1 cm per sample, so
+/// 5 cm at 5 Hz, 7 cm at 10 Hz, keeps that out of the velocity); acceleration figures cover
 /// the IMU noise plus attitude error times g.
 struct PositionFilterConfig {
   AxisKalmanNoise noise = {0.08, 0.02};
-  double gps_pos_sigma_m = 0.05;
-  double gps_vel_sigma_mps = 0.5;
+  double gps_pos_sigma_m = 0.05 * 1.4142135623730951;  // setGpsWeights at 10 Hz
+  double gps_vel_sigma_mps = 1.1 * 0.2 * 3.1622776601683795;
   double history_s = 0.5;             // longest GPS latency the replay covers
   double initial_sigma_b_mps2 = 0.2;  // acceleration error at the first fix
 
   /// Throws std::invalid_argument naming the field when a value is out of range.
   void validate() const;
+
+  /// The GPS weights for a receiver: velocity sigma = 1.1 x its velocity density x
+  /// sqrt(rate) (the per-sample sigma, with a margin); position sigma 5 cm at 5 Hz, scaled by
+  /// sqrt(rate / 5 Hz) so that the position information per second, and so the filter's
+  /// bandwidth, is the same at any rate (the defaults above are this at 5 Hz).
+  void setGpsWeights(const GpsConfig& gps);
 };
 
 class PositionFilter {

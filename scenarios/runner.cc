@@ -186,6 +186,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     EstimatorConfig ec;
     ec.initial_p_WB = sc.initial.p_WB;
     ec.attitude.drag_per_s = (sc.vehicle.drag_linear_Nspm.head<2>() / sc.vehicle.mass_kg).eval();
+    ec.position.setGpsWeights(sc.sensors.gps);
     estimator = std::make_unique<Estimator>(ec, sensor_context, sc.sensors.mag.field);
   }
 

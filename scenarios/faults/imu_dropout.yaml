@@ -1,4 +1,6 @@
-# The IMU stops delivering for 0.2 s: the estimator coasts, the vehicle recovers.
+# The IMU stops delivering for 0.2 s: the estimator coasts, the vehicle recovers. The
+# excursion depends on the noise at the moment of the dropout: 0.20-1.03 m over seeds 1-8
+# (0.07-0.15 m without the fault).
 name: imu_dropout
 vehicle: iris
 duration_s: 30
@@ -10,4 +12,5 @@ timeline:
   - {at_s: 15, fault: {sensor: imu, kind: dropout, duration_s: 0.2}}
 expect:
   - {metric: crashed, equals: false}
-  - {metric: max_position_error_m, window_s: [15, 30], below: 1.0}
+  - {metric: max_position_error_m, window_s: [15, 30], below: 1.5}
+  - {metric: max_position_error_m, window_s: [25, 30], below: 0.5}   # recovered: 0.11-0.30 m

@@ -316,7 +316,11 @@ TEST(PositionFilter, TracksPositionStepThroughLatency) {
   // GIVEN a GPS with 120 ms latency and a true position that steps by 1 m east at t = 2 s
   // (the accelerations not seen by the IMU: the worst case for the filter)
   const double dt = 1e-3;
-  PositionFilter f(PositionFilterConfig{}, Eigen::Vector2d::Zero(), dt);
+  GpsConfig receiver;
+  receiver.rate_hz = 5;  // fixes every 200 ticks below
+  PositionFilterConfig config;
+  config.setGpsWeights(receiver);
+  PositionFilter f(config, Eigen::Vector2d::Zero(), dt);
   auto truth = [](int64_t k) { return Eigen::Vector2d(k >= 2000 ? 1.0 : 0.0, 0.0); };
   EXPECT_FALSE(f.hasFix());
   double p_at_first_fix = 1e9;
@@ -335,6 +339,25 @@ TEST(PositionFilter, TracksPositionStepThroughLatency) {
   EXPECT_NEAR(f.p_xy().x(), 1.0, 0.01);
   EXPECT_NEAR(f.p_xy().y(), 0.0, 1e-6);
   EXPECT_EQ(f.droppedSamples(), 0);
+}
+
+TEST(PositionFilter, GpsWeightsFollowTheReceiver) {
+  // GIVEN the default receiver (velocity density 0.2 m/s/sqrt(Hz)) at 5 and at 10 Hz
+  GpsConfig gps;
+  PositionFilterConfig c;
+  gps.rate_hz = 5;
+  c.setGpsWeights(gps);
+  // THEN velocity sigma = 1.1 x the per-sample sigma 0.2 sqrt(5), position 5 cm
+  EXPECT_NEAR(c.gps_vel_sigma_mps, 1.1 * 0.2 * std::sqrt(5.0), 1e-12);
+  EXPECT_NEAR(c.gps_pos_sigma_m, 0.05, 1e-12);
+  // AND at 10 Hz the position variance doubles (the same information per second); the
+  // defaults are the default receiver's weights
+  gps.rate_hz = 10;
+  c.setGpsWeights(gps);
+  EXPECT_NEAR(c.gps_pos_sigma_m * c.gps_pos_sigma_m, 2 * 0.05 * 0.05, 1e-12);
+  EXPECT_NEAR(c.gps_pos_sigma_m, PositionFilterConfig{}.gps_pos_sigma_m, 1e-12);
+  EXPECT_NEAR(c.gps_vel_sigma_mps, PositionFilterConfig{}.gps_vel_sigma_mps, 1e-12);
+  EXPECT_EQ(GpsConfig{}.rate_hz, 10);
 }
 
 TEST(PositionFilter, RejectsBadConfig) {

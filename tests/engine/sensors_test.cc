@@ -298,7 +298,9 @@ TEST(GpsGeodesy, HomeAndOffsetsAndNedVelocity) {
 
 TEST(GpsLatency, StepInPositionShowsUpExactlyLatencyLater) {
   // GIVEN 5 Hz (period 200 ticks), 120 ms latency (120 ticks), a 5 m east step at tick 880
-  Gps gps(perfectSensors().gps, context());
+  GpsConfig c = perfectSensors().gps;
+  c.rate_hz = 5;
+  Gps gps(c, context());
   ASSERT_EQ(gps.periodTicks(), 200);
   ASSERT_EQ(gps.latencyTicks(), 120);
   GpsSample s;
@@ -395,7 +397,7 @@ TEST(SensorDeterminism, SameSeedGivesIdenticalStreams) {
   EXPECT_EQ(a.imu.size(), 3000u * 6);
   EXPECT_EQ(a.baro.size(), 150u);
   EXPECT_EQ(a.mag.size(), 300u * 3);
-  EXPECT_EQ(a.gps.size(), 14u * 3);  // ticks 200..2800 (first at 200, measuring tick 80)
+  EXPECT_EQ(a.gps.size(), 28u * 3);  // 10 Hz: ticks 200..2900 (the first after the 120 ms latency)
 }
 
 TEST(SensorDeterminism, DifferentSeedOrPrefixGivesDifferentStreams) {
@@ -412,10 +414,10 @@ TEST(SensorDeterminism, DifferentSeedOrPrefixGivesDifferentStreams) {
 }
 
 TEST(SensorDeterminism, OneSensorsChangeLeavesTheOthersStreamsAlone) {
-  // GIVEN the same seed; WHEN the GPS runs at 10 Hz instead of 5 and the barometer is
+  // GIVEN the same seed; WHEN the GPS runs at 5 Hz instead of 10 and the barometer is
   // noisier, THEN the IMU and magnetometer streams are bit-identical.
   SensorsConfig changed;
-  changed.gps.rate_hz = 10;
+  changed.gps.rate_hz = 5;
   changed.baro.noise_rms_Pa = 3;
   const Streams a = run(SensorsConfig{}, context(7), 3000);
   const Streams b = run(changed, context(7), 3000);
@@ -435,13 +437,13 @@ TEST(SensorSuite, FreshFlagsFollowEachRate) {
     mag += s.mag.fresh;
     gps += s.gps.fresh;
     if (s.gps.fresh) {
-      EXPECT_EQ(s.gps.tick % 200, 0);
+      EXPECT_EQ(s.gps.tick % 100, 0);
     }
   }
   EXPECT_EQ(imu, 10000);
   EXPECT_EQ(baro, 500);
   EXPECT_EQ(mag, 1000);
-  EXPECT_EQ(gps, 49);  // ticks 200, 400, ..., 9800
+  EXPECT_EQ(gps, 98);  // 10 Hz: ticks 200, 300, ..., 9900 (none before the 120 ms latency)
 }
 
 }  // namespace
