@@ -5,13 +5,15 @@ add_library(quadsim_scenarios
   metrics.cc
   progress.cc
   progress_bar.cc
+  replay.cc
   runner.cc
   scenario.cc
+  tick_hooks.cc
 )
 target_include_directories(quadsim_scenarios PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadsim_scenarios
-  PUBLIC quadsim_faults quadsim_vehicles quadsim_engine
-  PRIVATE nlohmann_json::nlohmann_json quadsim_warnings)
+  PUBLIC quadsim_faults quadsim_vehicles quadsim_engine quadsim_realtime nlohmann_json::nlohmann_json
+  PRIVATE quadsim_warnings)
 
 add_executable(quadsim main.cc)
 target_link_libraries(quadsim PRIVATE quadsim_scenarios Boost::program_options quadsim_warnings)

@@ -2,7 +2,9 @@
 // failed, 2 bad input, 3 runtime failure.
 #include <boost/program_options.hpp>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -11,6 +13,7 @@
 #include "engine/config_node.h"
 #include "engine/errors.h"
 #include "scenarios/campaign.h"
+#include "scenarios/replay.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "vehicles/vehicle_file.h"
@@ -35,6 +38,8 @@ const char* kUsage =
     "  list WHAT         list shipped vehicles or scenarios\n"
     "  campaign PLAN     run a matrix of scenarios x fault values x seeds in parallel\n"
     "  campaign merge DIR...  join the outputs of sharded campaign runs\n"
+    "  replay LOG        play a recorded log.csv to FlightGear in real time\n"
+    "  replay-sticks LOG turn a log's recorded stick input into a scenario that re-flies it\n"
     "\n"
     "`quadsim VERB --help` describes a verb. Exit codes: 0 ok, 1 an expectation failed,\n"
     "2 bad input (the message names file, line and key), 3 runtime failure.\n";
@@ -56,6 +61,15 @@ Parsed parseVerb(const std::vector<std::string>& args, const po::options_descrip
   return p;
 }
 
+// The real-time figures of a paced run, as the xPC rig's target screen showed them.
+void printPacing(const PacingStats& p, double real_time_factor) {
+  std::printf("real time x%g: %lld of %lld ticks missed their deadline, TET mean %.1f us, p99 %.1f us, "
+              "max %.1f us, CPU use %.1f %% of the %.0f us period, real-time factor %.3f\n",
+              p.speed, static_cast<long long>(p.missed_ticks), static_cast<long long>(p.ticks),
+              p.tet_mean_s * 1e6, p.tet_p99_s * 1e6, p.tet_max_s * 1e6, p.cpu_use_pct, p.period_s * 1e6,
+              real_time_factor);
+}
+
 int runVerb(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: quadsim run SCENARIO [options]\n\n"
@@ -69,7 +83,13 @@ int runVerb(const std::vector<std::string>& args) {
       "seed", po::value<std::string>(), "override the scenario's seed")(
       "set", po::value<std::vector<std::string>>()->composing(),
       "override a scenario value: --set duration_s=5 --set initial.position_m=[0,0,10]; "
-      "repeatable")("quiet,q", "no progress line, no result line");
+      "repeatable")("quiet,q", "no progress line, no result line")(
+      "realtime", "pace the ticks to the wall clock; summary.json reports missed ticks and TET")(
+      "speed", po::value<double>(), "with --realtime: wall clock runs at sim time / X (default 1)")(
+      "flightgear", po::value<std::string>(),
+      "stream FlightGear native-fdm packets to host:port (30 Hz unless the scenario's outputs say)")(
+      "joystick", po::value<std::string>(),
+      "with --realtime: a pilot's joystick (/dev/input/jsN) drives the sticks; axes in `pilot:`");
   po::options_description hidden;
   hidden.add_options()("scenario", po::value<std::string>());
   po::options_description all;
@@ -98,7 +118,16 @@ int runVerb(const std::vector<std::string>& args) {
   ro.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>() : "runs/" + sc.name;
   const bool quiet = p.vm.count("quiet") > 0;
   ro.progress = !quiet;
+  ro.realtime.realtime = p.vm.count("realtime") > 0;
+  if (p.vm.count("speed")) {
+    if (!ro.realtime.realtime) throw InputError("--speed", 0, "", "needs --realtime");
+    ro.realtime.speed = p.vm["speed"].as<double>();
+    if (!(ro.realtime.speed > 0)) throw InputError("--speed", 0, "", "must be positive");
+  }
+  if (p.vm.count("flightgear")) ro.realtime.flightgear = p.vm["flightgear"].as<std::string>();
+  if (p.vm.count("joystick")) ro.realtime.joystick = p.vm["joystick"].as<std::string>();
   const RunReport r = runScenario(sc, ro);
+  if (r.pacing && !quiet) printPacing(*r.pacing, r.real_time_factor);
   if (r.exit_code == kExitExpectation) {
     for (const std::string& m : r.failed_expectations) std::cerr << m << "\n";
     std::cerr << "quadsim run: " << file << ": " << r.failed_expectations.size()
@@ -340,6 +369,88 @@ int campaignVerb(const std::vector<std::string>& args) {
   return r.exit_code;
 }
 
+int replayVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim replay LOG.csv --flightgear HOST:PORT [options]\n\n"
+      "Plays a recorded flight (a run's log.csv) to FlightGear as native-fdm packets, paced to\n"
+      "the log's t_s / speed. The geodetic origin is the \"home\" of the summary.json beside\n"
+      "the log unless --home gives it. Exits 2 on bad input.\n\noptions");
+  opts.add_options()("help,h", "show this help")("flightgear", po::value<std::string>(),
+                                                 "where FlightGear listens (required)")(
+      "speed", po::value<double>(), "wall clock runs at log time / X (default 1)")(
+      "rate-hz", po::value<double>(), "packets per second of log time (default 30)")(
+      "home", po::value<std::string>(), "LAT,LON,ALT in degrees and metres")("quiet,q", "no result line");
+  po::options_description hidden;
+  hidden.add_options()("log", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  const Parsed p = parseVerb(args, all, "log", 1);
+  if (p.help) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!p.vm.count("log") || !p.vm.count("flightgear")) {
+    std::cerr << "quadsim replay: needs LOG and --flightgear HOST:PORT (see quadsim replay --help)\n";
+    return kExitBadInput;
+  }
+  ReplayOptions o;
+  o.log_path = p.vm["log"].as<std::string>();
+  o.flightgear = p.vm["flightgear"].as<std::string>();
+  if (p.vm.count("speed")) o.speed = p.vm["speed"].as<double>();
+  if (!(o.speed > 0)) throw InputError("--speed", 0, "", "must be positive");
+  if (p.vm.count("rate-hz")) o.rate_hz = p.vm["rate-hz"].as<double>();
+  if (!(o.rate_hz > 0)) throw InputError("--rate-hz", 0, "", "must be positive");
+  if (p.vm.count("home")) {
+    const std::string h = p.vm["home"].as<std::string>();
+    GeodeticPoint g;
+    char tail = 0;
+    if (std::sscanf(h.c_str(), "%lf,%lf,%lf%c", &g.lat_deg, &g.lon_deg, &g.alt_m, &tail) != 3 ||
+        std::abs(g.lat_deg) > 90 || std::abs(g.lon_deg) > 180)
+      throw InputError("--home", 0, "", "expected LAT,LON,ALT (degrees, metres), got \"" + h + "\"");
+    o.home = g;
+  }
+  const ReplayReport r = replayLog(o);
+  if (!p.vm.count("quiet"))
+    std::printf("replayed %.2f s of %s in %.3f s wall: %lld packets to %s (%lld refused)\n", r.duration_s,
+                o.log_path.c_str(), r.pacing.wall_s, static_cast<long long>(r.packets), o.flightgear.c_str(),
+                static_cast<long long>(r.send_failures));
+  return kExitOk;
+}
+
+int replaySticksVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim replay-sticks LOG.csv --out SCENARIO.yaml [--scenario FILE]\n\n"
+      "Writes a scenario that re-flies the stick input recorded in LOG.csv (its stick_*_deg\n"
+      "columns, present when a run had sticks or a joystick): the scenario it was flown from\n"
+      "(summary.json's scenario_file and seed, or --scenario FILE) with its own sticks entries\n"
+      "replaced by one {at_s, sticks} entry per change. Run without a joystick, it reproduces\n"
+      "the flight's log.csv byte for byte (--set overrides of the original run are not known:\n"
+      "pass them again).\n\noptions");
+  opts.add_options()("help,h", "show this help")("out,o", po::value<std::string>(), "scenario file to write (required)")(
+      "scenario", po::value<std::string>(), "the scenario the log was flown from");
+  po::options_description hidden;
+  hidden.add_options()("log", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  const Parsed p = parseVerb(args, all, "log", 1);
+  if (p.help) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!p.vm.count("log") || !p.vm.count("out")) {
+    std::cerr << "quadsim replay-sticks: needs LOG and --out FILE (see quadsim replay-sticks --help)\n";
+    return kExitBadInput;
+  }
+  const std::string text = sticksScenarioFromLog(p.vm["log"].as<std::string>(),
+                                                 p.vm.count("scenario") ? p.vm["scenario"].as<std::string>() : "");
+  const std::string out = p.vm["out"].as<std::string>();
+  std::ofstream f(out);
+  f << text;
+  f.close();
+  if (!f) throw RuntimeFailure("cannot write " + out);
+  return kExitOk;
+}
+
 }  // namespace
 }  // namespace quadsim
 
@@ -361,6 +472,8 @@ int main(int argc, char** argv) {
     if (verb == "check") return checkVerb(args);
     if (verb == "list") return listVerb(args);
     if (verb == "campaign") return campaignVerb(args);
+    if (verb == "replay") return replayVerb(args);
+    if (verb == "replay-sticks") return replaySticksVerb(args);
     std::cerr << "quadsim: unknown verb \"" << verb << "\"\n\n" << kUsage;
     return kExitBadInput;
   } catch (const InputError& e) {

@@ -198,6 +198,17 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   if (any_faults) vehicle.setMotorFaultHook(&faults);
   std::vector<LogColumn> columns = logColumns();
   for (const std::string& flag : faults.flagNames()) columns.push_back({flag, 3});
+  // Pacing, FlightGear stream, pilot. With sticks (scripted or live) the log records the
+  // stick angles in force (nan before the first), so `quadsim replay-sticks` can re-fly them.
+  TickHooks hooks(sc, options.realtime);
+  const bool stick_columns =
+      hooks.pilotActive() || std::any_of(sc.timeline.begin(), sc.timeline.end(), [](const TimelineEntry& e) {
+        return e.command.kind == Command::Kind::kSticks;
+      });
+  std::optional<StickAngles> sticks_now;
+  if (stick_columns)
+    for (const char* c : {"stick_throttle_deg", "stick_roll_deg", "stick_pitch_deg", "stick_yaw_deg"})
+      columns.push_back({c, 3});
 
   FlightLog log((dir / "log.csv").string(), vehicle, columns);
   EventLog events((dir / "events.csv").string());
@@ -246,6 +257,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   PhaseTimes unused_phases;
   PhaseTimes& phases = options.phases ? *options.phases : unused_phases;
   PhaseClock clock(options.phases != nullptr);
+  hooks.start();
   const auto wall_start = std::chrono::steady_clock::now();
   for (int64_t k = 0;; ++k) {
     now_s = static_cast<double>(k) * dt;
@@ -268,6 +280,9 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
           event("rejected", "clear_fault " + e.command.clear + ": no such active fault");
       } else {
         commander.apply(e.command, estimate);
+        if (e.command.kind == Command::Kind::kSticks)
+          sticks_now = StickAngles{e.command.throttle_deg, e.command.roll_deg, e.command.pitch_deg,
+                                   e.command.yaw_stick_deg};
       }
       double from = 0, to = 0;
       if (commander.takeAltitudeStep(&from, &to)) record.steps.push_back({now_s, from, to});
@@ -276,6 +291,17 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     for (size_t i = next_timed; i < sc.timeline.size(); ++i) {
       const TimelineEntry& e = sc.timeline[i];
       if (!fired[i] && e.when && whenHolds(*e.when, truth, event_kinds)) fire(i);
+    }
+    // Live pilot input, sampled at log ticks, applied when it changes.
+    if (const std::optional<StickAngles> pilot = hooks.pilotInput(k); pilot && pilot != sticks_now) {
+      Command c;
+      c.kind = Command::Kind::kSticks;
+      c.throttle_deg = pilot->throttle_deg;
+      c.roll_deg = pilot->roll_deg;
+      c.pitch_deg = pilot->pitch_deg;
+      c.yaw_stick_deg = pilot->yaw_deg;
+      commander.apply(c, estimate);
+      sticks_now = pilot;
     }
 
     for (const FaultEvent& f : faults.update(k)) {
@@ -335,6 +361,11 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
              radToDeg(est_rpy[0]), radToDeg(est_rpy[1]), radToDeg(est_rpy[2]),
              sp_p.x(), sp_p.y(), sp_p.z(), radToDeg(sp_yaw), air.x(), air.y(), air.z()};
       for (double flag : faults.flagValues(k)) row.push_back(flag);
+      if (stick_columns) {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        row.insert(row.end(), {sticks_now ? sticks_now->throttle_deg : nan, sticks_now ? sticks_now->roll_deg : nan,
+                               sticks_now ? sticks_now->pitch_deg : nan, sticks_now ? sticks_now->yaw_deg : nan});
+      }
       log.append(now_s, vehicle, row);
     }
     if (k % per_metric == 0) {
@@ -366,6 +397,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       record.samples.push_back(std::move(m));
     }
     clock.lap(&phases.logging_s);
+    hooks.observe(k, truth, vehicle, was_in_contact);
     if (k == total || (record.crash && sc.end_on_crash)) break;
 
     // 5.-6. Motors, forces, one Bullet step.
@@ -416,6 +448,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     was_in_contact = in_contact;
     clock.lap(&phases.physics_s);
     progress.update(static_cast<double>(k) * dt, sc.duration_s, "s");
+    hooks.endTick(k);
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
@@ -427,6 +460,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   report.real_time_factor = wall_s > 0 ? report.sim_time_s / wall_s : 0.0;
   report.log_rows = log.rows();
   report.crashed = record.crash.has_value();
+  report.pacing = hooks.pacing();
 
   // Metrics over the whole run, and the expectations.
   nlohmann::json metrics = nlohmann::json::object();
@@ -506,6 +540,8 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         {"motors_radps", motors}}},
   };
   if (report.exit_code == 3) summary["error"] = report.error;
+  summary["home"] = {{"lat_deg", sc.home.lat_deg}, {"lon_deg", sc.home.lon_deg}, {"alt_m", sc.home.alt_m}};
+  hooks.addSummary(&summary);
 
   OutputFile summary_file((dir / "summary.json").string());
   summary_file.write(summary.dump(2) + "\n");

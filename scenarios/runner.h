@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "scenarios/scenario.h"
+#include "scenarios/tick_hooks.h"
 
 namespace quadsim {
 
@@ -22,6 +23,7 @@ struct RunOptions {
   std::string out_dir;    // created if missing
   bool progress = false;  // a single updating line on stderr
   PhaseTimes* phases = nullptr;  // when set, the runner times each phase (costs ~0.2 us/tick)
+  RealtimeOptions realtime = {};  // pacing, FlightGear stream, joystick (scenarios/tick_hooks.h)
 };
 
 struct RunReport {
@@ -34,6 +36,7 @@ struct RunReport {
   double wall_time_s = 0;
   double real_time_factor = 0;
   size_t log_rows = 0;
+  std::optional<PacingStats> pacing;  // with --realtime
 };
 
 /// Flies the scenario and writes log.csv, events.csv and summary.json into

@@ -368,7 +368,7 @@ bool looksLikeVehicle(const ConfigNode& root) { return root.isMap() && root.has(
 ScenarioConfig parseScenario(const ConfigNode& root) {
   root.expectMap({"name", "description", "vehicle", "duration_s", "seed", "world", "physics",
                   "log", "initial", "controller", "sensors", "timeline", "expect",
-                  "end_on_crash"});
+                  "end_on_crash", "outputs", "pilot"});
   ScenarioConfig s;
   s.file = root.file();
   s.name = root.getString("name", fs::path(root.file()).stem().string());
@@ -443,6 +443,8 @@ ScenarioConfig parseScenario(const ConfigNode& root) {
   readInitial(root, &s);
   readTimeline(root, &s);
   readExpectations(root, &s);
+  if (root.has("outputs")) s.outputs = readOutputs(root.get("outputs"), s.world.rate_hz);
+  if (root.has("pilot")) s.pilot = readPilot(root.get("pilot"));
   return s;
 }
 

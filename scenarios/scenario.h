@@ -13,6 +13,7 @@
 #include "engine/wind.h"
 #include "faults/fault_spec.h"
 #include "engine/world.h"
+#include "realtime/realtime_config.h"
 
 namespace quadsim {
 
@@ -99,6 +100,8 @@ struct ScenarioConfig {
   std::vector<double> initial_omega_radps;  // one per rotor
   std::vector<TimelineEntry> timeline;      // sorted by tick, file order kept for ties
   std::vector<Expectation> expectations;
+  OutputsConfig outputs;  // `outputs:` streams (FlightGear)
+  PilotConfig pilot;      // `pilot:` joystick axis mapping, for `quadsim run --joystick`
 
   int64_t totalTicks() const;
   int64_t ticksPerLogRow() const;
