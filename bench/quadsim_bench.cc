@@ -1,6 +1,7 @@
 // make bench: the cost of quadsim's physics tick against a bare Bullet step measured in
 // the same run, the real-time factor of an open-loop run with logging, a ten-vehicle
-// world, and the peak memory of a single `quadsim run`. Figures, not pass/fail.
+// world, the peak memory of a single `quadsim run`, and a 60 s paced (--realtime) run.
+// Figures, not pass/fail.
 #include <btBulletDynamicsCommon.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -109,6 +110,28 @@ double childPeakMiB(const std::string& binary, const std::string& scenario, cons
   return usage.ru_maxrss / 1024.0;
 }
 
+// A paced run at 1 kHz (the demo flight, QUADSIM_BENCH_REALTIME_S seconds, default 60,
+// 0 skips): missed ticks and TET as the xPC rig reported them. Target: <= 0.1 % missed.
+void realtimeSection(const std::string& src, const fs::path& out) {
+  const char* env = std::getenv("QUADSIM_BENCH_REALTIME_S");
+  const double seconds = env != nullptr ? std::atof(env) : 60.0;
+  if (!(seconds > 0)) return;
+  std::vector<std::string> set = {"duration_s=" + std::to_string(seconds)};
+  const quadsim::ScenarioConfig sc = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml", set);
+  quadsim::RunOptions o{(out / "realtime").string(), false, nullptr};
+  o.realtime.realtime = true;
+  const quadsim::RunReport r = quadsim::runScenario(sc, o);
+  const quadsim::PacingStats& p = *r.pacing;
+  std::printf("\nreal time, takeoff_hover_land %.0f s at 1 kHz (--realtime, SCHED_FIFO %s):\n", seconds,
+              p.fifo_priority ? "on" : "refused");
+  std::printf("  missed ticks %lld of %lld (%.3f %%; target <= 0.1 %%)  TET mean %.1f us  p99 %.1f us  max %.1f us\n"
+              "  CPU use %.2f %% of the 1 ms period  wake-up late p99 %.1f us  max %.1f us  real-time factor %.4f\n",
+              static_cast<long long>(p.missed_ticks), static_cast<long long>(p.ticks),
+              100.0 * static_cast<double>(p.missed_ticks) / static_cast<double>(p.ticks), p.tet_mean_s * 1e6,
+              p.tet_p99_s * 1e6, p.tet_max_s * 1e6, p.cpu_use_pct, p.wake_late_p99_s * 1e6,
+              p.wake_late_max_s * 1e6, r.real_time_factor);
+}
+
 }  // namespace
 
 int main() {
@@ -177,6 +200,7 @@ int main() {
 
   const double peak = childPeakMiB(QUADSIM_BINARY, scenario_file, (out / "child").string());
   std::printf("peak memory of `quadsim run` (60 s)    %7.1f MiB\n", peak);
+  realtimeSection(src, out);
   fs::remove_all(out);
   return 0;
 }
