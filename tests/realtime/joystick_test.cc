@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -111,7 +112,9 @@ const char* kPilotScenario =
     "pilot: {axes: {throttle: 2, roll: 0, pitch: 1, yaw: 3}, deadband: 0.05, invert: [pitch]}\n";
 
 TEST(PilotJoystick, LiveFlightIsRecordedAndReFliesByteForByte) {
-  // GIVEN a FIFO as the joystick and a 3 s paced run reading it
+  // GIVEN a FIFO as the joystick and a 3 s paced run reading it (a write after the run
+  // ended must fail the test, not kill it)
+  signal(SIGPIPE, SIG_IGN);
   TempDir dir;
   const std::string fifo = dir.str("js0");
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
