@@ -15,26 +15,29 @@ namespace quadsim {
 /// `outputs: {flightgear: {peer: host:port, rate_hz: 30}}` or `--flightgear host:port`.
 struct FlightGearOutputConfig {
   std::string peer;     // where FlightGear listens (its --native-fdm port)
-  double rate_hz = 30;  // must divide the physics rate
+  double rate_hz = 30;  // packets per second of simulated time, at most the physics rate
   std::string where;    // "file:line" or "--flightgear", for messages
 };
 
 class FlightGearOutput {
  public:
-  /// Throws InputError when the rate does not divide the physics rate or the peer is bad.
+  /// Throws InputError when the rate exceeds the physics rate or the peer is bad.
   FlightGearOutput(const FlightGearOutputConfig& config, const GeodeticPoint& home, double physics_rate_hz);
 
-  /// Sends the state of tick k when a packet is due (k a multiple of the send period).
+  /// Whether a packet is due at this tick (packet j at the first tick >= j / rate_hz).
+  bool due(int64_t tick) const;
+  /// Sends the state of this tick when a packet is due; ticks must not decrease.
   void observe(int64_t tick, const FgVehicleState& state);
 
   int64_t sent() const { return sender_.sent(); }
   int64_t failed() const { return sender_.failed(); }
-  int64_t ticksPerPacket() const { return per_packet_; }
 
  private:
   LocalEnuFrame frame_;
   UdpSender sender_;
-  int64_t per_packet_ = 1;
+  int64_t dueTick(int64_t packet) const;
+  double ticks_per_packet_;
+  int64_t next_packet_ = 0;
 };
 
 }  // namespace quadsim

@@ -27,10 +27,9 @@ OutputsConfig readOutputs(const ConfigNode& n, double physics_rate_hz) {
     if (fg.has("rate_hz")) {
       const ConfigNode rate = fg.get("rate_hz");
       c.rate_hz = rate.positive();
-      const double ratio = physics_rate_hz / c.rate_hz;
-      if (ratio < 1 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      if (c.rate_hz > physics_rate_hz) {
         std::ostringstream msg;
-        msg << "rate " << c.rate_hz << " Hz must divide the physics rate " << physics_rate_hz << " Hz";
+        msg << "rate " << c.rate_hz << " Hz must be at most the physics rate " << physics_rate_hz << " Hz";
         rate.fail(msg.str());
       }
     }

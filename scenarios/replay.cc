@@ -103,20 +103,20 @@ ReplayReport replayLog(const ReplayOptions& o) {
   FlightGearOutputConfig fc;
   fc.peer = o.flightgear;
   fc.where = "--flightgear";
-  fc.rate_hz = 1.0 / row_dt;  // every row is a candidate; the schedule below thins them
+  fc.rate_hz = std::min(o.rate_hz, 1.0 / row_dt);  // packet j: the first row at or after j / rate
   FlightGearOutput out(fc, home, 1.0 / row_dt);
   double z_rest = 1e300;
   for (size_t i = 0; i < log.rows.size(); ++i) z_rest = std::min(z_rest, log.number(i, px + 2));
 
   Pacer pacer(row_dt, o.speed);
   pacer.start();
-  double next_send_s = log.number(0, t);
   FgVehicleState s;
   Eigen::Vector3d v_prev = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < log.rows.size(); ++i) {
     const double t_s = log.number(i, t);
     const Eigen::Vector3d v(log.number(i, vx), log.number(i, vx + 1), log.number(i, vx + 2));
-    if (t_s >= next_send_s - 1e-9) {
+    const auto tick = static_cast<int64_t>(i);
+    if (out.due(tick)) {
       s.t_s = t_s;
       s.p_WB = {log.number(i, px), log.number(i, px + 1), log.number(i, px + 2)};
       s.v_WB_W = v;
@@ -132,11 +132,10 @@ ReplayReport replayLog(const ReplayOptions& o) {
       }
       s.agl_m = s.p_WB.z();
       s.on_ground = s.p_WB.z() < z_rest + 0.005;  // the log has no contact column: lowest height seen
-      out.observe(0, s);
-      while (next_send_s <= t_s + 1e-9) next_send_s += 1.0 / o.rate_hz;
+      out.observe(tick, s);
     }
     v_prev = v;
-    if (i + 1 < log.rows.size()) pacer.endTick(static_cast<int64_t>(i));
+    if (i + 1 < log.rows.size()) pacer.endTick(tick);
   }
   ReplayReport r;
   r.packets = out.sent();

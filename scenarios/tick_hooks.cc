@@ -40,7 +40,7 @@ void TickHooks::observe(int64_t tick, const BodyState& truth, const Vehicle& veh
                                                    : Eigen::Vector3d::Zero();
   last_v_W_ = truth.v_WB_W;
   last_tick_ = tick;
-  if (tick % flightgear_->ticksPerPacket() != 0) return;
+  if (!flightgear_->due(tick)) return;
   FgVehicleState& s = fg_state_;
   s.t_s = static_cast<double>(tick) * dt_s_;
   s.p_WB = truth.p_WB;

@@ -96,7 +96,7 @@ def main():
                     break
             except OSError:
                 pass
-            if time.time() - start > 180 or procs[-1].poll() is not None:
+            if time.time() - start > 600 or procs[-1].poll() is not None:
                 print("FlightGear did not come up; see", os.path.join(work, "fgfs.log"))
                 return 1
             time.sleep(0.5)

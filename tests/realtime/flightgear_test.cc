@@ -336,6 +336,18 @@ TEST(FlightGearStream, EulerRatesMatchTheAnglesChange) {
   EXPECT_LT(worst, 0.2 * largest) << "largest rate " << largest;
 }
 
+TEST(FlightGearStream, DefaultThirtyHertzOnAThousandHertzPhysics) {
+  // 30 Hz does not divide 1000 Hz: packet j goes at the first tick at or after j / 30 s.
+  TempDir dir;
+  UdpReceiver rx;
+  const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", dir.str("out"), "--quiet", "--set",
+                            "duration_s=2", "--flightgear", rx.address()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto packets = rx.drain();
+  EXPECT_EQ(packets.size(), 61u);  // 0, 1/30, ..., 2 s
+  for (const auto& p : packets) EXPECT_EQ(decode(p).version, 24u);
+}
+
 TEST(FlightGearStream, BadPeerOrRateIsBadInput) {
   TempDir dir;
   writeFile(dir.path() / "fg.yaml", kFlight);
@@ -343,11 +355,11 @@ TEST(FlightGearStream, BadPeerOrRateIsBadInput) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--flightgear: expected host:port"), std::string::npos) << r.err;
   std::string text = kFlight;
-  text.replace(text.find("rate_hz: 50"), 11, "rate_hz: 33");
+  text.replace(text.find("rate_hz: 50"), 11, "rate_hz: 2000");
   writeFile(dir.path() / "bad.yaml", text);
   r = quadsim({"run", dir.str("bad.yaml"), "--out", dir.str("out"), "--quiet"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("bad.yaml:7: outputs.flightgear.rate_hz: rate 33 Hz must divide the physics rate 1000 Hz"),
+  EXPECT_NE(r.err.find("bad.yaml:7: outputs.flightgear.rate_hz: rate 2000 Hz must be at most the physics rate 1000 Hz"),
             std::string::npos)
       << r.err;
 }
