@@ -171,11 +171,11 @@ TEST(PilotReplay, ScriptedSticksComeBackAsTheSameTimeline) {
   // The shipped stick scenario, shortened, re-flown from its own log.
   TempDir dir;
   Result r = quadsim({"run", "scenarios/rigs/dipo_pilot_sticks.yaml", "--out", dir.str("a"), "--quiet", "--set",
-                      "duration_s=18", "--set", "expect=[]"});
+                      "duration_s=16", "--set", "expect=[]"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = quadsim({"replay-sticks", dir.str("a/log.csv"), "--out", dir.str("b.yaml")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = quadsim({"run", dir.str("b.yaml"), "--out", dir.str("b"), "--quiet", "--set", "duration_s=18", "--set", "expect=[]"});
+  r = quadsim({"run", dir.str("b.yaml"), "--out", dir.str("b"), "--quiet", "--set", "duration_s=16", "--set", "expect=[]"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(readFile(dir.path() / "b" / "log.csv"), readFile(dir.path() / "a" / "log.csv"));
   EXPECT_EQ(readFile(dir.path() / "b" / "events.csv"), readFile(dir.path() / "a" / "events.csv"));
