@@ -6,15 +6,12 @@
 #include <string>
 
 #include "engine/euler.h"
+#include "engine/errors.h"
 
 namespace quadsim {
 namespace {
 void require(bool ok, const char* field, double value, const char* what) {
-  if (ok) return;
-  std::string msg("AttitudeFilterConfig.");
-  msg.append(field).append(": expected ").append(what).append(", got ").append(
-      std::to_string(value));
-  throw std::invalid_argument(msg);
+  requireSetting(ok, "AttitudeFilterConfig.", field, value, what);
 }
 
 double wrapPi(double a) { return std::remainder(a, 2 * kPi); }

@@ -28,4 +28,13 @@ void demandFailed(const char* cond, const char* file, int line) {
                          std::to_string(line));
 }
 }  // namespace internal
+void requireSetting(bool ok, const char* owner, const char* field, double value,
+                    const char* expected) {
+  if (ok) return;
+  std::string msg(owner);
+  msg.append(field).append(": expected ").append(expected).append(", got ");
+  msg.append(std::to_string(value));
+  throw std::invalid_argument(msg);
+}
+
 }  // namespace quadsim

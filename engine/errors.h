@@ -31,6 +31,12 @@ class RuntimeFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Range check of one numeric setting of a config struct: throws std::invalid_argument
+/// "<owner><field>: expected <expected>, got <value>" unless ok. Callers turn that into an
+/// InputError at the file and key the value came from.
+void requireSetting(bool ok, const char* owner, const char* field, double value,
+                    const char* expected);
+
 /// Always-on check of quadsim's own invariants (not user input): throws std::logic_error
 /// naming the condition, in release builds too.
 #define QUADSIM_DEMAND(cond)                                                        \

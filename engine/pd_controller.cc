@@ -6,16 +6,13 @@
 #include <string>
 
 #include "engine/euler.h"
+#include "engine/errors.h"
 
 namespace quadsim {
 namespace {
 
 void require(bool ok, const char* field, double value, const char* expected) {
-  if (ok) return;
-  std::string msg = "pd controller: ";
-  msg.append(field).append(": expected ").append(expected).append(", got ");
-  msg.append(std::to_string(value));
-  throw std::invalid_argument(msg);
+  requireSetting(ok, "pd controller: ", field, value, expected);
 }
 
 double wrapPi(double a) { return std::remainder(a, 2 * kPi); }

@@ -6,14 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/errors.h"
+
 namespace quadsim {
 namespace {
 void require(bool ok, const char* field, double value, const char* what) {
-  if (ok) return;
-  std::string msg("PositionFilterConfig.");
-  msg.append(field).append(": expected ").append(what).append(", got ").append(
-      std::to_string(value));
-  throw std::invalid_argument(msg);
+  requireSetting(ok, "PositionFilterConfig.", field, value, what);
 }
 }  // namespace
 
