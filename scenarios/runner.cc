@@ -18,6 +18,7 @@
 #include "engine/sensors.h"
 #include "engine/wind.h"
 #include "faults/fault_set.h"
+#include "hil/external_controller.h"
 #include "engine/world.h"
 #include "scenarios/commander.h"
 #include "scenarios/metrics.h"
@@ -75,6 +76,8 @@ std::unique_ptr<Controller> makeController(const ScenarioConfig& sc) {
       return std::make_unique<CascadedController>(sc.vehicle, CascadedConfig{});
     case ControllerType::kPd:
       return std::make_unique<PdController>(sc.vehicle, PdConfig{});
+    case ControllerType::kExternal:
+      return std::make_unique<ExternalController>(sc.link, sc.vehicle, sc.world.rate_hz);
   }
   return nullptr;
 }
@@ -196,6 +199,9 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     if (e.command.kind == Command::Kind::kFault) faults.declare(*e.command.fault);
   const bool any_faults = !faults.flagNames().empty();
   if (any_faults) vehicle.setMotorFaultHook(&faults);
+  // An external controller (HIL) sees every sample and the truth; link faults apply to it.
+  auto* external = dynamic_cast<ExternalController*>(controller.get());
+  if (external && any_faults) external->attachFaults(&faults);
   std::vector<LogColumn> columns = logColumns();
   for (const std::string& flag : faults.flagNames()) columns.push_back({flag, 3});
 
@@ -242,6 +248,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   const SensorSamples* samples = &seen;
   BodyState current = vehicle.state();  // the state after the last step, read once per tick
   if (estimator) estimator->update(*samples);
+  if (external) external->observe(0, *samples);
   std::vector<double> row;
   PhaseTimes unused_phases;
   PhaseTimes& phases = options.phases ? *options.phases : unused_phases;
@@ -297,6 +304,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       }
       commander.update(control_dt, estimate, was_in_contact);
       if (commander.armed()) {
+        if (external) external->setTruth(k, truth, rotor_speeds, true);
         controller->update(commander.setpoint(), estimate, &commands);
       } else {
         std::fill(commands.begin(), commands.end(), 0.0);
@@ -386,6 +394,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     }
     clock.lap(&phases.sensors_s);
     if (estimator) estimator->update(*samples);
+    if (external) external->observe(world.tick(), *samples);
     clock.lap(&phases.estimator_s);
 
     // 7. Contact: touchdown on its onset; a crash on a hard impact or a tilt beyond the limit.
@@ -420,6 +429,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   progress.finish();
+  if (external) external->finish();
 
   report.ticks = world.tick();
   report.sim_time_s = world.time_s();
@@ -506,6 +516,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         {"motors_radps", motors}}},
   };
   if (report.exit_code == 3) summary["error"] = report.error;
+  if (external) summary["link"] = external->counters().toJson();
 
   OutputFile summary_file((dir / "summary.json").string());
   summary_file.write(summary.dump(2) + "\n");

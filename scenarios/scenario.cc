@@ -411,7 +411,7 @@ ScenarioConfig parseScenario(const ConfigNode& root) {
   s.controller = ControllerType::kCascaded;  // the default (DESIGN.md §4)
   if (root.has("controller")) {
     const ConfigNode c = root.get("controller");
-    c.expectMap({"type", "estimator"});
+    c.expectMap({"type", "estimator", "link"});
     const ConfigNode type = c.get("type");
     const std::string t = type.isNull() ? "cascaded" : type.asString();
     if (t == "open_loop") {
@@ -420,8 +420,17 @@ ScenarioConfig parseScenario(const ConfigNode& root) {
       s.controller = ControllerType::kCascaded;
     } else if (t == "pd") {
       s.controller = ControllerType::kPd;
+    } else if (t == "external") {
+      s.controller = ControllerType::kExternal;
     } else {
-      type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop)");
+      type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop, external)");
+    }
+    if (c.has("link") && s.controller != ControllerType::kExternal)
+      c.get("link").fail("only controller type external has a link");
+    if (s.controller == ControllerType::kExternal) {
+      s.link = parseLinkConfig(c.get("link"));
+      const ConfigNode link = c.get("link");
+      divisorOf(link.has("rate_hz") ? link.get("rate_hz") : c, s.link.rate_hz, s.world.rate_hz);
     }
     if (c.has("estimator")) {
       const ConfigNode est = c.get("estimator");

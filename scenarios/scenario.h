@@ -13,10 +13,11 @@
 #include "engine/wind.h"
 #include "faults/fault_spec.h"
 #include "engine/world.h"
+#include "hil/link_config.h"
 
 namespace quadsim {
 
-enum class ControllerType { kOpenLoop, kCascaded, kPd };
+enum class ControllerType { kOpenLoop, kCascaded, kPd, kExternal };
 enum class EstimatorType { kNone, kComplementary, kTruth };
 
 /// Geodetic origin of the world frame (used by sensors and interop outputs).
@@ -99,6 +100,7 @@ struct ScenarioConfig {
   std::vector<double> initial_omega_radps;  // one per rotor
   std::vector<TimelineEntry> timeline;      // sorted by tick, file order kept for ties
   std::vector<Expectation> expectations;
+  LinkConfig link;  // controller type external: the HIL link (hil/link_config.h)
 
   int64_t totalTicks() const;
   int64_t ticksPerLogRow() const;

@@ -1,0 +1,374 @@
+#include "hil/external_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "engine/errors.h"
+#include "engine/euler.h"
+#include "faults/fault_set.h"
+
+namespace quadsim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr double kStartupResend_s = 0.25;  // while waiting for a first answer
+
+}  // namespace
+
+ExternalController::ExternalController(const LinkConfig& config, const VehicleConfig& vehicle,
+                                       double physics_rate_hz)
+    : ExternalController(config, vehicle, physics_rate_hz, openLinkTransport(config)) {}
+
+ExternalController::ExternalController(const LinkConfig& config, const VehicleConfig& vehicle,
+                                       double physics_rate_hz, std::unique_ptr<Transport> transport)
+    : config_(config),
+      n_motors_(vehicle.rotors.size()),
+      dt_s_(1.0 / physics_rate_hz),
+      dt_ns_(static_cast<uint32_t>(std::llround(1e9 / physics_rate_hz))),
+      transport_(std::move(transport)),
+      omega_radps_(n_motors_, 0.0),
+      command_(n_motors_, 0.0) {
+  if (n_motors_ < 1 || n_motors_ > QSHL_MAX_MOTORS)
+    throw RuntimeFailure("the HIL protocols carry 1.." + std::to_string(QSHL_MAX_MOTORS) +
+                         " motors; " + vehicle.name + " has " + std::to_string(n_motors_));
+}
+
+void ExternalController::observe(int64_t tick, const SensorSamples& s) {
+  auto f32 = [](double v) { return static_cast<float>(v); };
+  if (s.imu.fresh) {
+    qshl_imu m{};
+    m.tick = static_cast<uint32_t>(tick);
+    for (int i = 0; i < 3; ++i) {
+      m.gyro_radps[i] = f32(s.imu.gyro_B_radps[i]);
+      m.accel_mps2[i] = f32(s.imu.accel_B_mps2[i]);
+    }
+    if (imu_batch_.size() == QSHL_MAX_IMU) imu_batch_.erase(imu_batch_.begin());
+    imu_batch_.push_back(m);
+  }
+  if (s.baro.fresh) {
+    fresh_ |= QSHL_FRESH_BARO;
+    state_.baro = {static_cast<uint32_t>(s.baro.tick), f32(s.baro.baro_alt_m), f32(s.baro.pressure_Pa)};
+  }
+  if (s.mag.fresh) {
+    fresh_ |= QSHL_FRESH_MAG;
+    state_.mag.tick = static_cast<uint32_t>(s.mag.tick);
+    for (int i = 0; i < 3; ++i) state_.mag.field_gauss[i] = f32(s.mag.mag_B_gauss[i]);
+  }
+  if (s.gps.fresh) {
+    fresh_ |= QSHL_FRESH_GPS;
+    qshl_gps& g = state_.gps;
+    g.tick = static_cast<uint32_t>(s.gps.tick);
+    g.measured_tick = static_cast<uint32_t>(std::max<int64_t>(0, s.gps.measured_tick));
+    g.lat_deg = s.gps.position.lat_deg;
+    g.lon_deg = s.gps.position.lon_deg;
+    g.alt_m = f32(s.gps.position.alt_m);
+    for (int i = 0; i < 3; ++i) g.vel_ned_mps[i] = f32(s.gps.vel_NED_mps[i]);
+    g.eph_m = f32(s.gps.eph_m);
+    g.epv_m = f32(s.gps.epv_m);
+    state_.gps_fix = s.gps.fix == GpsFix::k3d ? 3 : (s.gps.fix == GpsFix::kNone ? 0 : 2);
+  }
+}
+
+void ExternalController::setTruth(int64_t tick, const BodyState& truth,
+                                  const std::vector<double>& omega_radps, bool armed) {
+  tick_ = tick;
+  truth_ = truth;
+  for (size_t i = 0; i < n_motors_ && i < omega_radps.size(); ++i) omega_radps_[i] = omega_radps[i];
+  armed_ = armed;
+}
+
+void ExternalController::buildState(const Setpoint& sp) {
+  const Eigen::Vector3d rpy = eulerFromQuat(truth_.q_WB);
+  const double t_s = static_cast<double>(tick_) * dt_s_;
+  out_.resize(QSHL_MAX_MESSAGE_BYTES);
+  if (config_.protocol == LinkProtocol::kRaw || config_.protocol == LinkProtocol::kAscii) {
+    const float raw[9] = {static_cast<float>(rpy[0]),          static_cast<float>(rpy[1]),
+                          static_cast<float>(rpy[2]),          static_cast<float>(truth_.p_WB.x()),
+                          static_cast<float>(truth_.p_WB.y()), static_cast<float>(truth_.p_WB.z()),
+                          static_cast<float>(truth_.w_WB_B.x()), static_cast<float>(truth_.w_WB_B.y()),
+                          static_cast<float>(truth_.w_WB_B.z())};
+    if (config_.protocol == LinkProtocol::kRaw) {
+      qshl_raw_pack_state(raw, out_.data());
+      out_.resize(QSHL_RAW_STATE_BYTES);
+    } else {
+      const size_t n = qshl_ascii_format_state(reinterpret_cast<char*>(out_.data()), out_.size(), seq_, t_s, raw);
+      out_.resize(n);
+    }
+    return;
+  }
+  qshl_state& s = state_;
+  s.seq = seq_;
+  s.tick = static_cast<uint32_t>(tick_);
+  s.time_ns = static_cast<uint64_t>(tick_) * dt_ns_;
+  s.dt_ns = dt_ns_;
+  s.flags = armed_ ? QSHL_FLAG_ARMED : 0;
+  s.n_motors = static_cast<uint8_t>(n_motors_);
+  s.n_imu = static_cast<uint8_t>(imu_batch_.size());
+  std::copy(imu_batch_.begin(), imu_batch_.end(), s.imu);
+  s.fresh = fresh_;
+  for (int i = 0; i < 3; ++i) {
+    s.pos_m[i] = static_cast<float>(truth_.p_WB[i]);
+    s.vel_mps[i] = static_cast<float>(truth_.v_WB_W[i]);
+    s.rates_radps[i] = static_cast<float>(truth_.w_WB_B[i]);
+    s.sp_pos_m[i] = static_cast<float>(sp.p_W[i]);
+    s.sp_vel_ff_mps[i] = static_cast<float>(sp.v_ff_W[i]);
+  }
+  s.quat_wxyz[0] = static_cast<float>(truth_.q_WB.w());
+  s.quat_wxyz[1] = static_cast<float>(truth_.q_WB.x());
+  s.quat_wxyz[2] = static_cast<float>(truth_.q_WB.y());
+  s.quat_wxyz[3] = static_cast<float>(truth_.q_WB.z());
+  s.sp_mode = sp.mode == Setpoint::Mode::kPosition ? QSHL_SP_POSITION
+              : sp.mode == Setpoint::Mode::kAttitude ? QSHL_SP_ATTITUDE : QSHL_SP_IDLE;
+  s.sp_climb_rate_mode = sp.climb_rate_mode ? 1 : 0;
+  s.sp_yaw_rad = static_cast<float>(sp.yaw_rad);
+  s.sp_roll_rad = static_cast<float>(sp.roll_rad);
+  s.sp_pitch_rad = static_cast<float>(sp.pitch_rad);
+  s.sp_climb_rate_mps = static_cast<float>(sp.climb_rate_mps);
+  s.sp_speed_limit_mps = static_cast<float>(sp.speed_limit_mps);
+  for (size_t i = 0; i < n_motors_; ++i) s.omega_radps[i] = static_cast<float>(omega_radps_[i]);
+  out_.resize(qshl_pack_state(&s, out_.data(), out_.size()));
+  imu_batch_.clear();
+  fresh_ = 0;
+}
+
+void ExternalController::sendState() {
+  transport_->send(out_.data(), out_.size());
+  ++counters_.states_sent;
+}
+
+bool ExternalController::answersCurrent(const std::vector<uint8_t>& b) const {
+  if (!waiting_) return false;
+  switch (config_.protocol) {
+    case LinkProtocol::kRaw:
+      return b.size() == 4 * n_motors_;  // raw has no sequence: the next answer is the one
+    case LinkProtocol::kFramed: {
+      qshl_command c;
+      return qshl_parse_command(b.data(), b.size(), &c) == QSHL_OK && c.seq == seq_;
+    }
+    case LinkProtocol::kAscii: {
+      double f[1 + QSHL_MAX_MOTORS];
+      return qshl_ascii_parse(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", f,
+                              static_cast<unsigned>(1 + n_motors_)) == QSHL_OK &&
+             static_cast<uint32_t>(f[0]) == seq_;
+    }
+  }
+  return false;
+}
+
+bool ExternalController::accept(const std::vector<uint8_t>& b) {
+  float sigma[QSHL_MAX_MOTORS] = {};
+  uint32_t seq = seq_;
+  bool has_seq = true;
+  int r = QSHL_OK;
+  if (config_.protocol == LinkProtocol::kRaw) {
+    r = qshl_raw_parse_command(b.data(), b.size(), static_cast<unsigned>(n_motors_), sigma);
+    if (r == QSHL_ERR_TRUNCATED || r == QSHL_ERR_OVERSIZED) r = -1;  // raw: wrong size
+    has_seq = false;
+  } else if (config_.protocol == LinkProtocol::kFramed) {
+    qshl_command c;
+    r = qshl_parse_command(b.data(), b.size(), &c);
+    if (r == QSHL_OK && c.n_motors != n_motors_) r = QSHL_ERR_COUNT;
+    seq = c.seq;
+    std::copy(c.sigma, c.sigma + QSHL_MAX_MOTORS, sigma);
+  } else {
+    double f[1 + QSHL_MAX_MOTORS] = {};
+    r = qshl_ascii_parse(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", f,
+                         static_cast<unsigned>(1 + n_motors_));
+    if (r == QSHL_OK) {
+      if (!(f[0] >= 0 && f[0] < 4294967296.0)) r = QSHL_ERR_COUNT;
+      seq = static_cast<uint32_t>(f[0]);
+      for (size_t i = 0; i < n_motors_; ++i) {
+        sigma[i] = static_cast<float>(f[1 + i]);
+        if (r == QSHL_OK && !std::isfinite(f[1 + i])) r = QSHL_ERR_NAN;
+        if (r == QSHL_OK && (f[1 + i] < 0 || f[1 + i] > 1)) r = QSHL_ERR_RANGE;
+      }
+    }
+  }
+  switch (r) {
+    case QSHL_OK: break;
+    case -1: ++counters_.wrong_size; return false;
+    case QSHL_ERR_TRUNCATED: ++counters_.truncated; return false;
+    case QSHL_ERR_OVERSIZED: ++counters_.oversized; return false;
+    case QSHL_ERR_MAGIC: ++counters_.bad_magic; return false;
+    case QSHL_ERR_VERSION: ++counters_.bad_version; return false;
+    case QSHL_ERR_CRC: ++counters_.bad_crc; return false;
+    case QSHL_ERR_TYPE: ++counters_.bad_type; return false;
+    case QSHL_ERR_NAN: ++counters_.nan; return false;
+    case QSHL_ERR_RANGE: ++counters_.out_of_range; return false;
+    default: ++counters_.bad_count; return false;
+  }
+  // Sequence: exactly the state being answered (lockstep), or newer than the last accepted.
+  if (!has_seq) {
+    if (config_.lockstep && !waiting_) {
+      ++counters_.late;
+      return false;
+    }
+  } else if (any_accepted_ && seq == last_accepted_seq_) {
+    ++counters_.duplicate;
+    return false;
+  } else if (seq > seq_) {
+    ++counters_.reordered;  // answers a state never sent
+    return false;
+  } else if (config_.lockstep && (!waiting_ || seq != seq_)) {
+    ++counters_.late;
+    return false;
+  } else if (any_accepted_ && seq < last_accepted_seq_) {
+    ++counters_.reordered;
+    return false;
+  }
+  for (size_t i = 0; i < n_motors_; ++i) command_[i] = sigma[i];
+  last_accepted_seq_ = seq;
+  any_accepted_ = true;
+  ++counters_.commands_accepted;
+  return true;
+}
+
+bool ExternalController::handle(std::vector<uint8_t> bytes, bool injected) {
+  if (faults_ != nullptr && !injected) {
+    const PacketDecision d = faults_->decidePacket(tick_, bytes.size());
+    if (d.drop) {
+      ++counters_.injected_loss;
+      if (answersCurrent(bytes)) waiting_ = false;  // this exchange's answer is gone
+      return false;
+    }
+    if (d.delay_ticks > 0) {
+      ++counters_.injected_delay;
+      if (answersCurrent(bytes)) waiting_ = false;  // it will arrive after its exchange
+      delayed_.push_back({tick_ + d.delay_ticks, bytes});
+      return false;
+    }
+    if (d.corrupt) {
+      ++counters_.injected_corrupt;
+      const bool was_answer = answersCurrent(bytes);
+      applyCorruption(d, &bytes);
+      if (d.duplicate) {
+        ++counters_.injected_duplicate;
+        injected_copies_.push_back(bytes);
+      }
+      const bool ok = accept(bytes);
+      if (was_answer && !ok) waiting_ = false;  // the answer arrived, unreadable
+      return ok;
+    }
+    if (d.duplicate) {
+      ++counters_.injected_duplicate;
+      injected_copies_.push_back(bytes);
+    }
+  }
+  return accept(bytes);
+}
+
+void ExternalController::drainStale() {
+  std::vector<uint8_t> msg;
+  while (!injected_copies_.empty()) {
+    std::vector<uint8_t> b = std::move(injected_copies_.front());
+    injected_copies_.pop_front();
+    handle(std::move(b), true);
+  }
+  while (!delayed_.empty() && delayed_.front().release_tick <= tick_) {
+    std::vector<uint8_t> b = std::move(delayed_.front().bytes);
+    delayed_.pop_front();
+    handle(std::move(b), true);
+  }
+  for (;;) {
+    const Received r = transport_->receive(&msg, 0);
+    if (r == Received::kNothing) break;
+    if (r == Received::kOversized) {
+      ++counters_.oversized;
+      continue;
+    }
+    handle(msg, false);
+  }
+}
+
+void ExternalController::applyFailsafe() {
+  ++counters_.failsafe_applied;
+  if (config_.failsafe == LinkFailsafe::kCut) std::fill(command_.begin(), command_.end(), 0.0);
+}
+
+void ExternalController::update(const Setpoint& setpoint, const Estimate& /*estimate*/,
+                                std::vector<double>* sigma) {
+  // Free-running answers that arrived since the last period (and anything stale).
+  waiting_ = !config_.lockstep;
+  const uint64_t accepted_before = counters_.commands_accepted;
+  drainStale();
+  const bool fresh_free = counters_.commands_accepted > accepted_before;
+  if (fresh_free) last_answer_wall_ = Clock::now();
+
+  ++seq_;
+  ++counters_.exchanges;
+  buildState(setpoint);
+  const auto sent_at = Clock::now();
+  sendState();
+
+  const bool first = !any_accepted_;
+  if (config_.lockstep || first) {
+    waiting_ = true;
+    const double limit_s = first ? config_.startup_timeout_s : config_.timeout_s;
+    std::vector<uint8_t> msg;
+    auto last_send = sent_at;
+    bool answered = false;
+    while (waiting_) {
+      const double left = limit_s - secondsSince(sent_at);
+      if (left <= 0) break;
+      // Until the peer has answered once, resend: it may have started after us.
+      const double wait = first ? std::min(left, kStartupResend_s) : left;
+      const Received r = transport_->receive(&msg, wait);
+      if (r == Received::kOversized) {
+        ++counters_.oversized;
+        continue;
+      }
+      if (r == Received::kNothing) {
+        if (first && secondsSince(last_send) >= kStartupResend_s) {
+          sendState();
+          last_send = Clock::now();
+        }
+        continue;
+      }
+      if (handle(msg, false)) {
+        answered = true;
+        waiting_ = false;
+      }
+    }
+    // The answer arrived but a link fault removed it (waiting_ cleared without answering).
+    const bool removed_by_fault = !answered && !waiting_;
+    waiting_ = false;
+    if (answered) {
+      counters_.rtt_us.push_back(static_cast<float>(secondsSince(sent_at) * 1e6));
+      last_answer_wall_ = Clock::now();
+    } else if (first && !removed_by_fault) {
+      std::ostringstream text;
+      text << "HIL peer " << transport_->peerName() << " never answered within "
+           << config_.startup_timeout_s << " s (" << counters_.states_sent << " "
+           << toString(config_.protocol) << " states sent)";
+      throw RuntimeFailure(text.str());
+    } else {
+      ++counters_.timeouts;
+      applyFailsafe();
+    }
+  } else if (!fresh_free && secondsSince(last_answer_wall_) > config_.timeout_s) {
+    // Free-running: silence longer than timeout_s applies the failsafe until an answer.
+    if (!silent_) ++counters_.timeouts;
+    silent_ = true;
+    applyFailsafe();
+  } else {
+    silent_ = false;
+  }
+  counters_.garbage_bytes = transport_->garbageBytes();
+  sigma->assign(command_.begin(), command_.end());
+}
+
+void ExternalController::finish() {
+  if (config_.protocol != LinkProtocol::kFramed) return;
+  uint8_t buf[QSHL_HEADER_BYTES + QSHL_CRC_BYTES];
+  const size_t n = qshl_pack_bye(seq_, static_cast<uint64_t>(tick_) * dt_ns_, buf, sizeof(buf));
+  transport_->send(buf, n);
+}
+
+}  // namespace quadsim

@@ -1,0 +1,107 @@
+// The `external` controller (DESIGN.md §4, §6): motor commands come from a flight controller
+// in another process or on a board, over UDP or serial, in the raw, framed or ASCII
+// protocol (docs/hil-protocol.md). It sits behind the Controller interface: the runner
+// feeds it the truth and every sensor sample, and each update() is one exchange.
+//
+// Lockstep: update() sends the state and waits (wall clock) for the answer to it. The
+// answer is a function of the states sent, so a lockstep run is as deterministic as a
+// built-in one. No answer within timeout_s: the failsafe (hold the last command, or cut)
+// applies for this period, the exchange counts as a timeout, and the next period sends
+// the new state. No answer at all within startup_timeout_s: RuntimeFailure (exit 3).
+// Free-running (lockstep: false): update() sends the state and takes the newest answer
+// already received; what the vehicle gets depends on wall-clock timing, so runs differ.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "engine/body_state.h"
+#include "engine/controller.h"
+#include "engine/sensors.h"
+#include "engine/vehicle_config.h"
+#include "hil/link_config.h"
+#include "hil/link_counters.h"
+#include "hil/quadsim_hil.h"
+#include "hil/transport.h"
+
+namespace quadsim {
+
+class FaultSet;
+
+class ExternalController : public Controller {
+ public:
+  /// Opens the link (throws RuntimeFailure when it cannot bind or open the device).
+  ExternalController(const LinkConfig& config, const VehicleConfig& vehicle, double physics_rate_hz);
+  /// Uses `transport` instead of opening one (tests).
+  ExternalController(const LinkConfig& config, const VehicleConfig& vehicle, double physics_rate_hz,
+                     std::unique_ptr<Transport> transport);
+
+  /// Link faults (loss, delay, corrupt, duplicate) of this set apply to received messages.
+  void attachFaults(FaultSet* faults) { faults_ = faults; }
+
+  /// Every physics tick, with the samples the flight software sees (after sensor faults):
+  /// the framed state carries every IMU sample since the previous exchange.
+  void observe(int64_t tick, const SensorSamples& samples);
+  /// Before update(): the true state and rotor speeds at `tick`, and the commander's arming.
+  void setTruth(int64_t tick, const BodyState& truth, const std::vector<double>& omega_radps, bool armed);
+
+  double rate_hz() const override { return config_.rate_hz; }
+  void update(const Setpoint& setpoint, const Estimate& estimate, std::vector<double>* sigma) override;
+  void reset() override {}
+
+  /// Tells the peer the run is over (framed: a BYE message).
+  void finish();
+
+  const LinkCounters& counters() const { return counters_; }
+  const LinkConfig& config() const { return config_; }
+
+ private:
+  enum class Verdict { kAccepted, kRejected };
+  struct Delayed {
+    int64_t release_tick;
+    std::vector<uint8_t> bytes;
+  };
+
+  void buildState(const Setpoint& sp);
+  void sendState();
+  // Faults, then parse; returns true when `bytes` is an accepted answer to state seq_.
+  bool handle(std::vector<uint8_t> bytes, bool injected);
+  // Parses an answer; counts a rejection; on acceptance writes command_.
+  bool accept(const std::vector<uint8_t>& bytes);
+  // Whether an unaltered message answers the current state (for faults that remove it).
+  bool answersCurrent(const std::vector<uint8_t>& bytes) const;
+  void drainStale();
+  void applyFailsafe();
+
+  LinkConfig config_;
+  size_t n_motors_;
+  double dt_s_;
+  uint32_t dt_ns_;
+  std::unique_ptr<Transport> transport_;
+  FaultSet* faults_ = nullptr;
+  LinkCounters counters_;
+
+  // State of the exchange.
+  int64_t tick_ = 0;
+  BodyState truth_;
+  std::vector<double> omega_radps_;
+  bool armed_ = false;
+  uint32_t seq_ = 0;
+  uint32_t last_accepted_seq_ = 0;
+  bool any_accepted_ = false;
+  bool waiting_ = false;  // lockstep: the current state is not answered yet
+  std::vector<double> command_;  // the last accepted command
+  std::vector<uint8_t> out_;     // the state message of this exchange
+  qshl_state state_{};
+  std::vector<qshl_imu> imu_batch_;
+  uint8_t fresh_ = 0;
+  std::deque<std::vector<uint8_t>> injected_copies_;  // duplicates made by a link fault
+  std::deque<Delayed> delayed_;                       // answers held back by a delay fault
+  std::chrono::steady_clock::time_point last_answer_wall_;
+  bool silent_ = false;  // free-running: the failsafe is on
+};
+
+}  // namespace quadsim

@@ -1,0 +1,301 @@
+#include "hil/transport.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <sys/socket.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "engine/errors.h"
+#include "hil/quadsim_hil.h"
+
+namespace quadsim {
+namespace {
+
+constexpr size_t kMaxDatagram = QSHL_MAX_MESSAGE_BYTES;
+
+std::string errnoText() { return std::strerror(errno); }
+
+sockaddr_in toSockaddr(const HostPort& hp) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(hp.port);
+  inet_pton(AF_INET, hp.host.c_str(), &a.sin_addr);
+  return a;
+}
+
+// Waits until fd is readable or timeout_s passes; true when readable.
+bool waitReadable(int fd, double timeout_s) {
+  pollfd p{fd, POLLIN, 0};
+  const int ms = timeout_s <= 0 ? 0 : static_cast<int>(std::ceil(timeout_s * 1000));
+  for (;;) {
+    const int r = poll(&p, 1, ms);
+    if (r >= 0) return r > 0;
+    if (errno != EINTR) throw RuntimeFailure("poll: " + errnoText());
+  }
+}
+
+speed_t baudConstant(int baud) {
+  switch (baud) {
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    case 500000: return B500000;
+    case 576000: return B576000;
+    case 921600: return B921600;
+    case 1000000: return B1000000;
+    case 2000000: return B2000000;
+  }
+  throw RuntimeFailure("unsupported baud rate " + std::to_string(baud));
+}
+
+}  // namespace
+
+UdpSocket::UdpSocket(const HostPort& local) {
+  fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) throw RuntimeFailure("udp socket: " + errnoText());
+  const sockaddr_in a = toSockaddr(local);
+  if (bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0) {
+    const std::string why = errnoText();
+    close(fd_);
+    throw RuntimeFailure("cannot bind udp " + local.str() + ": " + why);
+  }
+}
+
+UdpSocket::~UdpSocket() {
+  if (fd_ >= 0) close(fd_);
+}
+
+void UdpSocket::setPeer(const HostPort& peer) {
+  const sockaddr_in a = toSockaddr(peer);
+  last_from_.assign(reinterpret_cast<const uint8_t*>(&a), reinterpret_cast<const uint8_t*>(&a) + sizeof(a));
+  peer_ = peer;
+  has_peer_ = true;
+}
+
+void UdpSocket::answerLastSender() {
+  if (last_from_.size() != sizeof(sockaddr_in)) return;
+  sockaddr_in a;
+  std::memcpy(&a, last_from_.data(), sizeof(a));
+  char host[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &a.sin_addr, host, sizeof(host));
+  peer_ = HostPort{host, ntohs(a.sin_port)};
+  has_peer_ = true;
+}
+
+void UdpSocket::send(const uint8_t* data, size_t n) {
+  if (!has_peer_) return;
+  const sockaddr_in a = toSockaddr(peer_);
+  // A full socket buffer or an ICMP "port unreachable" from a peer not yet started is a lost
+  // datagram, as on any real link: the exchange's timeout deals with it.
+  (void)sendto(fd_, data, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&a), sizeof(a));
+}
+
+Received UdpSocket::receive(std::vector<uint8_t>* msg, double timeout_s) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(0.0, timeout_s));
+  msg->resize(kMaxDatagram);
+  for (;;) {
+    sockaddr_in from{};
+    socklen_t from_len = sizeof(from);
+    const ssize_t n = recvfrom(fd_, msg->data(), msg->size(), MSG_DONTWAIT | MSG_TRUNC,
+                               reinterpret_cast<sockaddr*>(&from), &from_len);
+    if (n >= 0) {
+      last_from_.assign(reinterpret_cast<const uint8_t*>(&from),
+                        reinterpret_cast<const uint8_t*>(&from) + sizeof(from));
+      if (static_cast<size_t>(n) > kMaxDatagram) {
+        msg->clear();
+        return Received::kOversized;
+      }
+      msg->resize(static_cast<size_t>(n));
+      return Received::kMessage;
+    }
+    // ECONNREFUSED: an earlier datagram met a closed port (ICMP); not a message.
+    if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNREFUSED)
+      throw RuntimeFailure("udp receive: " + errnoText());
+    const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (left <= 0 || !waitReadable(fd_, left)) {
+      if (Clock::now() >= deadline) {
+        msg->clear();
+        return Received::kNothing;
+      }
+    }
+  }
+}
+
+std::string UdpSocket::peerName() const { return "udp " + peer_.str(); }
+
+HostPort UdpSocket::local() const {
+  sockaddr_in a{};
+  socklen_t len = sizeof(a);
+  getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+  char host[INET_ADDRSTRLEN] = {};
+  inet_ntop(AF_INET, &a.sin_addr, host, sizeof(host));
+  return HostPort{host, ntohs(a.sin_port)};
+}
+
+SerialPort::SerialPort(const std::string& device, int baud, StreamFraming framing)
+    : name_(device), framing_(framing) {
+  fd_ = open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) throw RuntimeFailure("cannot open serial device " + device + ": " + errnoText());
+  configure(baud);
+}
+
+SerialPort::SerialPort(int fd, const std::string& name, int baud, StreamFraming framing)
+    : fd_(fd), name_(name), framing_(framing) {
+  configure(baud);
+}
+
+SerialPort::~SerialPort() {
+  if (fd_ >= 0) close(fd_);
+}
+
+void SerialPort::configure(int baud) {
+  termios t{};
+  if (tcgetattr(fd_, &t) != 0) {
+    const std::string why = errnoText();
+    close(fd_);
+    fd_ = -1;
+    throw RuntimeFailure("serial device " + name_ + " is not a terminal: " + why);
+  }
+  cfmakeraw(&t);  // no echo, no line editing, no CR/LF translation, 8 bits
+  t.c_cflag |= CLOCAL | CREAD;
+  t.c_cflag &= ~static_cast<tcflag_t>(CRTSCTS | CSTOPB | PARENB);
+  t.c_cc[VMIN] = 0;
+  t.c_cc[VTIME] = 0;
+  cfsetispeed(&t, baudConstant(baud));
+  cfsetospeed(&t, baudConstant(baud));
+  if (tcsetattr(fd_, TCSANOW, &t) != 0) throw RuntimeFailure("tcsetattr " + name_ + ": " + errnoText());
+  fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL) | O_NONBLOCK);
+}
+
+void SerialPort::send(const uint8_t* data, size_t n) {
+  size_t done = 0;
+  int spins = 0;
+  while (done < n) {
+    const ssize_t w = write(fd_, data + done, n - done);
+    if (w > 0) {
+      done += static_cast<size_t>(w);
+      continue;
+    }
+    if (w < 0 && errno != EAGAIN && errno != EINTR) throw RuntimeFailure("serial write " + name_ + ": " + errnoText());
+    // Output buffer full (nobody reading): wait a little, then give the message up.
+    pollfd p{fd_, POLLOUT, 0};
+    if (poll(&p, 1, 10) <= 0 && ++spins > 10) return;
+  }
+}
+
+bool SerialPort::extract(std::vector<uint8_t>* msg) {
+  for (;;) {
+    if (framing_ == StreamFraming::kAscii) {
+      const auto start = std::find(rx_.begin(), rx_.end(), static_cast<uint8_t>('$'));
+      garbage_ += static_cast<uint64_t>(start - rx_.begin());
+      rx_.erase(rx_.begin(), start);
+      if (rx_.empty()) return false;
+      const auto end = std::find(rx_.begin(), rx_.end(), static_cast<uint8_t>('\n'));
+      const auto next = std::find(rx_.begin() + 1, end, static_cast<uint8_t>('$'));
+      if (next != end) {  // a sentence cut short by the start of another
+        garbage_ += static_cast<uint64_t>(next - rx_.begin());
+        rx_.erase(rx_.begin(), next);
+        continue;
+      }
+      if (end == rx_.end()) {
+        if (rx_.size() > QSHL_ASCII_MAX_LINE + 2) {  // no end in sight: drop the start
+          garbage_ += 1;
+          rx_.erase(rx_.begin());
+          continue;
+        }
+        return false;
+      }
+      msg->assign(rx_.begin(), end + 1);
+      rx_.erase(rx_.begin(), end + 1);
+      return true;
+    }
+    // Framed: sync on the magic, then take `length` bytes; a bad length skips one byte.
+    static const uint8_t kMagic[4] = {'Q', 'S', 'H', 'L'};
+    const auto start = std::search(rx_.begin(), rx_.end(), kMagic, kMagic + 4);
+    const size_t keep = start == rx_.end() ? std::min<size_t>(rx_.size(), 3) : 0;
+    const auto cut = start == rx_.end() ? rx_.end() - static_cast<long>(keep) : start;
+    garbage_ += static_cast<uint64_t>(cut - rx_.begin());
+    rx_.erase(rx_.begin(), cut);
+    if (rx_.size() < 8) return false;
+    const size_t length = qshl_peek_length(rx_.data(), rx_.size());
+    if (length == 0) {
+      garbage_ += 1;
+      rx_.erase(rx_.begin());
+      continue;
+    }
+    if (rx_.size() < length) return false;
+    msg->assign(rx_.begin(), rx_.begin() + static_cast<long>(length));
+    rx_.erase(rx_.begin(), rx_.begin() + static_cast<long>(length));
+    return true;
+  }
+}
+
+Received SerialPort::receive(std::vector<uint8_t>* msg, double timeout_s) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(0.0, timeout_s));
+  uint8_t buf[4096];
+  for (;;) {
+    if (extract(msg)) return Received::kMessage;
+    const ssize_t n = read(fd_, buf, sizeof(buf));
+    if (n > 0) {
+      rx_.insert(rx_.end(), buf, buf + n);
+      continue;
+    }
+    // EIO: the other end of a pty is closed; treat as silence.
+    if (n < 0 && errno != EAGAIN && errno != EINTR && errno != EIO)
+      throw RuntimeFailure("serial read " + name_ + ": " + errnoText());
+    const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (left <= 0) {
+      msg->clear();
+      return Received::kNothing;
+    }
+    if (n < 0 && errno == EIO) {
+      // poll() reports POLLHUP at once on a pty without its other end: sleep instead.
+      pollfd none{-1, 0, 0};
+      poll(&none, 0, std::max(1, static_cast<int>(std::min(left, 0.01) * 1000)));
+      continue;
+    }
+    waitReadable(fd_, left);
+  }
+}
+
+int openPtyMaster(std::string* slave_path) {
+  const int fd = posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) throw RuntimeFailure("posix_openpt: " + errnoText());
+  if (grantpt(fd) != 0 || unlockpt(fd) != 0) {
+    close(fd);
+    throw RuntimeFailure("grantpt/unlockpt: " + errnoText());
+  }
+  const char* name = ptsname(fd);
+  if (name == nullptr) {
+    close(fd);
+    throw RuntimeFailure("ptsname: " + errnoText());
+  }
+  *slave_path = name;
+  return fd;
+}
+
+std::unique_ptr<Transport> openLinkTransport(const LinkConfig& c) {
+  if (c.transport == LinkTransport::kSerial)
+    return std::make_unique<SerialPort>(
+        c.device, c.baud, c.protocol == LinkProtocol::kAscii ? StreamFraming::kAscii : StreamFraming::kFramed);
+  auto udp = std::make_unique<UdpSocket>(c.bind);
+  udp->setPeer(c.peer);
+  return udp;
+}
+
+}  // namespace quadsim
