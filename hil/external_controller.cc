@@ -210,7 +210,8 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
       ++counters_.late;
       return false;
     }
-  } else if (any_accepted_ && seq == last_accepted_seq_) {
+  } else if (any_accepted_ && recent_accepted_[seq % recent_accepted_.size()] == seq &&
+             seq <= last_accepted_seq_ && seq + recent_accepted_.size() > last_accepted_seq_) {
     ++counters_.duplicate;
     return false;
   } else if (seq > seq_) {
@@ -225,6 +226,7 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
   }
   for (size_t i = 0; i < n_motors_; ++i) command_[i] = sigma[i];
   last_accepted_seq_ = seq;
+  recent_accepted_[seq % recent_accepted_.size()] = seq;
   any_accepted_ = true;
   ++counters_.commands_accepted;
   return true;

@@ -12,6 +12,7 @@
 // already received; what the vehicle gets depends on wall-clock timing, so runs differ.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -92,6 +93,7 @@ class ExternalController : public Controller {
   uint32_t seq_ = 0;
   uint32_t last_accepted_seq_ = 0;
   bool any_accepted_ = false;
+  std::array<uint32_t, 64> recent_accepted_{};  // seqs accepted lately, at seq % 64
   bool waiting_ = false;  // lockstep: the current state is not answered yet
   std::vector<double> command_;  // the last accepted command
   std::vector<uint8_t> out_;     // the state message of this exchange

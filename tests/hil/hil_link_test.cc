@@ -1,0 +1,429 @@
+// The HIL link end to end: quadsim flying with quadsim-fc (UDP raw and framed, pty framed
+// and ASCII), with an independent raw client written here, through injected loss and
+// corruption, against a silent peer and against a peer that sends every kind of bad packet.
+// Every socket binds port 0 (a free port), so the tests run in parallel.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "hil/quadsim_hil.h"
+#include "tests/test_support.h"
+
+extern char** environ;
+
+namespace quadsim {
+namespace {
+
+using test::quadsim;
+using test::readFile;
+using test::TempDir;
+
+const std::string kHover = "tests/hil/hover_external.yaml";
+const std::string kRawHover = "tests/hil/raw_pd_hover.yaml";
+
+/// A child process (quadsim-fc), killed if still running when the test ends.
+class Child {
+ public:
+  explicit Child(std::vector<std::string> args) {
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  /// Exit code, or -1 if it did not end within timeout_s.
+  int wait(double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return -1;
+  }
+  bool started() const { return pid_ > 0; }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+std::string waitForFile(const std::string& path, double timeout_s = 20) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    std::string text = readFile(path);
+    if (!text.empty()) return text.substr(0, text.find('\n'));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return "";
+}
+
+nlohmann::json summaryOf(const TempDir& dir) {
+  return nlohmann::json::parse(readFile(dir.path() / "run" / "summary.json"));
+}
+
+/// Starts quadsim-fc for `scenario` over UDP or a pty; returns the port or pty path.
+std::string startFc(const TempDir& dir, const std::string& scenario, const std::string& link,
+                    bool pty, std::unique_ptr<Child>* fc) {
+  std::vector<std::string> args = {QUADSIM_FC_BINARY, "--scenario",
+                                   std::string(QUADSIM_SOURCE_DIR) + "/" + scenario, "--set",
+                                   "controller=" + link, "--port-file", dir.str("port"), "--quiet"};
+  if (pty) {
+    args.push_back("--pty");
+  } else {
+    args.insert(args.end(), {"--bind", "127.0.0.1:0"});
+  }
+  *fc = std::make_unique<Child>(args);
+  return waitForFile(dir.str("port"));
+}
+
+/// Flies `scenario` with quadsim-fc over UDP in `protocol`, extra --set assignments after.
+test::Result flyWithFc(const TempDir& dir, const std::string& scenario, const std::string& protocol,
+                       const std::vector<std::string>& sets = {}) {
+  const std::string link = "{type: external, link: {protocol: " + protocol + ", peer: \"127.0.0.1:9\"}}";
+  std::unique_ptr<Child> fc;
+  const std::string port = startFc(dir, scenario, link, false, &fc);
+  EXPECT_FALSE(port.empty()) << "quadsim-fc did not start";
+  std::vector<std::string> args = {"run", scenario, "--quiet", "--out", dir.str("run"),
+                                   "--set", "controller.link.protocol=" + protocol,
+                                   "--set", "controller.link.peer=127.0.0.1:" + port};
+  for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
+  const test::Result r = quadsim(args);
+  EXPECT_EQ(fc->wait(30), 0) << "quadsim-fc did not end cleanly";
+  return r;
+}
+
+TEST(HilLink, QuadsimFcFliesTheHoverOverUdpFramed) {
+  TempDir dir;
+  const test::Result r = flyWithFc(dir, kHover, "framed");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json link = summaryOf(dir)["link"];
+  // GIVEN a clean loopback link, THEN every exchange is answered, nothing dropped.
+  EXPECT_EQ(link["timeouts"], 0);
+  EXPECT_EQ(link["dropped_total"], 0);
+  EXPECT_EQ(link["commands_accepted"], link["exchanges"]);
+  EXPECT_GT(link["exchanges"].get<int>(), 7000);  // 500 Hz until disarmed after landing
+}
+
+TEST(HilLink, QuadsimFcFliesTheHoverOverUdpRawAndLockstepIsDeterministic) {
+  TempDir a, b;
+  const test::Result ra = flyWithFc(a, kHover, "raw");
+  const test::Result rb = flyWithFc(b, kHover, "raw");
+  EXPECT_EQ(ra.exit_code, 0) << ra.err;
+  EXPECT_EQ(rb.exit_code, 0) << rb.err;
+  EXPECT_EQ(readFile(a.path() / "run" / "log.csv"), readFile(b.path() / "run" / "log.csv"));
+  EXPECT_EQ(readFile(a.path() / "run" / "events.csv"), readFile(b.path() / "run" / "events.csv"));
+  EXPECT_EQ(summaryOf(a)["link"]["dropped_total"], 0);
+}
+
+void flyOverPty(const std::string& protocol) {
+  TempDir dir;
+  const std::string fc_link =
+      "{type: external, link: {transport: serial, protocol: " + protocol + ", device: /dev/null}}";
+  std::unique_ptr<Child> fc;
+  const std::string pty = startFc(dir, kHover, fc_link, true, &fc);
+  ASSERT_EQ(pty.rfind("/dev/pts/", 0), 0u) << pty;
+  const test::Result r = quadsim(
+      {"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
+       "controller={type: external, link: {transport: serial, protocol: " + protocol + ", device: \"" + pty +
+           "\", baud: 921600, startup_timeout_s: 20, timeout_s: 2}}"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(fc->wait(30), 0);
+  const nlohmann::json link = summaryOf(dir)["link"];
+  EXPECT_EQ(link["timeouts"], 0);
+  EXPECT_EQ(link["dropped_total"], 0);
+  EXPECT_EQ(link["garbage_bytes"], 0);
+}
+
+TEST(HilLink, QuadsimFcFliesTheHoverOverAPtyFramed) { flyOverPty("framed"); }
+TEST(HilLink, QuadsimFcFliesTheHoverOverAPtyAscii) { flyOverPty("ascii"); }
+
+// ---- A raw-protocol client that shares no code with quadsim ----
+
+/// Reads the 9 little-endian float32 of the FlightGear rig's layout with plain memcpy
+/// (the test machine is little-endian, checked below) and answers 4 float32 throttles.
+/// Its PD: altitude (z, vz from differences) -> collective thrust; roll, pitch, yaw ->
+/// torques; the fg_quad + frame map (vehicles/fg_quad.yaml: tau_x = l (F2 - F4),
+/// tau_y = l (F3 - F1), tau_z = kappa (F1 - F2 + F3 - F4)) inverted for the four forces;
+/// F = kf (1000 sigma)^2 inverted for sigma.
+void rawPdClient(int fd, std::atomic<bool>* stop, std::atomic<int>* answered) {
+  constexpr double m = 1.2, g = 9.80665, l = 0.25, kappa = 0.01, kf = 5.884e-6;
+  constexpr double Ixx = 0.05, Iyy = 0.05, Izz = 0.1, z_ref = 2.0, dt = 1.0 / 500;
+  double z_prev = 0;
+  bool first = true;
+  while (!stop->load()) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, 50) <= 0) continue;
+    unsigned char in[64];
+    sockaddr_in from{};
+    socklen_t len = sizeof(from);
+    const ssize_t n = recvfrom(fd, in, sizeof(in), 0, reinterpret_cast<sockaddr*>(&from), &len);
+    if (n != 36) continue;
+    float s[9];
+    std::memcpy(s, in, 36);
+    const double roll = s[0], pitch = s[1], yaw = s[2], z = s[5], p_rate = s[6], q_rate = s[7], r_rate = s[8];
+    const double vz = first ? 0 : (z - z_prev) / dt;
+    z_prev = z;
+    first = false;
+    const double Fz = m * (g + 4.0 * (z_ref - z) - 4.0 * vz) / (std::cos(roll) * std::cos(pitch));
+    const double tx = Ixx * (-36 * roll - 12 * p_rate);
+    const double ty = Iyy * (-36 * pitch - 12 * q_rate);
+    const double tz = Izz * (-4 * yaw - 4 * r_rate);
+    const double a = Fz / 4;
+    const double F[4] = {a - ty / (2 * l) + tz / (4 * kappa), a + tx / (2 * l) - tz / (4 * kappa),
+                         a + ty / (2 * l) + tz / (4 * kappa), a - tx / (2 * l) - tz / (4 * kappa)};
+    float sigma[4];
+    for (int i = 0; i < 4; ++i)
+      sigma[i] = static_cast<float>(std::clamp(std::sqrt(std::max(F[i], 0.0) / kf) / 1000, 0.0, 1.0));
+    unsigned char out[16];
+    std::memcpy(out, sigma, 16);
+    sendto(fd, out, 16, 0, reinterpret_cast<sockaddr*>(&from), len);
+    ++*answered;
+  }
+}
+
+/// A UDP socket on 127.0.0.1 and a free port.
+int boundSocket(uint16_t* port) {
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+  socklen_t len = sizeof(a);
+  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  *port = ntohs(a.sin_port);
+  return fd;
+}
+
+TEST(HilLink, AnIndependentRawClientHoldsTwoMetres) {
+  const uint32_t one = 1;
+  unsigned char first_byte;
+  std::memcpy(&first_byte, &one, 1);
+  ASSERT_EQ(first_byte, 1) << "the client's memcpy decoding assumes a little-endian host";
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);
+  std::atomic<bool> stop{false};
+  std::atomic<int> answered{0};
+  std::thread client(rawPdClient, fd, &stop, &answered);
+  TempDir dir;
+  const test::Result r = quadsim({"run", kRawHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port)});
+  stop = true;
+  client.join();
+  close(fd);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(answered.load(), 5001);  // 10 s at 500 Hz, both ends included
+  // THEN the last log row is 2 m up, close above the start.
+  const std::string log = readFile(dir.path() / "run" / "log.csv");
+  const std::string last = log.substr(log.rfind('\n', log.size() - 2) + 1);
+  std::vector<double> v;
+  std::stringstream row(last);
+  for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+  ASSERT_GE(v.size(), 4u);
+  EXPECT_NEAR(v[3], 2.0, 0.05) << last;  // pos_z_m
+  EXPECT_LT(std::hypot(v[1], v[2]), 0.2) << last;
+}
+
+TEST(HilLink, LossAndCorruptionAreCountedAsInjectedAndTheFlightCompletes) {
+  TempDir dir;
+  const test::Result r = flyWithFc(
+      dir, kHover, "framed",
+      {"timeline=[{at_s: 0, arm: true}, {at_s: 1, takeoff: {altitude_m: 3}}, {at_s: 10, land: {}},"
+       " {at_s: 0, fault: {link: true, kind: loss, pct: 20}},"
+       " {at_s: 0, fault: {link: true, kind: corrupt, pct: 1}}]"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json link = summaryOf(dir)["link"];
+  const int exchanges = link["exchanges"], lost = link["injected"]["loss"], corrupt = link["injected"]["corrupt"];
+  // 20 % of the answers lost, 1 % of the rest corrupted (binomial: 5 sigma bounds).
+  EXPECT_NEAR(lost, 0.2 * exchanges, 5 * std::sqrt(0.16 * exchanges));
+  EXPECT_NEAR(corrupt, 0.008 * exchanges, 5 * std::sqrt(0.008 * exchanges) + 1);
+  EXPECT_GT(corrupt, 0);
+  // Every corrupted answer was dropped: a bad CRC, or a bad length when the flipped byte
+  // was the length field's; every lost or corrupted one ended its exchange on the
+  // failsafe; the rest were accepted.
+  const nlohmann::json d = link["dropped"];
+  EXPECT_EQ(d["bad_crc"].get<int>() + d["truncated"].get<int>() + d["oversized"].get<int>(), corrupt);
+  EXPECT_EQ(link["dropped_total"], corrupt);
+  EXPECT_EQ(link["timeouts"], lost + corrupt);
+  EXPECT_EQ(link["failsafe_applied"], lost + corrupt);
+  EXPECT_EQ(link["commands_accepted"].get<int>(), exchanges - lost - corrupt);
+}
+
+TEST(HilLink, ASilentPeerEndsTheRunWithExit3WithinTheStartupTimeout) {
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);  // bound, never answers
+  TempDir dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
+                                  "controller.link.startup_timeout_s=0.5"});
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  close(fd);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("HIL peer udp 127.0.0.1:" + std::to_string(port) + " never answered within 0.5 s"),
+            std::string::npos)
+      << r.err;
+  EXPECT_LT(took_s, 0.5 + 10);  // start-up of the process included; never a hang
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run" / "summary.json"));
+}
+
+// ---- A peer that answers each state with every kind of bad packet, then the good one ----
+
+void evilFramedPeer(int fd, std::atomic<bool>* stop, std::atomic<int>* states) {
+  std::vector<uint8_t> previous;
+  while (!stop->load()) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, 50) <= 0) continue;
+    uint8_t in[QSHL_MAX_MESSAGE_BYTES];
+    sockaddr_in from{};
+    socklen_t len = sizeof(from);
+    const ssize_t n = recvfrom(fd, in, sizeof(in), 0, reinterpret_cast<sockaddr*>(&from), &len);
+    qshl_state s;
+    if (n <= 0 || qshl_parse_state(in, static_cast<size_t>(n), &s) != QSHL_OK) continue;
+    ++*states;
+    auto send = [&](const std::vector<uint8_t>& m) {
+      sendto(fd, m.data(), m.size(), 0, reinterpret_cast<sockaddr*>(&from), len);
+    };
+    auto reCrc = [](std::vector<uint8_t> m) {
+      uint8_t* end = m.data() + m.size() - 4;
+      qshl_put_crc(m.data(), &end);
+      return m;
+    };
+    qshl_command c{};
+    c.seq = s.seq;
+    c.n_motors = 4;
+    for (int i = 0; i < 4; ++i) c.sigma[i] = 0.6f;
+    std::vector<uint8_t> good(qshl_command_bytes(4));
+    qshl_pack_command(&c, good.data(), good.size());
+
+    send(std::vector<uint8_t>(good.begin(), good.begin() + 10));  // truncated
+    std::vector<uint8_t> longer = good;
+    longer.push_back(0);
+    send(longer);                                                  // oversized (by a byte)
+    send(std::vector<uint8_t>(3000, 0x55));                        // oversized datagram
+    auto m = good; m[0] = 'X'; send(reCrc(m));                     // bad magic
+    m = good; m[4] = 2; send(reCrc(m));                            // bad version
+    m = good; m[25] ^= 1; send(m);                                 // bad CRC
+    m = good; m[5] = QSHL_STATE; send(reCrc(m));                   // wrong type
+    m = good; m[20] = 3; send(reCrc(m));                           // motor count vs length
+    c.sigma[1] = NAN;
+    std::vector<uint8_t> bad(good.size());
+    qshl_pack_command(&c, bad.data(), bad.size());
+    send(bad);                                                     // NaN
+    c.sigma[1] = 2.0f;
+    qshl_pack_command(&c, bad.data(), bad.size());
+    send(bad);                                                     // out of range
+    c.sigma[1] = 0.6f;
+    c.seq = s.seq + 5;
+    qshl_pack_command(&c, bad.data(), bad.size());
+    send(bad);                                                     // from the future
+    send(good);
+    if (!previous.empty()) send(previous);                         // a duplicate, late
+    previous = good;
+  }
+}
+
+TEST(HilLink, BadPacketsOfEveryKindAreDroppedAndCounted) {
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);
+  std::atomic<bool> stop{false};
+  std::atomic<int> states{0};
+  std::thread peer(evilFramedPeer, fd, &stop, &states);
+  TempDir dir;
+  // Open-loop-like hover at 0.6 throttle: the run must only end, crash or not.
+  const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
+                                  "duration_s=1", "--set", "expect=[]"});
+  stop = true;
+  peer.join();
+  close(fd);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json link = summaryOf(dir)["link"];
+  const int n = link["exchanges"];
+  EXPECT_EQ(n, 501);  // ticks 0, 2, ..., 1000
+  EXPECT_EQ(link["commands_accepted"], n);
+  EXPECT_EQ(link["timeouts"], 0);
+  const nlohmann::json d = link["dropped"];
+  EXPECT_EQ(d["truncated"], n);
+  EXPECT_EQ(d["oversized"], 2 * n);
+  EXPECT_EQ(d["bad_magic"], n);
+  EXPECT_EQ(d["bad_version"], n);
+  EXPECT_EQ(d["bad_crc"], n);
+  EXPECT_EQ(d["bad_type"], n);
+  EXPECT_EQ(d["bad_count"], n);
+  EXPECT_EQ(d["nan"], n);
+  EXPECT_EQ(d["out_of_range"], n);
+  EXPECT_EQ(d["reordered"], n);
+  // The previous answer, resent after the good one, is read at the next exchange (the
+  // last one never is).
+  EXPECT_EQ(d["duplicate"], n - 2);
+  EXPECT_EQ(d["late"], 0);
+}
+
+TEST(HilLink, RawPeerSendingWrongSizesAndNaNNeverBreaksTheRun) {
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);
+  std::atomic<bool> stop{false};
+  std::thread peer([&] {
+    while (!stop.load()) {
+      pollfd p{fd, POLLIN, 0};
+      if (poll(&p, 1, 50) <= 0) continue;
+      unsigned char in[64];
+      sockaddr_in from{};
+      socklen_t len = sizeof(from);
+      if (recvfrom(fd, in, sizeof(in), 0, reinterpret_cast<sockaddr*>(&from), &len) != 36) continue;
+      const float nan_cmd[4] = {0.5f, NAN, 0.5f, 0.5f};
+      const float good[4] = {0.6f, 0.6f, 0.6f, 0.6f};
+      unsigned char out[17] = {};
+      std::memcpy(out, good, 16);
+      sendto(fd, out, 12, 0, reinterpret_cast<sockaddr*>(&from), len);  // short
+      sendto(fd, out, 17, 0, reinterpret_cast<sockaddr*>(&from), len);  // long
+      std::memcpy(out, nan_cmd, 16);
+      sendto(fd, out, 16, 0, reinterpret_cast<sockaddr*>(&from), len);  // NaN
+      std::memcpy(out, good, 16);
+      sendto(fd, out, 16, 0, reinterpret_cast<sockaddr*>(&from), len);
+    }
+  });
+  TempDir dir;
+  const test::Result r = quadsim({"run", kRawHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
+                                  "duration_s=1"});
+  stop = true;
+  peer.join();
+  close(fd);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json link = summaryOf(dir)["link"];
+  EXPECT_EQ(link["commands_accepted"], 501);
+  EXPECT_EQ(link["dropped"]["wrong_size"], 1002);
+  EXPECT_EQ(link["dropped"]["nan"], 501);
+}
+
+TEST(HilLink, ALinkOnABuiltInControllerIsBadInput) {
+  TempDir dir;
+  const test::Result r = quadsim({"run", kHover, "--out", dir.str("run"), "--set", "controller.type=pd"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("controller.link: only controller type external has a link"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace quadsim
