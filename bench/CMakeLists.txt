@@ -1,8 +1,9 @@
 # make bench: figures, never a pass/fail test.
-add_executable(quadsim_bench quadsim_bench.cc)
+add_executable(quadsim_bench quadsim_bench.cc hil_bench.cc)
 target_link_libraries(quadsim_bench PRIVATE quadsim_scenarios quadsim_vehicles quadsim_engine
-  quadsim_warnings)
+  nlohmann_json::nlohmann_json quadsim_warnings)
 target_compile_definitions(quadsim_bench PRIVATE
   QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  QUADSIM_BINARY="$<TARGET_FILE:quadsim>")
-add_dependencies(quadsim_bench quadsim)
+  QUADSIM_BINARY="$<TARGET_FILE:quadsim>"
+  QUADSIM_FC_BINARY="$<TARGET_FILE:quadsim-fc>")
+add_dependencies(quadsim_bench quadsim quadsim-fc)

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/hil_bench.h"
 #include "engine/world.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
@@ -176,7 +177,10 @@ int main() {
   }
 
   const double peak = childPeakMiB(QUADSIM_BINARY, scenario_file, (out / "child").string());
-  std::printf("peak memory of `quadsim run` (60 s)    %7.1f MiB\n", peak);
+  std::printf("peak memory of `quadsim run` (60 s)    %7.1f MiB\n\n", peak);
+
+  // HIL: lockstep with quadsim-fc over loopback UDP (target: >= 5x real time, RTT p50 < 100 us).
+  benchHilLockstep(src, (out / "hil").string());
   fs::remove_all(out);
   return 0;
 }
