@@ -12,10 +12,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -416,6 +418,112 @@ TEST(HilLink, RawPeerSendingWrongSizesAndNaNNeverBreaksTheRun) {
   EXPECT_EQ(link["commands_accepted"], 501);
   EXPECT_EQ(link["dropped"]["wrong_size"], 1002);
   EXPECT_EQ(link["dropped"]["nan"], 501);
+}
+
+// ---- Failsafe, the other link faults, free-running ----
+
+/// Answers the first `answers` framed states with 0.6 on every motor, then falls silent.
+void fallsSilentPeer(int fd, int answers, std::atomic<bool>* stop) {
+  int n = 0;
+  while (!stop->load()) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, 20) <= 0) continue;
+    uint8_t in[QSHL_MAX_MESSAGE_BYTES];
+    sockaddr_in from{};
+    socklen_t len = sizeof(from);
+    const ssize_t got = recvfrom(fd, in, sizeof(in), 0, reinterpret_cast<sockaddr*>(&from), &len);
+    qshl_state s;
+    if (got <= 0 || qshl_parse_state(in, static_cast<size_t>(got), &s) != QSHL_OK) continue;
+    if (n++ >= answers) continue;
+    qshl_command c{};
+    c.seq = s.seq;
+    c.n_motors = 4;
+    for (int i = 0; i < 4; ++i) c.sigma[i] = 0.6f;
+    uint8_t out[64];
+    const size_t m = qshl_pack_command(&c, out, sizeof(out));
+    sendto(fd, out, m, 0, reinterpret_cast<sockaddr*>(&from), len);
+  }
+}
+
+/// The throttle of channel 0 in the last row of a log.csv.
+double lastCmd0(const std::string& log) {
+  std::stringstream in(log);
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  auto cells = [](const std::string& row) {
+    std::vector<std::string> out;
+    std::stringstream r(row);
+    for (std::string c; std::getline(r, c, ',');) out.push_back(c);
+    return out;
+  };
+  const std::vector<std::string> names = cells(header), values = cells(last);
+  const size_t i = std::find(names.begin(), names.end(), "cmd0") - names.begin();
+  return i < values.size() ? std::stod(values[i]) : NAN;
+}
+
+void silentAfter50(const std::string& failsafe, double expected_cmd) {
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);
+  std::atomic<bool> stop{false};
+  std::thread peer(fallsSilentPeer, fd, 50, &stop);
+  TempDir dir;
+  const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
+                                  "controller.link.timeout_s=0.01", "--set", "controller.link.failsafe=" + failsafe,
+                                  "--set", "duration_s=0.4", "--set", "expect=[]"});
+  stop = true;
+  peer.join();
+  close(fd);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json link = summaryOf(dir)["link"];
+  // GIVEN 201 exchanges (ticks 0, 2, ..., 400) of which the peer answers the first 50
+  // (on a loaded machine one may come after its 10 ms and count as late),
+  // THEN every other exchange ends on the failsafe, and the motors end where it puts them.
+  EXPECT_EQ(link["exchanges"], 201);
+  const int accepted = link["commands_accepted"];
+  EXPECT_EQ(accepted + link["dropped"]["late"].get<int>(), 50);
+  EXPECT_GE(accepted, 40);
+  EXPECT_EQ(link["timeouts"], 201 - accepted);
+  EXPECT_EQ(link["failsafe_applied"], 201 - accepted);
+  EXPECT_NEAR(lastCmd0(readFile(dir.path() / "run" / "log.csv")), expected_cmd, 1e-6);
+}
+
+TEST(HilLink, FailsafeHoldKeepsTheLastCommandWhenThePeerFallsSilent) { silentAfter50("hold", 0.6); }
+TEST(HilLink, FailsafeCutStopsTheMotorsWhenThePeerFallsSilent) { silentAfter50("cut", 0.0); }
+
+TEST(HilLink, DuplicateAndDelayFaultsAreCountedAsInjected) {
+  TempDir dir;
+  const test::Result r = flyWithFc(
+      dir, kHover, "framed",
+      {"timeline=[{at_s: 0, arm: true}, {at_s: 1, takeoff: {altitude_m: 3}}, {at_s: 10, land: {}},"
+       " {at_s: 0, fault: {link: true, kind: duplicate, pct: 10}},"
+       " {at_s: 5, fault: {link: true, kind: delay, delay_s: 0.004, duration_s: 0.2}}]"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json link = summaryOf(dir)["link"];
+  const int dup = link["injected"]["duplicate"], delayed = link["injected"]["delay"];
+  EXPECT_GT(dup, 0);
+  EXPECT_NEAR(delayed, 100, 1);  // 0.2 s of 500 Hz exchanges
+  // Each copy is read at the next exchange as a duplicate (the very last one may not be).
+  EXPECT_LE(dup - link["dropped"]["duplicate"].get<int>(), 1);
+  EXPECT_GE(dup - link["dropped"]["duplicate"].get<int>(), 0);
+  // Each delayed answer missed its exchange and came back late, 4 ticks on.
+  EXPECT_EQ(link["dropped"]["late"], delayed);
+  EXPECT_EQ(link["timeouts"], delayed);
+}
+
+TEST(HilLink, FreeRunningNeverWaitsAfterTheFirstAnswer) {
+  TempDir dir;
+  // Free-running: quadsim takes whatever answer has arrived; the run is not deterministic,
+  // but it must end, with commands accepted and every exchange accounted for.
+  const test::Result r = flyWithFc(dir, kHover, "framed",
+                                   {"controller.link.lockstep=false", "duration_s=2", "expect=[]"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json link = summaryOf(dir)["link"];
+  EXPECT_EQ(link["exchanges"], 1001);  // ticks 0, 2, ..., 2000
+  EXPECT_GT(link["commands_accepted"].get<int>(), 0);
+  EXPECT_TRUE(link["rtt_p50_us"].is_number());  // the first exchange waited
 }
 
 TEST(HilLink, ALinkOnABuiltInControllerIsBadInput) {
