@@ -15,3 +15,13 @@ foreach(case "udp;raw" "udp;framed" "pty;framed" "pty;ascii")
             ${CMAKE_BINARY_DIR}/hil-runs/${transport}_${protocol} ${transport} ${protocol})
   set_tests_properties("hil/takeoff_hover_land_${transport}_${protocol}" PROPERTIES LABELS scenario TIMEOUT 300)
 endforeach()
+
+# The protocol header as strict C99, the way firmware includes it.
+enable_language(C)
+add_executable(hil_c99_test quadsim_hil_c99_test.c)
+target_include_directories(hil_c99_test PRIVATE ${PROJECT_SOURCE_DIR})
+set_target_properties(hil_c99_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(hil_c99_test PRIVATE -pedantic)
+target_link_libraries(hil_c99_test PRIVATE quadsim_warnings m)
+add_test(NAME hil/quadsim_hil_c99 COMMAND hil_c99_test)
+set_tests_properties(hil/quadsim_hil_c99 PROPERTIES LABELS unit)
