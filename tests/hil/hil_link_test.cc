@@ -533,5 +533,21 @@ TEST(HilLink, ALinkOnABuiltInControllerIsBadInput) {
   EXPECT_NE(r.err.find("controller.link: only controller type external has a link"), std::string::npos) << r.err;
 }
 
+TEST(HilLink, ALinkRateThatDoesNotDivideThePhysicsRateIsBadInput) {
+  TempDir dir;
+  const test::Result r = quadsim({"run", kHover, "--out", dir.str("run"), "--set", "controller.link.rate_hz=300"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("controller.link.rate_hz: rate 300 Hz must divide the physics rate 1000 Hz"), std::string::npos)
+      << r.err;
+}
+
+TEST(HilLink, ASerialDeviceThatCannotBeOpenedIsARuntimeFailure) {
+  TempDir dir;
+  const test::Result r = quadsim({"run", kHover, "--out", dir.str("run"), "--set",
+                                  "controller.link={transport: serial, device: /nonexistent/tty}"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("cannot open serial device /nonexistent/tty"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace quadsim
