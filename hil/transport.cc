@@ -190,6 +190,9 @@ void SerialPort::send(const uint8_t* data, size_t n) {
       done += static_cast<size_t>(w);
       continue;
     }
+    // EIO: the other end of a pty is closed (a cable pulled): the message is lost, as on
+    // UDP, and the exchange's timeout deals with it.
+    if (w < 0 && errno == EIO) return;
     if (w < 0 && errno != EAGAIN && errno != EINTR) throw RuntimeFailure("serial write " + name_ + ": " + errnoText());
     // Output buffer full (nobody reading): wait a little, then give the message up.
     pollfd p{fd_, POLLOUT, 0};
