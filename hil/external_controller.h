@@ -60,7 +60,6 @@ class ExternalController : public Controller {
   const LinkConfig& config() const { return config_; }
 
  private:
-  enum class Verdict { kAccepted, kRejected };
   struct Delayed {
     int64_t release_tick;
     std::vector<uint8_t> bytes;

@@ -215,7 +215,7 @@ TEST(CampaignPlanTest, BadPlansNameFileLineAndKey) {
       // A key the scenario does not know.
       {"scenarios: [base.yaml]\nmatrix:\n  - {key: \"controller.kind\", values: [x]}\n",
        ":3: matrix[0].values[0]: case 0000_kind-x: DIR/base.yaml: controller.kind: unknown key "
-       "(allowed: type, estimator)"},
+       "(allowed: type, estimator, link)"},
   };
   for (const Case& c : cases) {
     PlanDir d(c.text);
