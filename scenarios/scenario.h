@@ -14,10 +14,11 @@
 #include "faults/fault_spec.h"
 #include "engine/world.h"
 #include "realtime/realtime_config.h"
+#include "hil/link_config.h"
 
 namespace quadsim {
 
-enum class ControllerType { kOpenLoop, kCascaded, kPd };
+enum class ControllerType { kOpenLoop, kCascaded, kPd, kExternal };
 enum class EstimatorType { kNone, kComplementary, kTruth };
 
 /// Geodetic origin of the world frame (used by sensors and interop outputs).
@@ -102,6 +103,7 @@ struct ScenarioConfig {
   std::vector<Expectation> expectations;
   OutputsConfig outputs;  // `outputs:` streams (FlightGear)
   PilotConfig pilot;      // `pilot:` joystick axis mapping, for `quadsim run --joystick`
+  LinkConfig link;  // controller type external: the HIL link (hil/link_config.h)
 
   int64_t totalTicks() const;
   int64_t ticksPerLogRow() const;
