@@ -64,7 +64,9 @@ struct CrashConfig {
 /// 3D model used for rendering (looked up in assets/).
 struct ModelConfig {
   std::string file;
+  std::string path;   // `file` resolved by the vehicle parser (empty: no model)
   double scale = 1.0;
+  Eigen::Vector3d rotation_deg = Eigen::Vector3d::Zero();  // body from model axes, roll pitch yaw
 };
 
 struct VehicleConfig {

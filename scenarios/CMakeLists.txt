@@ -10,7 +10,7 @@ add_library(quadsim_scenarios
 )
 target_include_directories(quadsim_scenarios PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadsim_scenarios
-  PUBLIC quadsim_faults quadsim_vehicles quadsim_engine
+  PUBLIC quadsim_faults quadsim_vehicles quadsim_render quadsim_engine
   PRIVATE nlohmann_json::nlohmann_json quadsim_warnings)
 
 add_executable(quadsim main.cc)

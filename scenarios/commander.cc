@@ -36,6 +36,7 @@ void Commander::apply(const Command& c, const Estimate& est) {
     case Kind::kMotors:
     case Kind::kFault:
     case Kind::kClearFault:
+    case Kind::kSnapshot:
       return;  // the runner applies these itself
     case Kind::kArm:
       arm();

@@ -18,6 +18,7 @@
 #include "engine/sensors.h"
 #include "engine/wind.h"
 #include "faults/fault_set.h"
+#include "render/snapshot.h"
 #include "engine/world.h"
 #include "scenarios/commander.h"
 #include "scenarios/metrics.h"
@@ -199,6 +200,13 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   std::vector<LogColumn> columns = logColumns();
   for (const std::string& flag : faults.flagNames()) columns.push_back({flag, 3});
 
+  // Snapshots: the model loads now (a bad model file is bad input before anything runs);
+  // the GL context only at the first snapshot. Rendering reads the state, never writes it.
+  std::unique_ptr<Snapshotter> snapshots;
+  for (const TimelineEntry& e : sc.timeline)
+    if (e.command.kind == Command::Kind::kSnapshot && !snapshots)
+      snapshots = std::make_unique<Snapshotter>(sc.vehicle, dir.string());
+
   FlightLog log((dir / "log.csv").string(), vehicle, columns);
   EventLog events((dir / "events.csv").string());
   std::vector<std::string> event_kinds;  // for `when: {after_event: ...}`
@@ -263,6 +271,19 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         event("motors", joinNumbers(e.motors));
       } else if (e.command.kind == Command::Kind::kFault) {
         faults.activate(*e.command.fault, k);
+      } else if (e.command.kind == Command::Kind::kSnapshot) {
+        FrameState frame;
+        frame.t_s = now_s;
+        frame.p_WB = truth.p_WB;
+        frame.q_WB = truth.q_WB;
+        for (size_t i = 0; i < vehicle.rotorCount(); ++i)
+          frame.rotor_angle_rad.push_back(vehicle.rotor(i).state().angle_rad);
+        for (const FiredFault& f : faults.fired())
+          if (f.off_tick < 0 || f.off_tick > k) frame.active_faults.push_back(f.flag + " " + f.detail);
+        const std::string path = snapshots->take(*e.command.snapshot, frame);
+        std::string detail = fs::path(path).filename().string();
+        detail.append(" (").append(cameraName(e.command.snapshot->camera.kind)).append(" camera)");
+        event("snapshot", detail);
       } else if (e.command.kind == Command::Kind::kClearFault) {
         if (faults.clear(e.command.clear, k) == 0)
           event("rejected", "clear_fault " + e.command.clear + ": no such active fault");
@@ -336,6 +357,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
              sp_p.x(), sp_p.y(), sp_p.z(), radToDeg(sp_yaw), air.x(), air.y(), air.z()};
       for (double flag : faults.flagValues(k)) row.push_back(flag);
       log.append(now_s, vehicle, row);
+      if (snapshots) snapshots->addTrailPoint(truth.p_WB);
     }
     if (k % per_metric == 0) {
       MetricSample m;

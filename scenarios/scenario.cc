@@ -208,6 +208,11 @@ Command readCommand(const ConfigNode& e, const std::string& action, const Scenar
     if (c.clear.empty()) a.fail("expected a fault id or all");
     return c;
   }
+  if (action == "snapshot") {
+    c.kind = Command::Kind::kSnapshot;
+    c.snapshot = parseSnapshot(a);
+    return c;
+  }
   if (action == "motors") {
     if (!open_loop) a.fail("motors commands need controller type open_loop");
     c.kind = Command::Kind::kMotors;
@@ -255,7 +260,7 @@ void readTimeline(const ConfigNode& root, ScenarioConfig* s) {
   if (!root.has("timeline")) return;
   static const std::vector<std::string> kActions = {"motors", "arm",  "disarm", "takeoff",
                                                     "hold",   "goto", "land",   "sticks",
-                                                    "fault",  "clear_fault"};
+                                                    "fault",  "clear_fault", "snapshot"};
   std::vector<std::string> allowed = {"at_s", "when"};
   allowed.insert(allowed.end(), kActions.begin(), kActions.end());
   const ConfigNode tl = root.get("timeline");
@@ -287,6 +292,11 @@ void readTimeline(const ConfigNode& root, ScenarioConfig* s) {
       e.fail("needs an action (" + list + ")");
     }
     entry.command = readCommand(e, action, *s, &entry.motors);
+    if (entry.command.snapshot) {
+      for (const TimelineEntry& other : s->timeline)
+        if (other.command.snapshot && other.command.snapshot->file == entry.command.snapshot->file)
+          e.get("snapshot").get("file").fail("already written by " + other.key + " (" + other.where + ")");
+    }
     s->timeline.push_back(entry);
   }
   std::stable_sort(s->timeline.begin(), s->timeline.end(),

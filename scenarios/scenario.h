@@ -12,6 +12,7 @@
 #include "engine/vehicle_config.h"
 #include "engine/wind.h"
 #include "faults/fault_spec.h"
+#include "render/snapshot.h"
 #include "engine/world.h"
 
 namespace quadsim {
@@ -37,7 +38,7 @@ struct WhenTrigger {
 
 /// What a timeline entry does.
 struct Command {
-  enum class Kind { kMotors, kArm, kDisarm, kTakeoff, kHold, kGoto, kLand, kSticks, kFault, kClearFault };
+  enum class Kind { kMotors, kArm, kDisarm, kTakeoff, kHold, kGoto, kLand, kSticks, kFault, kClearFault, kSnapshot };
   Kind kind = Kind::kMotors;
   double altitude_m = 0;                                // takeoff
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // goto
@@ -46,6 +47,7 @@ struct Command {
   double throttle_deg = 0, roll_deg = 0, pitch_deg = 0, yaw_stick_deg = 0;  // sticks
   std::optional<FaultSpec> fault;  // kFault
   std::string clear;               // kClearFault: a fault id, or "all"
+  std::optional<SnapshotSpec> snapshot;  // kSnapshot: an image of this tick (DESIGN.md §7)
 };
 
 /// A timeline entry: `at_s` resolved to the physics tick at which it fires, or a `when`.

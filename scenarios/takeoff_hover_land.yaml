@@ -12,6 +12,8 @@ controller: {type: cascaded, estimator: complementary}
 timeline:
   - {at_s: 0, arm: true}
   - {at_s: 1, takeoff: {altitude_m: 10}}
+  - {when: {altitude_above_m: 1.5}, snapshot: {camera: chase, file: takeoff.png}}
+  - {at_s: 60, snapshot: {camera: {type: chase, fov_deg: 70, position_m: [-1.6, 0, 1.7]}, file: hover.png, size: [800, 600]}}
   - {at_s: 110, land: {}}
 expect:
   - {metric: crashed, equals: false}

@@ -25,3 +25,4 @@ rotors:                           # X frame, arm 0.0397 m; channel order and spi
   - {position_m: [0.028072, 0.028072, 0], spin: cw}     # 2 front left
   - {position_m: [-0.028072, -0.028072, 0], spin: cw}   # 3 back right
 # Check value: hover omega = sqrt(0.027 * 9.80665 / (4 * 2.882e-8)) = 1515.5 rad/s (14,468 rpm).
+model: {file: crazyflie.ac, scale: 1.0}   # assets/README.md: metres, body FLU, origin at the CoM

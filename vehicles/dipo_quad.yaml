@@ -31,3 +31,4 @@ rotors:
   - {position_m: [-0.285, 0, 0], spin: cw}    # 2 = motor 3, rear
   - {position_m: [0, 0.285, 0], spin: ccw}    # 3 = motor 4, left
 # Check value: hover duty = 1.8 * 9.80665 / (4 * 8.826) = 0.5 per motor.
+model: {file: dipo_quad.ac, scale: 1.0}   # assets/README.md: metres, body FLU, origin at the CoM

@@ -28,3 +28,4 @@ rotors:
   - {position_m: [-0.25, 0, 0], spin: cw}    # 2 = motor 3, rear
   - {position_m: [0, -0.25, 0], spin: ccw}   # 3 = motor 4, right
 # Check value: hover thrust per motor = 1.2 * 9.80665 / 4 = 2.942 N, omega = 707.1 rad/s.
+model: {file: fg_quad.ac, scale: 1.0}   # assets/README.md: metres, body FLU, origin at the CoM

@@ -27,3 +27,4 @@ rotors:                     # arm 0.275 m every 60 deg from the front, alternati
   - {position_m: [-0.2382, -0.1375, 0.02], spin: ccw}  # 4 at -150 deg (back right)
   - {position_m: [0, -0.275, 0.02], spin: cw}          # 5 at -90 deg (right)
 # Check value: hover omega = sqrt(2.0 * 9.80665 / (6 * 5.84e-6)) = 748.2 rad/s.
+model: {file: hexarotor.ac, scale: 1.0}   # assets/README.md: metres, body FLU, origin at the CoM

@@ -24,3 +24,4 @@ rotors:                           # PX4 quad-x channel order
   - {position_m: [0.13, 0.22, 0.023], spin: cw}     # 2 front left
   - {position_m: [-0.13, -0.20, 0.023], spin: cw}   # 3 back right
 # Check value: hover omega = sqrt(1.5 * 9.80665 / (4 * 5.84e-6)) = 793.54 rad/s.
+model: {file: quadrotor.ac, scale: 1.0}   # assets/README.md: metres, body FLU, origin at the CoM

@@ -152,9 +152,20 @@ VehicleConfig parseVehicle(const ConfigNode& root) {
   }
   if (root.has("model")) {
     const ConfigNode m = root.get("model");
-    m.expectMap({"file", "scale"});
-    v.model.file = m.require("file").asString();
+    m.expectMap({"file", "scale", "rotation_deg"});
+    const ConfigNode file = m.require("file");
+    v.model.file = file.asString();
     if (m.has("scale")) v.model.scale = m.get("scale").positive();
+    if (m.has("rotation_deg")) v.model.rotation_deg = m.get("rotation_deg").asVector3();
+    // A bare name is looked up in <data>/assets/; a path resolves against this file's folder.
+    fs::path p(v.model.file);
+    if (v.model.file.find('/') == std::string::npos) {
+      p = fs::path(dataDir()) / "assets" / p;
+    } else if (p.is_relative()) {
+      p = fs::path(root.file()).parent_path() / p;
+    }
+    if (!fs::is_regular_file(p)) file.fail("no model file " + p.string());
+    v.model.path = p.string();
   }
 
   if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &v.sensors);

@@ -1,0 +1,46 @@
+// Cameras of a rendered frame (DESIGN.md §7): chase, fixed, top and fpv.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+
+#include "engine/config_node.h"
+
+namespace quadsim {
+
+enum class CameraKind { kChase, kFixed, kTop, kFpv };
+
+/// Where a camera sits and how wide it sees. Unset values scale with the vehicle's size.
+struct CameraConfig {
+  CameraKind kind = CameraKind::kChase;
+  double fov_deg = 60;  // vertical field of view
+  // chase: offset in the vehicle's heading frame (x forward, z up), default behind and
+  // above; fixed: the observer's world position (ENU); top: offset above the vehicle,
+  // world axes; fpv: offset in the body frame (FLU) from the centre of mass.
+  std::optional<Eigen::Vector3d> position_m;
+};
+
+/// A camera posed for one frame: OpenGL view and projection matrices.
+struct CameraView {
+  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();  // camera from world
+  Eigen::Matrix4d projection = Eigen::Matrix4d::Identity();
+  Eigen::Vector3d eye_W = Eigen::Vector3d::Zero();
+  int width = 0, height = 0;
+
+  /// Pixel (x right, y down from the top-left corner) of a world point; nullopt behind the camera.
+  std::optional<Eigen::Vector2d> project(const Eigen::Vector3d& p_W) const;
+};
+
+/// Poses `camera` for a vehicle at p_WB, q_WB whose model has radius `size_m`.
+CameraView poseCamera(const CameraConfig& camera, const Eigen::Vector3d& p_WB,
+                      const Eigen::Quaterniond& q_WB, double size_m, int width, int height);
+
+/// Reads `chase` or `{type: chase, fov_deg: 60, position_m: [x, y, z]}`; throws InputError.
+CameraConfig parseCamera(const ConfigNode& n);
+/// chase, fixed, top, fpv.
+std::string cameraName(CameraKind kind);
+/// Parses a camera name; false when unknown.
+bool cameraKindFromName(const std::string& name, CameraKind* kind);
+
+}  // namespace quadsim

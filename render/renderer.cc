@@ -1,0 +1,442 @@
+#include "render/renderer.h"
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "engine/errors.h"
+#include "engine/euler.h"
+#include "render/osmesa_context.h"
+#include "render/text_overlay.h"
+
+namespace quadsim {
+namespace {
+
+// Every fragment shader writes sRGB: the OSMesa buffer is plain RGBA8, not an sRGB target.
+constexpr const char* kSrgb = R"(
+vec3 toSrgb(vec3 c) {
+  c = clamp(c, 0.0, 1.0);
+  return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+const vec3 kHorizon = vec3(0.55, 0.66, 0.80);
+const vec3 kZenith = vec3(0.09, 0.24, 0.60);
+)";
+
+constexpr const char* kSkyVs = R"(
+out vec2 v_ndc;
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+  v_ndc = p;
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+constexpr const char* kSkyFs = R"(
+uniform mat4 u_inv_vp;
+in vec2 v_ndc;
+out vec4 o_color;
+void main() {
+  vec4 a = u_inv_vp * vec4(v_ndc, -1.0, 1.0);
+  vec4 b = u_inv_vp * vec4(v_ndc, 1.0, 1.0);
+  vec3 d = normalize(b.xyz / b.w - a.xyz / a.w);
+  vec3 c = d.z >= 0.0 ? mix(kHorizon, kZenith, pow(d.z, 0.55))
+                      : mix(kHorizon, vec3(0.25, 0.28, 0.25), clamp(-d.z * 6.0, 0.0, 1.0));
+  o_color = vec4(toSrgb(c), 1.0);
+}
+)";
+
+constexpr const char* kGroundVs = R"(
+layout(location = 0) in vec2 a_xy;
+uniform mat4 u_vp;
+uniform vec2 u_center;
+uniform float u_extent;
+out vec3 v_world;
+void main() {
+  v_world = vec3(u_center + a_xy * u_extent, 0.0);
+  gl_Position = u_vp * vec4(v_world, 1.0);
+}
+)";
+constexpr const char* kGroundFs = R"(
+uniform vec3 u_eye;
+uniform vec3 u_sun;
+uniform float u_cell;
+uniform float u_shadow;
+in vec3 v_world;
+out vec4 o_color;
+void main() {
+  vec2 uv = v_world.xy / u_cell;
+  vec2 fw = max(fwidth(uv), vec2(1e-6));
+  // Checker cells fade to their mean where a pixel covers a whole cell (no moire).
+  float fade = clamp(1.5 - max(fw.x, fw.y) * 2.0, 0.0, 1.0);
+  float checker = mod(floor(uv.x) + floor(uv.y), 2.0);
+  vec3 light = vec3(0.20, 0.33, 0.11), dark = vec3(0.12, 0.23, 0.07);
+  vec3 albedo = mix(mix(light, dark, 0.5), mix(light, dark, checker), fade);
+  // A grid line every 5 cells, about a pixel wide.
+  vec2 g = abs(fract(uv / 5.0 + 0.5) - 0.5) * 5.0 / fw;
+  float line = (1.0 - clamp(min(g.x, g.y) - 0.5, 0.0, 1.0)) * clamp(1.2 - max(fw.x, fw.y), 0.0, 1.0);
+  albedo = mix(albedo, vec3(0.45, 0.45, 0.40), line * 0.7);
+  float sun = max(-u_sun.z, 0.0) * (1.0 - 0.8 * u_shadow);
+  vec3 c = albedo * (vec3(1.0, 0.97, 0.90) * sun + vec3(0.30, 0.36, 0.45));
+  float dist = length(v_world - u_eye);
+  c = mix(c, kHorizon, 1.0 - exp(-dist / (400.0 * u_cell)));
+  o_color = vec4(toSrgb(c), 1.0);
+}
+)";
+
+constexpr const char* kMeshVs = R"(
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_color;
+uniform mat4 u_mvp;
+uniform mat4 u_world;
+out vec3 v_normal;
+out vec3 v_color;
+out vec3 v_world;
+void main() {
+  v_normal = mat3(u_world) * a_normal;
+  v_color = a_color;
+  v_world = (u_world * vec4(a_pos, 1.0)).xyz;
+  gl_Position = u_mvp * vec4(a_pos, 1.0);
+}
+)";
+constexpr const char* kMeshFs = R"(
+uniform vec3 u_sun;
+uniform vec3 u_eye;
+in vec3 v_normal;
+in vec3 v_color;
+in vec3 v_world;
+out vec4 o_color;
+void main() {
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  float diffuse = max(dot(n, -u_sun), 0.0);
+  vec3 ambient = mix(vec3(0.10, 0.12, 0.08), vec3(0.30, 0.36, 0.45), n.z * 0.5 + 0.5);
+  vec3 v = normalize(u_eye - v_world);
+  float spec = pow(max(dot(reflect(u_sun, n), v), 0.0), 24.0) * 0.25;
+  vec3 c = v_color * (vec3(1.0, 0.97, 0.90) * diffuse + ambient) + vec3(spec);
+  o_color = vec4(toSrgb(c), 1.0);
+}
+)";
+
+constexpr const char* kLineVs = R"(
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_vp;
+void main() { gl_Position = u_vp * vec4(a_pos, 1.0); }
+)";
+constexpr const char* kLineFs = R"(
+uniform vec3 u_color;
+out vec4 o_color;
+void main() { o_color = vec4(toSrgb(u_color), 1.0); }
+)";
+
+GLuint compile(GLenum type, const std::string& source, const char* what) {
+  const GLuint s = glCreateShader(type);
+  const char* src = source.c_str();
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    throw RuntimeFailure(std::string("GL shader ") + what + " failed to compile: " + log);
+  }
+  return s;
+}
+
+GLuint program(const char* vs, const char* fs, const char* what) {
+  const std::string head = "#version 330 core\n";
+  std::string fs_src = head;
+  fs_src.append(kSrgb).append(fs);
+  std::string vs_src = head;
+  vs_src.append(vs);
+  const GLuint v = compile(GL_VERTEX_SHADER, vs_src, what);
+  const GLuint f = compile(GL_FRAGMENT_SHADER, fs_src, what);
+  const GLuint p = glCreateProgram();
+  glAttachShader(p, v);
+  glAttachShader(p, f);
+  glLinkProgram(p);
+  glDeleteShader(v);
+  glDeleteShader(f);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    throw RuntimeFailure(std::string("GL program ") + what + " failed to link: " + log);
+  }
+  return p;
+}
+
+void setMat(GLuint prog, const char* name, const Eigen::Matrix4d& m) {
+  const Eigen::Matrix4f f = m.cast<float>();
+  glUniformMatrix4fv(glGetUniformLocation(prog, name), 1, GL_FALSE, f.data());
+}
+
+void setVec3(GLuint prog, const char* name, const Eigen::Vector3d& v) {
+  glUniform3f(glGetUniformLocation(prog, name), static_cast<float>(v.x()), static_cast<float>(v.y()),
+              static_cast<float>(v.z()));
+}
+
+// Projects world points along the sunlight onto the ground plane z = 0.
+Eigen::Matrix4d groundShadowMatrix(const Eigen::Vector3d& L) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m(0, 2) = -L.x() / L.z();
+  m(1, 2) = -L.y() / L.z();
+  m(2, 2) = 0;
+  return m;
+}
+
+}  // namespace
+
+struct Renderer::Gl {
+  GLuint sky = 0, ground = 0, mesh = 0, line = 0;
+  GLuint empty_vao = 0;
+  GLuint ground_vao = 0, ground_vbo = 0;
+  GLuint line_vao = 0, line_vbo = 0;
+  struct Part {
+    GLuint vao = 0, vbo = 0;
+    GLsizei count = 0;
+    int channel = -1;
+  };
+  std::vector<Part> parts;
+  // The multisampled frame the scene is drawn into, resolved into OSMesa's buffer.
+  GLuint fbo = 0, color_rb = 0, depth_rb = 0;
+  int fbo_w = 0, fbo_h = 0;
+  GLint samples = 0;
+
+  void makeFbo(int w, int h) {
+    if (w == fbo_w && h == fbo_h && fbo != 0) return;
+    if (fbo != 0) {
+      glDeleteFramebuffers(1, &fbo);
+      glDeleteRenderbuffers(1, &color_rb);
+      glDeleteRenderbuffers(1, &depth_rb);
+    }
+    glGenFramebuffers(1, &fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    glGenRenderbuffers(1, &color_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, color_rb);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb);
+    glGenRenderbuffers(1, &depth_rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth_rb);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth_rb);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw RuntimeFailure("GL: the multisampled framebuffer is incomplete");
+    fbo_w = w;
+    fbo_h = h;
+  }
+};
+
+Eigen::Vector3d Renderer::sunDirection() { return Eigen::Vector3d(0.30, 0.20, -1.0).normalized(); }
+
+Renderer::Renderer(const Model& model, int width, int height)
+    : model_(model),
+      context_(std::make_unique<OsMesaContext>(width, height)),
+      gl_(std::make_unique<Gl>()),
+      text_(std::make_unique<TextOverlay>()) {
+  Gl& g = *gl_;
+  g.sky = program(kSkyVs, kSkyFs, "sky");
+  g.ground = program(kGroundVs, kGroundFs, "ground");
+  g.mesh = program(kMeshVs, kMeshFs, "mesh");
+  g.line = program(kLineVs, kLineFs, "line");
+  glGenVertexArrays(1, &g.empty_vao);
+
+  const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+  glGenVertexArrays(1, &g.ground_vao);
+  glBindVertexArray(g.ground_vao);
+  glGenBuffers(1, &g.ground_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.ground_vbo);
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+
+  for (const ModelPart& part : model.parts()) {
+    Gl::Part p;
+    p.channel = part.channel;
+    p.count = static_cast<GLsizei>(part.vertexCount());
+    glGenVertexArrays(1, &p.vao);
+    glBindVertexArray(p.vao);
+    glGenBuffers(1, &p.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, p.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(part.vertices.size() * sizeof(float)),
+                 part.vertices.data(), GL_STATIC_DRAW);
+    const GLsizei stride = 9 * sizeof(float);
+    for (GLuint a = 0; a < 3; ++a) {
+      glEnableVertexAttribArray(a);
+      glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, stride,
+                            reinterpret_cast<const void*>(static_cast<uintptr_t>(a * 3 * sizeof(float))));
+    }
+    g.parts.push_back(p);
+  }
+
+  glGenVertexArrays(1, &g.line_vao);
+  glBindVertexArray(g.line_vao);
+  glGenBuffers(1, &g.line_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindVertexArray(0);
+
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  g.samples = std::min<GLint>(4, max_samples);
+  g.makeFbo(width, height);
+  if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%04x", err);
+    throw RuntimeFailure(std::string("GL error ") + hex + " while setting up the renderer");
+  }
+}
+
+Renderer::~Renderer() = default;
+
+const std::string& Renderer::glDescription() const { return context_->description(); }
+
+Image Renderer::render(const FrameState& state, const CameraConfig& camera, int width, int height,
+                       const RenderOptions& options) {
+  context_->bind(width, height);
+  Gl& g = *gl_;
+  g.makeFbo(width, height);
+  view_ = poseCamera(camera, state.p_WB, state.q_WB, model_.radius_m(), width, height);
+  const Eigen::Matrix4d vp = view_.projection * view_.view;
+  const Eigen::Vector3d sun = sunDirection();
+  const double cell_m = model_.radius_m() > 0.15 ? 1.0 : 0.25;
+
+  glBindFramebuffer(GL_FRAMEBUFFER, g.fbo);
+  glViewport(0, 0, width, height);
+  glDisable(GL_CULL_FACE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glClearColor(0, 0, 0, 1);
+  glClearStencil(0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+
+  // Sky behind everything.
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_STENCIL_TEST);
+  glUseProgram(g.sky);
+  setMat(g.sky, "u_inv_vp", vp.inverse());
+  glBindVertexArray(g.empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  // Ground: a square around the camera, drawn again where the shadow's stencil is set.
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  auto drawGround = [&](double shadow) {
+    glUseProgram(g.ground);
+    setMat(g.ground, "u_vp", vp);
+    glUniform2f(glGetUniformLocation(g.ground, "u_center"), static_cast<float>(view_.eye_W.x()),
+                static_cast<float>(view_.eye_W.y()));
+    glUniform1f(glGetUniformLocation(g.ground, "u_extent"), 3000.0f);
+    glUniform1f(glGetUniformLocation(g.ground, "u_cell"), static_cast<float>(cell_m));
+    glUniform1f(glGetUniformLocation(g.ground, "u_shadow"), static_cast<float>(shadow));
+    setVec3(g.ground, "u_eye", view_.eye_W);
+    setVec3(g.ground, "u_sun", sun);
+    glBindVertexArray(g.ground_vao);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  };
+  drawGround(0);
+
+  // World from model coordinates for each part.
+  Eigen::Affine3d W_from_B = Eigen::Translation3d(state.p_WB) * state.q_WB.normalized();
+  auto partWorld = [&](const Gl::Part& p) {
+    Eigen::Affine3d m = W_from_B * model_.bodyFromModel();
+    if (p.channel >= 0) {
+      const auto c = static_cast<size_t>(p.channel);
+      const double angle = c < state.rotor_angle_rad.size() ? state.rotor_angle_rad[c] : 0.0;
+      m = m * model_.rotorTransform(c, angle);
+    }
+    return m.matrix();
+  };
+  auto drawVehicle = [&](const Eigen::Matrix4d& pre) {
+    glUseProgram(g.mesh);
+    setVec3(g.mesh, "u_sun", sun);
+    setVec3(g.mesh, "u_eye", view_.eye_W);
+    for (const Gl::Part& p : g.parts) {
+      const Eigen::Matrix4d world = partWorld(p);
+      setMat(g.mesh, "u_world", world);
+      setMat(g.mesh, "u_mvp", vp * pre * world);
+      glBindVertexArray(p.vao);
+      glDrawArrays(GL_TRIANGLES, 0, p.count);
+    }
+  };
+
+  // Planar shadow: the vehicle flattened along the sunlight marks the stencil, then the
+  // ground is drawn again there with the sun blocked (lighting stays in linear light).
+  if (options.vehicle && options.shadow) {
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_ALWAYS, 1, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDepthMask(GL_FALSE);
+    glDisable(GL_DEPTH_TEST);
+    drawVehicle(groundShadowMatrix(sun));
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glStencilFunc(GL_EQUAL, 1, 0xff);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    glEnable(GL_DEPTH_TEST);
+    drawGround(1);
+    glDisable(GL_STENCIL_TEST);
+    glDepthMask(GL_TRUE);
+  }
+
+  if (options.vehicle) drawVehicle(Eigen::Matrix4d::Identity());
+
+  if (options.trail && state.trail_W.size() >= 2) {
+    std::vector<float> pts;
+    pts.reserve(state.trail_W.size() * 3);
+    for (const Eigen::Vector3d& p : state.trail_W)
+      for (int i = 0; i < 3; ++i) pts.push_back(static_cast<float>(p[i]));
+    glUseProgram(g.line);
+    setMat(g.line, "u_vp", vp);
+    setVec3(g.line, "u_color", Eigen::Vector3d(0.9, 0.75, 0.05));
+    glBindVertexArray(g.line_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(),
+                 GL_STREAM_DRAW);
+    glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(state.trail_W.size()));
+  }
+  glBindVertexArray(0);
+
+  // Resolve the samples into OSMesa's buffer; llvmpipe works lazily until glFinish.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glFinish();
+  if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%04x", err);
+    throw RuntimeFailure(std::string("GL error ") + hex + " while rendering a frame");
+  }
+
+  // OSMesa's row 0 is the bottom row; PNG wants the top row first.
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgba.resize(static_cast<size_t>(width) * height * 4);
+  const std::vector<uint8_t>& px = context_->pixels();
+  const size_t row_bytes = static_cast<size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::memcpy(&image.rgba[static_cast<size_t>(y) * row_bytes],
+                &px[static_cast<size_t>(height - 1 - y) * row_bytes], row_bytes);
+
+  if (options.overlay) {
+    const Eigen::Vector3d rpy = eulerFromQuat(state.q_WB);
+    char l1[96], l2[96];
+    std::snprintf(l1, sizeof l1, "t %7.2f s   alt %6.2f m", state.t_s, state.p_WB.z());
+    std::snprintf(l2, sizeof l2, "roll %6.1f  pitch %6.1f  yaw %6.1f deg", radToDeg(rpy[0]),
+                  radToDeg(rpy[1]), radToDeg(rpy[2]));
+    std::vector<TextOverlay::Line> lines = {{l1}, {l2}};
+    for (const std::string& f : state.active_faults) lines.push_back({"FAULT " + f, {255, 90, 70}});
+    text_->draw(lines, std::max(10, height / 32), &image);
+  }
+  return image;
+}
+
+}  // namespace quadsim

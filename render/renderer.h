@@ -1,0 +1,64 @@
+// Draws a frame (DESIGN.md §7): sky gradient, checkered ground, the vehicle posed from its
+// state with each rotor turned by its angle, its planar shadow, a trail and a text overlay.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/camera.h"
+#include "render/model.h"
+#include "render/png_writer.h"
+
+namespace quadsim {
+
+class OsMesaContext;
+class TextOverlay;
+
+/// What a frame shows: the vehicle's pose and rotor angles at one instant.
+struct FrameState {
+  double t_s = 0;
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  std::vector<double> rotor_angle_rad;     // per channel, about the rotor's axis
+  std::vector<std::string> active_faults;  // overlay lines
+  std::vector<Eigen::Vector3d> trail_W;    // past positions, oldest first
+};
+
+struct RenderOptions {
+  bool shadow = true;
+  bool trail = true;
+  bool overlay = true;
+  bool vehicle = true;  // false draws the empty scene (tests compare with and without)
+};
+
+/// Owns the GL context, the model's buffers and the shaders. Creating one creates the
+/// OSMesa context; nothing else in quadsim touches GL.
+class Renderer {
+ public:
+  /// Throws RuntimeFailure when no GL 3.3 context can be made or a shader fails.
+  Renderer(const Model& model, int width = 640, int height = 480);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Renders one frame at width x height (the buffer is resized when needed).
+  Image render(const FrameState& state, const CameraConfig& camera, int width, int height,
+               const RenderOptions& options = {});
+  /// The camera of the last frame (for projecting points in tests).
+  const CameraView& lastView() const { return view_; }
+  /// The direction sunlight travels, world ENU (unit, pointing down).
+  static Eigen::Vector3d sunDirection();
+  const std::string& glDescription() const;
+
+ private:
+  struct Gl;
+  const Model& model_;
+  std::unique_ptr<OsMesaContext> context_;
+  std::unique_ptr<Gl> gl_;
+  std::unique_ptr<TextOverlay> text_;
+  CameraView view_;
+};
+
+}  // namespace quadsim

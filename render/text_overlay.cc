@@ -1,0 +1,71 @@
+#include "render/text_overlay.h"
+
+#include <ft2build.h>
+#include FT_FREETYPE_H
+
+#include <algorithm>
+
+#include "engine/errors.h"
+
+namespace quadsim {
+
+TextOverlay::TextOverlay(const std::string& font_path) {
+  FT_Library lib = nullptr;
+  if (FT_Init_FreeType(&lib) != 0) throw RuntimeFailure("FreeType failed to initialise");
+  library_ = lib;
+  FT_Face face = nullptr;
+  if (FT_New_Face(lib, font_path.c_str(), 0, &face) != 0) {
+    FT_Done_FreeType(lib);
+    library_ = nullptr;
+    throw RuntimeFailure("cannot load the overlay font " + font_path +
+                         " (Debian package fonts-dejavu-core)");
+  }
+  face_ = face;
+}
+
+TextOverlay::~TextOverlay() {
+  if (face_ != nullptr) FT_Done_Face(static_cast<FT_Face>(face_));
+  if (library_ != nullptr) FT_Done_FreeType(static_cast<FT_Library>(library_));
+}
+
+void TextOverlay::draw(const std::vector<Line>& lines, int pixel_size, Image* image) {
+  if (lines.empty()) return;
+  FT_Face face = static_cast<FT_Face>(face_);
+  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(pixel_size));
+  const int line_h = static_cast<int>(face->size->metrics.height >> 6);
+  const int ascender = static_cast<int>(face->size->metrics.ascender >> 6);
+  const int advance = static_cast<int>(face->size->metrics.max_advance >> 6);
+  const int pad = std::max(2, pixel_size / 3);
+  size_t longest = 0;
+  for (const Line& l : lines) longest = std::max(longest, l.text.size());
+  const int box_w = std::min(image->width, 2 * pad + advance * static_cast<int>(longest));
+  const int box_h = std::min(image->height, 2 * pad + line_h * static_cast<int>(lines.size()));
+  // The panel: darken to 45%.
+  for (int y = 0; y < box_h; ++y)
+    for (int x = 0; x < box_w; ++x) {
+      uint8_t* p = image->at(x, y);
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>(p[c] * 45 / 100);
+    }
+  for (size_t i = 0; i < lines.size(); ++i) {
+    int pen_x = pad;
+    const int baseline = pad + ascender + line_h * static_cast<int>(i);
+    for (char ch : lines[i].text) {
+      if (FT_Load_Char(face, static_cast<unsigned char>(ch), FT_LOAD_RENDER) != 0) continue;
+      const FT_GlyphSlot g = face->glyph;
+      const FT_Bitmap& bm = g->bitmap;
+      for (unsigned row = 0; row < bm.rows; ++row)
+        for (unsigned col = 0; col < bm.width; ++col) {
+          const int x = pen_x + g->bitmap_left + static_cast<int>(col);
+          const int y = baseline - g->bitmap_top + static_cast<int>(row);
+          if (x < 0 || y < 0 || x >= image->width || y >= image->height) continue;
+          const int a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col];
+          uint8_t* p = image->at(x, y);
+          for (int c = 0; c < 3; ++c)
+            p[c] = static_cast<uint8_t>((p[c] * (255 - a) + lines[i].rgb[c] * a) / 255);
+        }
+      pen_x += static_cast<int>(g->advance.x >> 6);
+    }
+  }
+}
+
+}  // namespace quadsim

@@ -1,0 +1,37 @@
+// Text drawn into a finished frame with FreeType and a Debian font (fonts-dejavu-core).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "render/png_writer.h"
+
+namespace quadsim {
+
+/// Renders lines of text onto images; the font is loaded once.
+class TextOverlay {
+ public:
+  /// Loads the font (DejaVu Sans Mono from fonts-dejavu-core by default); throws
+  /// RuntimeFailure naming the file when FreeType cannot read it.
+  explicit TextOverlay(const std::string& font_path = kDefaultFont);
+  ~TextOverlay();
+  TextOverlay(const TextOverlay&) = delete;
+  TextOverlay& operator=(const TextOverlay&) = delete;
+
+  struct Line {
+    std::string text;  // ASCII
+    std::array<uint8_t, 3> rgb = {255, 255, 255};
+  };
+  /// Draws `lines` in a translucent dark box at the top-left corner, `pixel_size` high.
+  void draw(const std::vector<Line>& lines, int pixel_size, Image* image);
+
+  static constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf";
+
+ private:
+  void* library_ = nullptr;  // FT_Library
+  void* face_ = nullptr;     // FT_Face
+};
+
+}  // namespace quadsim

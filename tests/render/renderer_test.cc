@@ -1,0 +1,307 @@
+// Image facts of rendered frames (render/renderer.h), not exact pixels: the size, sky above
+// and ground below, the vehicle where the camera's projection of its position says, its
+// shadow where the sunlight puts it, .ac and .obj silhouettes that agree, identical bytes
+// on a rerun.
+#include "render/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "render/png_writer.h"
+#include "engine/errors.h"
+#include "tests/render/render_env.h"
+#include "tests/test_support.h"
+#include "vehicles/vehicle_file.h"
+
+namespace quadsim {
+namespace {
+namespace fs = std::filesystem;
+
+const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new test::RenderEnvironment);
+
+VehicleConfig iris() {
+  return loadVehicleFile((fs::path(QUADSIM_SOURCE_DIR) / "vehicles" / "iris.yaml").string());
+}
+
+// One model and one renderer for the suite: a context and its shaders take ~0.3 s.
+class RendererTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new Model(Model::load(iris()));
+    renderer_ = new Renderer(*model_);
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete model_;
+    renderer_ = nullptr;
+    model_ = nullptr;
+  }
+  static FrameState hovering(double z) {
+    FrameState s;
+    s.t_s = 3;
+    s.p_WB = {1.0, -0.5, z};
+    s.q_WB = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX());
+    s.rotor_angle_rad = {0.1, 0.7, 1.3, 2.0};
+    return s;
+  }
+  static RenderOptions bare() {
+    RenderOptions o;
+    o.overlay = false;
+    o.trail = false;
+    return o;
+  }
+  static Model* model_;
+  static Renderer* renderer_;
+};
+Model* RendererTest::model_ = nullptr;
+Renderer* RendererTest::renderer_ = nullptr;
+
+int differing(const Image& a, const Image& b, int x, int y) {
+  const uint8_t* p = a.at(x, y);
+  const uint8_t* q = b.at(x, y);
+  return std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]);
+}
+
+// Pixels that the vehicle changed: a frame with it against the same frame without it.
+std::vector<bool> mask(const Image& with, const Image& without, int threshold = 30) {
+  std::vector<bool> m(static_cast<size_t>(with.width) * with.height);
+  for (int y = 0; y < with.height; ++y)
+    for (int x = 0; x < with.width; ++x)
+      m[static_cast<size_t>(y) * with.width + x] = differing(with, without, x, y) > threshold;
+  return m;
+}
+
+Eigen::Vector2d centroid(const std::vector<bool>& m, int width, size_t* count) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  *count = 0;
+  for (size_t i = 0; i < m.size(); ++i)
+    if (m[i]) {
+      sum += Eigen::Vector2d(static_cast<double>(i % width) + 0.5, static_cast<double>(i / width) + 0.5);
+      ++*count;
+    }
+  return *count ? Eigen::Vector2d(sum / static_cast<double>(*count)) : sum;
+}
+
+TEST_F(RendererTest, FrameHasTheAskedSizeSkyAboveGroundBelow) {
+  CameraConfig cam;  // chase: behind and above, the horizon in view
+  const Image img = renderer_->render(hovering(2), cam, 320, 200, bare());
+  EXPECT_EQ(img.width, 320);
+  EXPECT_EQ(img.height, 200);
+  ASSERT_EQ(img.rgba.size(), 320u * 200u * 4u);
+  // Top row: sky, blue dominates. Bottom row: grass, green dominates.
+  for (int x : {5, 160, 314}) {
+    const uint8_t* top = img.at(x, 0);
+    EXPECT_GT(top[2], top[0] + 40) << "x " << x;
+    EXPECT_GT(top[2], top[1]);
+    const uint8_t* bottom = img.at(x, 199);
+    EXPECT_GT(bottom[1], bottom[0] + 20) << "x " << x;
+    EXPECT_GT(bottom[1], bottom[2] + 20);
+  }
+}
+
+TEST_F(RendererTest, VehiclePixelsAreWhereItsPositionProjects) {
+  for (CameraKind kind : {CameraKind::kChase, CameraKind::kFixed, CameraKind::kTop}) {
+    SCOPED_TRACE(cameraName(kind));
+    CameraConfig cam;
+    cam.kind = kind;
+    RenderOptions without = bare();
+    without.vehicle = false;
+    without.shadow = false;
+    RenderOptions with = without;
+    with.vehicle = true;
+    const FrameState s = hovering(2);
+    const Image a = renderer_->render(s, cam, 640, 480, with);
+    const Image b = renderer_->render(s, cam, 640, 480, without);
+    const auto px = renderer_->lastView().project(s.p_WB);
+    ASSERT_TRUE(px.has_value());
+    size_t n = 0;
+    const Eigen::Vector2d c = centroid(mask(a, b), 640, &n);
+    EXPECT_GT(n, 100u) << "the vehicle covers a visible area";
+    // The silhouette's centroid is near the projected centre of mass (the model is about
+    // symmetric about it); a tenth of the image is far more than any model asymmetry.
+    EXPECT_LT((c - *px).norm(), 48.0) << "centroid " << c.transpose() << " vs " << px->transpose();
+    EXPECT_TRUE(mask(a, b)[static_cast<size_t>(std::lround(px->y())) * 640 + std::lround(px->x())])
+        << "the body itself is drawn at the projected centre";
+  }
+}
+
+TEST_F(RendererTest, ShadowLiesOnTheGroundAlongTheSunlight) {
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(-3, -3, 3);
+  const FrameState s = hovering(1.0);
+  RenderOptions lit = bare();
+  lit.shadow = false;
+  const Image no_shadow = renderer_->render(s, cam, 640, 480, lit);
+  const Image shadow = renderer_->render(s, cam, 640, 480, bare());
+  // Where sunlight through the centre of mass meets z = 0 (independent of the renderer).
+  const Eigen::Vector3d L = Renderer::sunDirection();
+  const Eigen::Vector3d on_ground = s.p_WB - (s.p_WB.z() / L.z()) * L;
+  ASSERT_NEAR(on_ground.z(), 0, 1e-12);
+  const auto px = renderer_->lastView().project(on_ground);
+  ASSERT_TRUE(px.has_value());
+  size_t n = 0;
+  std::vector<bool> darker(static_cast<size_t>(640) * 480);
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const uint8_t* p = shadow.at(x, y);
+      const uint8_t* q = no_shadow.at(x, y);
+      darker[static_cast<size_t>(y) * 640 + x] = p[0] + p[1] + p[2] + 30 < q[0] + q[1] + q[2];
+    }
+  const Eigen::Vector2d c = centroid(darker, 640, &n);
+  EXPECT_GT(n, 200u);
+  EXPECT_LT((c - *px).norm(), 40.0) << "shadow centroid " << c.transpose() << " vs " << px->transpose();
+  // And the shadow is below the vehicle in the picture.
+  const auto vehicle_px = renderer_->lastView().project(s.p_WB);
+  EXPECT_GT(c.y(), vehicle_px->y() + 20);
+  // Only darkening: the shadow never brightens a pixel.
+  for (int y = 0; y < 480; y += 7)
+    for (int x = 0; x < 640; x += 7) {
+      const uint8_t* p = shadow.at(x, y);
+      const uint8_t* q = no_shadow.at(x, y);
+      ASSERT_LE(p[0] + p[1] + p[2], q[0] + q[1] + q[2] + 3) << x << "," << y;
+    }
+}
+
+TEST_F(RendererTest, RotorAngleTurnsOnlyThatRotor) {
+  CameraConfig cam;
+  cam.kind = CameraKind::kTop;
+  FrameState s = hovering(2);
+  const Image a = renderer_->render(s, cam, 640, 480, bare());
+  s.rotor_angle_rad[2] += 0.8;
+  const Image b = renderer_->render(s, cam, 640, 480, bare());
+  // The changed pixels gather around rotor 2's hub and nowhere near the other hubs.
+  size_t n = 0;
+  const std::vector<bool> m = mask(a, b, 10);
+  const Eigen::Vector2d c = centroid(m, 640, &n);
+  EXPECT_GT(n, 50u);
+  const Eigen::Affine3d W_B = Eigen::Translation3d(s.p_WB) * s.q_WB;
+  const VehicleConfig v = iris();
+  const auto hub2 = renderer_->lastView().project(W_B * v.rotors[2].p_BR_B);
+  const auto hub0 = renderer_->lastView().project(W_B * v.rotors[0].p_BR_B);
+  EXPECT_LT((c - *hub2).norm(), (c - *hub0).norm() / 3);
+}
+
+TEST_F(RendererTest, AcAndObjSilhouettesOverlap) {
+  VehicleConfig v = iris();
+  v.model.path = (fs::path(QUADSIM_SOURCE_DIR) / "assets" / "quadrotor.obj").string();
+  const Model obj_model = Model::load(v);
+  CameraConfig cam;
+  const FrameState s = hovering(2);
+  RenderOptions o = bare();
+  o.shadow = false;
+  const Image ac = renderer_->render(s, cam, 640, 480, o);
+  RenderOptions empty = o;
+  empty.vehicle = false;
+  const Image none = renderer_->render(s, cam, 640, 480, empty);
+  // A second context in the same process, for the OBJ.
+  Renderer other(obj_model);
+  const Image obj = other.render(s, cam, 640, 480, o);
+  const std::vector<bool> ma = mask(ac, none), mo = mask(obj, none);
+  size_t both = 0, either = 0;
+  for (size_t i = 0; i < ma.size(); ++i) {
+    both += ma[i] && mo[i];
+    either += ma[i] || mo[i];
+  }
+  ASSERT_GT(either, 300u);
+  EXPECT_GT(static_cast<double>(both) / static_cast<double>(either), 0.95);
+}
+
+TEST_F(RendererTest, OverlayWritesTextInTheTopLeftCorner) {
+  CameraConfig cam;
+  FrameState s = hovering(2);
+  RenderOptions o = bare();
+  const Image plain = renderer_->render(s, cam, 640, 480, o);
+  o.overlay = true;
+  s.active_faults = {"fault_motor2 motor 2 off"};
+  const Image text = renderer_->render(s, cam, 640, 480, o);
+  int changed_top_left = 0, changed_elsewhere = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const bool d = differing(plain, text, x, y) > 0;
+      if (x < 420 && y < 80) changed_top_left += d;
+      else changed_elsewhere += d;
+    }
+  EXPECT_GT(changed_top_left, 5000);
+  EXPECT_EQ(changed_elsewhere, 0);
+  // The fault line is red: some pixel in the third line's band is strongly red.
+  bool red = false;
+  for (int y = 40; y < 75 && !red; ++y)
+    for (int x = 0; x < 300 && !red; ++x) red = text.at(x, y)[0] > 200 && text.at(x, y)[1] < 140;
+  EXPECT_TRUE(red);
+}
+
+TEST_F(RendererTest, SameFrameGivesTheSamePngBytes) {
+  CameraConfig cam;
+  const FrameState s = hovering(2);
+  const std::vector<uint8_t> a = encodePng(renderer_->render(s, cam, 640, 480));
+  const std::vector<uint8_t> b = encodePng(renderer_->render(s, cam, 640, 480));
+  EXPECT_EQ(a, b);
+  // A fresh renderer (a new context, shaders compiled again) draws the same bytes.
+  Renderer fresh(*model_);
+  EXPECT_EQ(encodePng(fresh.render(s, cam, 640, 480)), a);
+}
+
+TEST(Png, EncodesAndDecodesTheSamePixels) {
+  Image img;
+  img.width = 7;
+  img.height = 3;
+  img.rgba.resize(7 * 3 * 4);
+  for (size_t i = 0; i < img.rgba.size(); ++i) img.rgba[i] = (i % 4 == 3) ? 255 : static_cast<uint8_t>(i * 37);
+  test::TempDir dir;
+  writePng(img, dir.str("x.png"));
+  const Image back = readPng(dir.str("x.png"));
+  EXPECT_EQ(back.width, 7);
+  EXPECT_EQ(back.height, 3);
+  EXPECT_EQ(back.rgba, img.rgba);
+  EXPECT_FALSE(fs::exists(dir.str("x.png.tmp")));
+}
+
+TEST(Camera, ParsesNamesAndMapsAndRejectsUnknownOnes) {
+  const ConfigNode n = ConfigNode::parse("a: top\nb: {type: fixed, fov_deg: 40, position_m: [1, 2, 3]}\n"
+                                         "c: orbit\nd: {type: fpv, fov: 3}\n", "x.yaml");
+  EXPECT_EQ(parseCamera(n.get("a")).kind, CameraKind::kTop);
+  const CameraConfig b = parseCamera(n.get("b"));
+  EXPECT_EQ(b.kind, CameraKind::kFixed);
+  EXPECT_EQ(b.fov_deg, 40);
+  EXPECT_EQ(*b.position_m, Eigen::Vector3d(1, 2, 3));
+  try {
+    parseCamera(n.get("c"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:3: c: unknown camera \"orbit\" (available: chase, fixed, top, fpv)");
+  }
+  try {
+    parseCamera(n.get("d"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:4: d.fov: unknown key (allowed: type, fov_deg, position_m)");
+  }
+}
+
+TEST(Camera, ProjectionPutsTheLookedAtPointInTheCentre) {
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(-5, 2, 3);
+  const Eigen::Vector3d p(1, 1, 4);
+  const CameraView v = poseCamera(cam, p, Eigen::Quaterniond::Identity(), 0.4, 640, 480);
+  const auto px = v.project(p);
+  ASSERT_TRUE(px.has_value());
+  EXPECT_NEAR(px->x(), 320, 1e-6);
+  EXPECT_NEAR(px->y(), 240, 1e-6);
+  // A point 1 m above the target, seen from 6.16 m away with a 60 degree vertical field of
+  // view, is atan(...)-worth of pixels higher: closed form for the pinhole camera.
+  const Eigen::Vector3d eye = *cam.position_m;
+  const Eigen::Vector3d d = (p - eye).normalized();
+  const Eigen::Vector3d up_pt = p + Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d rel = up_pt - eye;
+  const double along = rel.dot(d);
+  const Eigen::Vector3d side = d.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d up = side.cross(d);
+  const double expected_y = 240 - (rel.dot(up) / along) / std::tan(M_PI / 6) * 240;
+  EXPECT_NEAR(v.project(up_pt)->y(), expected_y, 1e-6);
+}
+
+}  // namespace
+}  // namespace quadsim
