@@ -1,6 +1,7 @@
 // make bench: the cost of quadsim's physics tick against a bare Bullet step measured in
 // the same run, the real-time factor of an open-loop run with logging, a ten-vehicle
-// world, and the peak memory of a single `quadsim run`. Figures, not pass/fail.
+// world, the peak memory of a single `quadsim run`, and rendering (first frame, per-frame
+// render and PNG cost, `quadsim render` frames per second). Figures, not pass/fail.
 #include <btBulletDynamicsCommon.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -17,6 +18,9 @@
 #include <vector>
 
 #include "engine/world.h"
+#include "render/model.h"
+#include "render/png_writer.h"
+#include "render/renderer.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "vehicles/airframe_builder.h"
@@ -109,6 +113,56 @@ double childPeakMiB(const std::string& binary, const std::string& scenario, cons
   return usage.ru_maxrss / 1024.0;
 }
 
+// Rendering (DESIGN.md §7): first frame, per-frame render and PNG cost at 640x480, and the
+// frame rate of `quadsim render` on a 30 s log. Best of several frames after a throw-away
+// one (llvmpipe JIT-compiles its shaders on the first draw).
+void renderBench(const std::string& src, const fs::path& out) {
+  const quadsim::VehicleConfig iris = quadsim::loadVehicleFile(src + "/vehicles/iris.yaml");
+  quadsim::FrameState s;
+  s.p_WB = {0, 0, 2};
+  s.rotor_angle_rad = {0.1, 0.2, 0.3, 0.4};
+  s.trail_W = {{-1, 0, 1}, {0, 0, 2}};
+  quadsim::CameraConfig chase;
+  const auto start = Clock::now();
+  const quadsim::Model model = quadsim::Model::load(iris);
+  const double load_s = std::chrono::duration<double>(Clock::now() - start).count();
+  quadsim::Renderer renderer(model);
+  const double context_s = std::chrono::duration<double>(Clock::now() - start).count() - load_s;
+  quadsim::Image image = renderer.render(s, chase, 640, 480);
+  const double first_s = std::chrono::duration<double>(Clock::now() - start).count();
+  std::printf("\nrendering (%s)\n", renderer.glDescription().c_str());
+  std::printf("time to first frame                    %7.1f ms  (model load %.1f ms, context + shaders %.1f ms)\n",
+              first_s * 1e3, load_s * 1e3, context_s * 1e3);
+  quadsim::RenderOptions no_shadow;
+  no_shadow.shadow = false;
+  const double shadow_s = medianSeconds(30, [&] { image = renderer.render(s, chase, 640, 480); });
+  const double plain_s = medianSeconds(30, [&] { image = renderer.render(s, chase, 640, 480, no_shadow); });
+  std::vector<uint8_t> png;
+  const double png_s = medianSeconds(30, [&] { png = quadsim::encodePng(image); });
+  std::printf("640x480 frame, render + read, shadow   %7.2f ms  (no shadow %.2f ms, %zu triangles, 4x MSAA)\n",
+              shadow_s * 1e3, plain_s * 1e3, model.triangleCount());
+  std::printf("640x480 PNG encode, zlib 1 + SUB       %7.2f ms  (%zu bytes)\n", png_s * 1e3, png.size());
+
+  // `quadsim render` on the log of a 30 s flight, 10 frames per simulated second.
+  const std::string run = (out / "render_run").string();
+  std::string cmd = std::string(QUADSIM_BINARY) + " run " + src +
+                    "/scenarios/takeoff_hover_land.yaml --quiet --set duration_s=30 --set expect=[] --out " + run;
+  if (std::system(cmd.c_str()) != 0) {
+    std::printf("quadsim render: the 30 s run failed\n");
+    return;
+  }
+  cmd = std::string(QUADSIM_BINARY) + " render " + run + "/log.csv --vehicle fg_quad --every 0.1 --quiet --out " +
+        run + "/frames";
+  const auto r0 = Clock::now();
+  const int rc = std::system(cmd.c_str());
+  const double wall = std::chrono::duration<double>(Clock::now() - r0).count();
+  size_t frames = 0;
+  for (const auto& e : fs::directory_iterator(run + "/frames")) frames += e.path().extension() == ".png";
+  std::printf("quadsim render, 30 s log, 640x480 chase, shadow  %zu frames in %.2f s = %.1f frames/s (exit %d,\n"
+              "  incl. process start, log read, first frame)\n",
+              frames, wall, static_cast<double>(frames) / wall, WEXITSTATUS(rc));
+}
+
 }  // namespace
 
 int main() {
@@ -137,7 +191,11 @@ int main() {
               per_tick * 1e6, per_tick / bare_flight, sc.duration_s / run_s);
 
   // The demo: closed loop on the estimator, sensors, light turbulence, logging.
-  const quadsim::ScenarioConfig demo = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml");
+  quadsim::ScenarioConfig demo = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml");
+  // The tick cost without the demo's snapshots (rendering has its own section below).
+  std::erase_if(demo.timeline, [](const quadsim::TimelineEntry& e) {
+    return e.command.kind == quadsim::Command::Kind::kSnapshot;
+  });
   quadsim::RunReport demo_report;
   // Interleaved with bare steps, so both see the same machine conditions.
   double demo_s = 1e300, bare_again = 1e300;
@@ -177,6 +235,7 @@ int main() {
 
   const double peak = childPeakMiB(QUADSIM_BINARY, scenario_file, (out / "child").string());
   std::printf("peak memory of `quadsim run` (60 s)    %7.1f MiB\n", peak);
+  renderBench(src, out);
   fs::remove_all(out);
   return 0;
 }

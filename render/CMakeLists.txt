@@ -7,6 +7,7 @@ pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 
 add_library(quadsim_render
   camera.cc
+  log_frames.cc
   model.cc
   osmesa_context.cc
   png_writer.cc

@@ -3,6 +3,7 @@
 #include <boost/program_options.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -10,7 +11,10 @@
 
 #include "engine/config_node.h"
 #include "engine/errors.h"
+#include "render/log_frames.h"
+#include "render/model.h"
 #include "scenarios/campaign.h"
+#include "scenarios/progress_bar.h"
 #include "scenarios/runner.h"
 #include "scenarios/scenario.h"
 #include "vehicles/vehicle_file.h"
@@ -35,6 +39,7 @@ const char* kUsage =
     "  list WHAT         list shipped vehicles or scenarios\n"
     "  campaign PLAN     run a matrix of scenarios x fault values x seeds in parallel\n"
     "  campaign merge DIR...  join the outputs of sharded campaign runs\n"
+    "  render LOG.csv    numbered PNG frames of a flight log (and a video with ffmpeg)\n"
     "\n"
     "`quadsim VERB --help` describes a verb. Exit codes: 0 ok, 1 an expectation failed,\n"
     "2 bad input (the message names file, line and key), 3 runtime failure.\n";
@@ -340,6 +345,102 @@ int campaignVerb(const std::vector<std::string>& args) {
   return r.exit_code;
 }
 
+
+int renderVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim render LOG.csv --vehicle NAME [options]\n\n"
+      "Draws the flight in LOG.csv (a run's log) off-screen, one PNG frame per --every\n"
+      "seconds of simulated time: OUT/frame_00000.png, ... Rotor angles are integrated from\n"
+      "the logged rotor speeds. With --video FILE the frames are joined by ffmpeg, when it\n"
+      "is installed (Debian package ffmpeg).\n"
+      "\noptions");
+  opts.add_options()("help,h", "show this help")(
+      "vehicle", po::value<std::string>(), "the vehicle flown: a name from vehicles/ or a file (required)")(
+      "every", po::value<double>()->default_value(0.05), "seconds of flight between frames")(
+      "camera", po::value<std::string>()->default_value("chase"), "chase, fixed, top or fpv")(
+      "fov", po::value<double>(), "vertical field of view in degrees (default 60)")(
+      "size", po::value<std::string>()->default_value("640x480"), "frame size WIDTHxHEIGHT")(
+      "out,o", po::value<std::string>(), "folder for the frames (default: frames/ next to LOG)")(
+      "video", po::value<std::string>(), "also write this video file with ffmpeg (e.g. flight.mp4)")(
+      "no-shadow", "draw no shadow")("no-trail", "draw no trail")("no-overlay", "draw no text")(
+      "quiet,q", "no progress bar, no result line");
+  po::options_description hidden;
+  hidden.add_options()("log", po::value<std::string>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  const Parsed p = parseVerb(args, all, "log", 1);
+  if (p.help) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!p.vm.count("log")) {
+    std::cerr << "quadsim render: missing LOG.csv (see quadsim render --help)\n";
+    return kExitBadInput;
+  }
+  if (!p.vm.count("vehicle")) {
+    std::cerr << "quadsim render: missing --vehicle NAME (see quadsim render --help)\n";
+    return kExitBadInput;
+  }
+  const std::string log_path = p.vm["log"].as<std::string>();
+  LogRenderOptions lo;
+  lo.every_s = p.vm["every"].as<double>();
+  if (!(lo.every_s > 0)) throw InputError("--every", 0, "", "must be positive");
+  if (!cameraKindFromName(p.vm["camera"].as<std::string>(), &lo.camera.kind))
+    throw InputError("--camera", 0, "", "unknown camera \"" + p.vm["camera"].as<std::string>() +
+                                            "\" (available: chase, fixed, top, fpv)");
+  if (p.vm.count("fov")) {
+    lo.camera.fov_deg = p.vm["fov"].as<double>();
+    if (!(lo.camera.fov_deg >= 1 && lo.camera.fov_deg <= 170))
+      throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
+  }
+  const std::string size = p.vm["size"].as<std::string>();
+  if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
+      lo.height < 16 || lo.width > 4096 || lo.height > 4096)
+    throw InputError("--size", 0, "", "expected WIDTHxHEIGHT within 16..4096, got \"" + size + "\"");
+  lo.render.shadow = !p.vm.count("no-shadow");
+  lo.render.trail = !p.vm.count("no-trail");
+  lo.render.overlay = !p.vm.count("no-overlay");
+  lo.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>()
+                                 : (fs::path(log_path).parent_path() / "frames").string();
+  const ConfigNode where = ConfigNode::parse("vehicle", "--vehicle");
+  const VehicleConfig vehicle =
+      loadVehicleFile(resolveVehicleFile(p.vm["vehicle"].as<std::string>(), ".", where));
+  const Model model = Model::load(vehicle);
+  const LoggedFlight flight = readLoggedFlight(log_path, vehicle);
+  const bool quiet = p.vm.count("quiet") > 0;
+  std::unique_ptr<ProgressBar> bar;
+  const size_t frames = renderLogFrames(flight, model, lo, [&](size_t done, size_t total) {
+    if (!bar) bar = std::make_unique<ProgressBar>("render", total, !quiet);
+    bar->update(done, 0, 0);
+  });
+  if (bar) bar->finish();
+  if (!quiet) std::printf("%zu frames -> %s\n", frames, lo.out_dir.c_str());
+  if (p.vm.count("video")) {
+    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
+      std::cerr << "quadsim render: --video needs ffmpeg, which is not installed (apt-get install "
+                   "ffmpeg); the frames are in "
+                << lo.out_dir << "\n";
+      return kExitRuntime;
+    }
+    auto quote = [](const std::string& s) {
+      std::string q = "'";
+      for (char c : s) q.append(c == '\'' ? "'\\''" : std::string(1, c));
+      return q.append("'");
+    };
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g", 1.0 / lo.every_s);
+    std::string cmd = "ffmpeg -y -loglevel error -framerate ";
+    cmd.append(rate).append(" -i ").append(quote((fs::path(lo.out_dir) / "frame_%05d.png").string()));
+    cmd.append(" -pix_fmt yuv420p ").append(quote(p.vm["video"].as<std::string>()));
+    if (std::system(cmd.c_str()) != 0) {
+      std::cerr << "quadsim render: ffmpeg failed: " << cmd << "\n";
+      return kExitRuntime;
+    }
+    if (!quiet) std::printf("video -> %s\n", p.vm["video"].as<std::string>().c_str());
+  }
+  return kExitOk;
+}
+
 }  // namespace
 }  // namespace quadsim
 
@@ -361,6 +462,7 @@ int main(int argc, char** argv) {
     if (verb == "check") return checkVerb(args);
     if (verb == "list") return listVerb(args);
     if (verb == "campaign") return campaignVerb(args);
+    if (verb == "render") return renderVerb(args);
     std::cerr << "quadsim: unknown verb \"" << verb << "\"\n\n" << kUsage;
     return kExitBadInput;
   } catch (const InputError& e) {

@@ -279,9 +279,9 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         for (size_t i = 0; i < vehicle.rotorCount(); ++i)
           frame.rotor_angle_rad.push_back(vehicle.rotor(i).state().angle_rad);
         for (const FiredFault& f : faults.fired())
-          if (f.off_tick < 0 || f.off_tick > k) frame.active_faults.push_back(f.flag + " " + f.detail);
-        const std::string path = snapshots->take(*e.command.snapshot, frame);
-        std::string detail = fs::path(path).filename().string();
+          if (f.off_tick < 0 || f.off_tick > k) frame.active_faults.push_back(f.detail);
+        snapshots->take(*e.command.snapshot, frame);
+        std::string detail = e.command.snapshot->file;
         detail.append(" (").append(cameraName(e.command.snapshot->camera.kind)).append(" camera)");
         event("snapshot", detail);
       } else if (e.command.kind == Command::Kind::kClearFault) {

@@ -9,6 +9,8 @@ timeline:
   - {at_s: 0, arm: true}
   - {at_s: 1, takeoff: {altitude_m: 10}}
   - {at_s: 15, fault: {motor: 0, kind: "off"}}
+  - {when: {after_event: fault}, snapshot: {camera: chase, file: motor_off.png}}
+  - {when: {after_event: crash}, snapshot: {camera: {type: chase, position_m: [-1.6, 0, 1.0]}, file: crash.png}}
 expect:
   - {metric: crashed, equals: true}
   - {metric: time_to_ground_s, window_s: [15, 30], below: 3.43}

@@ -214,7 +214,7 @@ TEST_F(RendererTest, OverlayWritesTextInTheTopLeftCorner) {
   RenderOptions o = bare();
   const Image plain = renderer_->render(s, cam, 640, 480, o);
   o.overlay = true;
-  s.active_faults = {"fault_motor2 motor 2 off"};
+  s.active_faults = {"motor 2 off"};
   const Image text = renderer_->render(s, cam, 640, 480, o);
   int changed_top_left = 0, changed_elsewhere = 0;
   for (int y = 0; y < 480; ++y)

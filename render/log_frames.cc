@@ -1,0 +1,130 @@
+#include "render/log_frames.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <map>
+#include <sstream>
+
+#include "engine/errors.h"
+#include "engine/euler.h"
+#include "render/png_writer.h"
+
+namespace quadsim {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::stringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+
+}  // namespace
+
+LoggedFlight readLoggedFlight(const std::string& log_path, const VehicleConfig& vehicle) {
+  std::ifstream in(log_path);
+  if (!in) throw InputError(log_path, 0, "", "cannot open the log");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(log_path, 1, "", "empty file: expected a log.csv header");
+  const std::vector<std::string> header = splitCsv(line);
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < header.size(); ++i) index[header[i]] = i;
+  auto column = [&](const std::string& name) {
+    const auto it = index.find(name);
+    if (it == index.end()) throw InputError(log_path, 1, name, "column missing (is this a quadsim log.csv?)");
+    return it->second;
+  };
+  const size_t t = column("t_s");
+  const size_t px = column("pos_x_m"), py = column("pos_y_m"), pz = column("pos_z_m");
+  const size_t roll = column("roll_deg"), pitch = column("pitch_deg"), yaw = column("yaw_deg");
+  const size_t n = vehicle.rotors.size();
+  std::vector<size_t> omega;
+  for (size_t i = 0; i < n; ++i) omega.push_back(column("omega" + std::to_string(i) + "_radps"));
+  if (index.count("omega" + std::to_string(n) + "_radps"))
+    throw InputError(log_path, 1, "omega" + std::to_string(n) + "_radps",
+                     "the log has more rotors than vehicle " + vehicle.name + " (" + std::to_string(n) + ")");
+  std::vector<std::pair<size_t, std::string>> flags;
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i].rfind("fault_", 0) == 0) flags.emplace_back(i, header[i].substr(6));
+
+  LoggedFlight flight;
+  std::vector<double> prev_omega(n, 0.0);
+  double prev_t = 0;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = splitCsv(line);
+    if (cells.size() < header.size())
+      throw InputError(log_path, line_no, "", "row has " + std::to_string(cells.size()) + " cells, the header " +
+                                                  std::to_string(header.size()));
+    auto num = [&](size_t c) {
+      try {
+        return std::stod(cells[c]);
+      } catch (const std::exception&) {
+        throw InputError(log_path, line_no, header[c], "not a number: \"" + cells[c] + "\"");
+      }
+    };
+    FrameState s;
+    s.t_s = num(t);
+    s.p_WB = {num(px), num(py), num(pz)};
+    s.q_WB = quatFromEuler(degToRad(num(roll)), degToRad(num(pitch)), degToRad(num(yaw)));
+    s.rotor_angle_rad.resize(n);
+    const bool first = flight.rows.empty();
+    for (size_t i = 0; i < n; ++i) {
+      const double w = num(omega[i]);
+      const double before = first ? 0.0 : flight.rows.back().rotor_angle_rad[i];
+      const double turn = first ? 0.0 : spinSign(vehicle.rotors[i].spin) * 0.5 * (prev_omega[i] + w) * (s.t_s - prev_t);
+      s.rotor_angle_rad[i] = std::fmod(before + turn, 2 * M_PI);
+      prev_omega[i] = w;
+    }
+    for (const auto& [c, name] : flags)
+      if (num(c) != 0) s.active_faults.push_back(name);
+    prev_t = s.t_s;
+    flight.rows.push_back(std::move(s));
+  }
+  if (flight.rows.empty()) throw InputError(log_path, 2, "", "the log has no rows");
+  return flight;
+}
+
+size_t renderLogFrames(const LoggedFlight& flight, const Model& model, const LogRenderOptions& options,
+                       const std::function<void(size_t, size_t)>& progress) {
+  // Row indices of the frames: the first row at or after k * every_s (an integer count,
+  // not a sum of steps).
+  std::vector<size_t> picks;
+  const double t0 = flight.rows.front().t_s;
+  for (size_t i = 0; i < flight.rows.size(); ++i) {
+    const double k = static_cast<double>(picks.size());
+    if (flight.rows[i].t_s - t0 >= k * options.every_s - 1e-9) picks.push_back(i);
+  }
+  fs::create_directories(options.out_dir);
+  Renderer renderer(model, options.width, options.height);
+  std::vector<Eigen::Vector3d> trail;
+  size_t next_trail = 0;
+  std::future<void> writing;
+  for (size_t f = 0; f < picks.size(); ++f) {
+    // The trail: every row up to this frame, at most ~4000 points.
+    const size_t stride = std::max<size_t>(1, flight.rows.size() / 4000);
+    for (; next_trail <= picks[f]; next_trail += stride) trail.push_back(flight.rows[next_trail].p_WB);
+    FrameState s = flight.rows[picks[f]];
+    s.trail_W = trail;
+    s.trail_W.push_back(s.p_WB);
+    Image image = renderer.render(s, options.camera, options.width, options.height, options.render);
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05zu.png", f);
+    // PNG encoding of this frame overlaps rendering of the next (a second core).
+    if (writing.valid()) writing.get();
+    const std::string path = (fs::path(options.out_dir) / name).string();
+    writing = std::async(std::launch::async, [img = std::move(image), path] { writePng(img, path); });
+    if (progress) progress(f + 1, picks.size());
+  }
+  if (writing.valid()) writing.get();
+  return picks.size();
+}
+
+}  // namespace quadsim

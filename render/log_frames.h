@@ -1,0 +1,40 @@
+// Frames from a flight log (`quadsim render LOG.csv`): the vehicle posed from log.csv rows,
+// rotors turned by angles integrated from the logged rotor speeds.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/vehicle_config.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+
+namespace quadsim {
+
+/// The columns of log.csv a frame needs, one entry per row.
+struct LoggedFlight {
+  std::vector<FrameState> rows;  // rotor angles integrated, active fault flags named
+};
+
+/// Reads log.csv (DESIGN.md §5 columns) for `vehicle`. Rotor angles start at 0 and advance
+/// by the trapezoid rule on the logged speeds, signed by each rotor's spin (the log rate
+/// samples them, so spinning rotors alias as on a real camera). Throws InputError naming
+/// the file and line for a missing column, a short row or a rotor count that does not match.
+LoggedFlight readLoggedFlight(const std::string& log_path, const VehicleConfig& vehicle);
+
+struct LogRenderOptions {
+  double every_s = 0.05;  // one frame per this much simulated time
+  CameraConfig camera;
+  int width = 640;
+  int height = 480;
+  RenderOptions render;
+  std::string out_dir;
+};
+
+/// Writes out_dir/frame_00000.png, ... (the first row at or after each multiple of every_s)
+/// and returns how many; `progress(done, total)` after each frame.
+size_t renderLogFrames(const LoggedFlight& flight, const Model& model, const LogRenderOptions& options,
+                       const std::function<void(size_t, size_t)>& progress = {});
+
+}  // namespace quadsim

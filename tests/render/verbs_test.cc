@@ -1,0 +1,89 @@
+// `quadsim render LOG.csv` (frames from a log) and tools/plot.py (plots of a run folder).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "render/png_writer.h"
+#include "tests/render/render_env.h"
+#include "tests/test_support.h"
+
+namespace quadsim {
+namespace {
+namespace fs = std::filesystem;
+using test::quadsim;
+using test::TempDir;
+
+const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new test::RenderEnvironment);
+
+constexpr const char* kFixture = "tests/render/data/motor_off_on_ground.yaml";
+
+TEST(RenderVerb, WritesOneNumberedFramePerIntervalOfTheLog) {
+  TempDir dir;
+  ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  const test::Result r = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--every", "0.2",
+                                  "--camera", "top", "--size", "320x240", "--out", dir.str("frames")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The log spans 0 .. 1.6 s: frames at 0, 0.2, ..., 1.6 s.
+  for (int i = 0; i <= 8; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    ASSERT_TRUE(fs::exists(dir.path() / "frames" / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "frames" / "frame_00009.png"));
+  const Image last = readPng(dir.str("frames/frame_00008.png"));
+  EXPECT_EQ(last.width, 320);
+  EXPECT_EQ(last.height, 240);
+  EXPECT_NE(r.out.find("9 frames -> "), std::string::npos) << r.out;
+}
+
+TEST(RenderVerb, BadArgumentsAreExitTwo) {
+  TempDir dir;
+  ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  const test::Result no_vehicle = quadsim({"render", dir.str("run/log.csv")});
+  EXPECT_EQ(no_vehicle.exit_code, 2);
+  EXPECT_EQ(no_vehicle.err, "quadsim render: missing --vehicle NAME (see quadsim render --help)\n");
+  const test::Result camera = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--camera", "orbit"});
+  EXPECT_EQ(camera.exit_code, 2);
+  EXPECT_EQ(camera.err, "--camera: unknown camera \"orbit\" (available: chase, fixed, top, fpv)\n");
+  const test::Result hexa = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "hexa"});
+  EXPECT_EQ(hexa.exit_code, 2);
+  EXPECT_EQ(hexa.err, dir.str("run/log.csv") + ":1: omega4_radps: column missing (is this a quadsim log.csv?)\n");
+}
+
+TEST(RenderVerb, VideoNeedsFfmpegAndSaysSo) {
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") == 0) GTEST_SKIP() << "ffmpeg is installed";
+  TempDir dir;
+  ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  const test::Result r = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--every", "0.8",
+                                  "--quiet", "--out", dir.str("f"), "--video", dir.str("f.mp4")});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.err, "quadsim render: --video needs ffmpeg, which is not installed (apt-get install ffmpeg); "
+                   "the frames are in " + dir.str("f") + "\n");
+  EXPECT_TRUE(fs::exists(dir.path() / "f" / "frame_00000.png"));
+}
+
+TEST(PlotTool, WritesTheFourPlotsOfARun) {
+  // Debian's python3-matplotlib (tools/debian-packages.txt) lives under /usr/bin/python3.
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib is not installed: run make deps (tools/debian-packages.txt)";
+  TempDir dir;
+  ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  std::string cmd = "/usr/bin/python3 ";
+  cmd.append(test::shellQuote(std::string(QUADSIM_SOURCE_DIR) + "/tools/plot.py")).append(" ");
+  cmd.append(test::shellQuote(dir.str("run"))).append(" >/dev/null");
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  for (const char* f : {"altitude.png", "attitude.png", "position.png", "motors.png"}) {
+    SCOPED_TRACE(f);
+    const Image img = readPng(dir.str(std::string("run/plots/") + f));
+    EXPECT_GT(img.width, 300);
+    EXPECT_GT(img.height, 200);
+  }
+  std::string bad = "/usr/bin/python3 ";
+  bad.append(test::shellQuote(std::string(QUADSIM_SOURCE_DIR) + "/tools/plot.py")).append(" ");
+  bad.append(test::shellQuote(dir.str("nothing"))).append(" 2>/dev/null");
+  const int status = std::system(bad.c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+}  // namespace
+}  // namespace quadsim
