@@ -116,14 +116,15 @@ TEST(Snapshot, LogIsByteIdenticalWithAndWithoutSnapshots) {
 }
 
 TEST(Snapshot, DemoHoverSnapshotAndUnchangedLog) {
-  // The `make demo` scenario up to just after its hover snapshot at 60 s.
+  // The `make demo` scenario with its hover snapshot (timeline[3], 60 s) moved to 9 s, where
+  // it already hovers, and cut short after it (the full demo is a scenario test case).
   TempDir dir;
   const std::string demo = source("scenarios/takeoff_hover_land.yaml");
   writeFile(dir.path() / "plain.yaml", withoutSnapshots(readFile(demo)));
-  const test::Result r = quadsim({"run", demo, "--quiet", "--set", "duration_s=60.5", "--set", "expect=[]",
-                                  "--out", dir.str("with")});
+  const test::Result r = quadsim({"run", demo, "--quiet", "--set", "duration_s=9.5", "--set", "expect=[]",
+                                  "--set", "timeline[3].at_s=9", "--out", dir.str("with")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  ASSERT_EQ(quadsim({"run", dir.str("plain.yaml"), "--quiet", "--set", "duration_s=60.5", "--set",
+  ASSERT_EQ(quadsim({"run", dir.str("plain.yaml"), "--quiet", "--set", "duration_s=9.5", "--set",
                      "expect=[]", "--out", dir.str("without")}).exit_code, 0);
   const Image hover = readPng(dir.str("with/hover.png"));
   EXPECT_EQ(hover.width, 800);
@@ -131,7 +132,7 @@ TEST(Snapshot, DemoHoverSnapshotAndUnchangedLog) {
   EXPECT_TRUE(fs::exists(dir.path() / "with" / "takeoff.png"));
   EXPECT_EQ(readFile(dir.path() / "with" / "log.csv"), readFile(dir.path() / "without" / "log.csv"));
   const std::string events = readFile(dir.path() / "with" / "events.csv");
-  EXPECT_NE(events.find("60.000,snapshot,hover.png (chase camera)"), std::string::npos) << events;
+  EXPECT_NE(events.find("9.000,snapshot,hover.png (chase camera)"), std::string::npos) << events;
 }
 
 TEST(Snapshot, RerunGivesIdenticalPngBytes) {
