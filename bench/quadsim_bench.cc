@@ -137,10 +137,17 @@ void renderBench(const std::string& src, const fs::path& out) {
   no_shadow.shadow = false;
   const double shadow_s = medianSeconds(30, [&] { image = renderer.render(s, chase, 640, 480); });
   const double plain_s = medianSeconds(30, [&] { image = renderer.render(s, chase, 640, 480, no_shadow); });
+  double no_msaa_s = 0;
+  {
+    quadsim::Renderer aliased(model, 640, 480, 0);
+    aliased.render(s, chase, 640, 480);  // throw-away: JIT
+    no_msaa_s = medianSeconds(30, [&] { aliased.render(s, chase, 640, 480); });
+  }
   std::vector<uint8_t> png;
   const double png_s = medianSeconds(30, [&] { png = quadsim::encodePng(image); });
   std::printf("640x480 frame, render + read, shadow   %7.2f ms  (no shadow %.2f ms, %zu triangles, 4x MSAA)\n",
               shadow_s * 1e3, plain_s * 1e3, model.triangleCount());
+  std::printf("640x480 frame, render + read, shadow   %7.2f ms  (no MSAA)\n", no_msaa_s * 1e3);
   std::printf("640x480 PNG encode, zlib 1 + SUB       %7.2f ms  (%zu bytes)\n", png_s * 1e3, png.size());
 
   // `quadsim render` on the log of a 30 s flight, 10 frames per simulated second.
@@ -151,16 +158,19 @@ void renderBench(const std::string& src, const fs::path& out) {
     std::printf("quadsim render: the 30 s run failed\n");
     return;
   }
-  cmd = std::string(QUADSIM_BINARY) + " render " + run + "/log.csv --vehicle fg_quad --every 0.1 --quiet --out " +
-        run + "/frames";
-  const auto r0 = Clock::now();
-  const int rc = std::system(cmd.c_str());
-  const double wall = std::chrono::duration<double>(Clock::now() - r0).count();
-  size_t frames = 0;
-  for (const auto& e : fs::directory_iterator(run + "/frames")) frames += e.path().extension() == ".png";
-  std::printf("quadsim render, 30 s log, 640x480 chase, shadow  %zu frames in %.2f s = %.1f frames/s (exit %d,\n"
-              "  incl. process start, log read, first frame)\n",
-              frames, wall, static_cast<double>(frames) / wall, WEXITSTATUS(rc));
+  for (const char* msaa : {"4", "0"}) {
+    const std::string frames_dir = run + "/frames" + msaa;
+    cmd = std::string(QUADSIM_BINARY) + " render " + run + "/log.csv --vehicle fg_quad --every 0.1 --quiet --msaa " +
+          msaa + " --out " + frames_dir;
+    const auto r0 = Clock::now();
+    const int rc = std::system(cmd.c_str());
+    const double wall = std::chrono::duration<double>(Clock::now() - r0).count();
+    size_t frames = 0;
+    for (const auto& e : fs::directory_iterator(frames_dir)) frames += e.path().extension() == ".png";
+    std::printf("quadsim render, 30 s log, 640x480 chase, shadow, %sx MSAA  %zu frames in %.2f s = %.1f frames/s\n"
+                "  (exit %d; process start, log read and first frame included)\n",
+                msaa, frames, wall, static_cast<double>(frames) / wall, WEXITSTATUS(rc));
+  }
 }
 
 }  // namespace

@@ -103,7 +103,7 @@ size_t renderLogFrames(const LoggedFlight& flight, const Model& model, const Log
     if (flight.rows[i].t_s - t0 >= k * options.every_s - 1e-9) picks.push_back(i);
   }
   fs::create_directories(options.out_dir);
-  Renderer renderer(model, options.width, options.height);
+  Renderer renderer(model, options.width, options.height, options.msaa_samples);
   std::vector<Eigen::Vector3d> trail;
   size_t next_trail = 0;
   std::future<void> writing;

@@ -29,6 +29,7 @@ struct LogRenderOptions {
   int width = 640;
   int height = 480;
   RenderOptions render;
+  int msaa_samples = 0;  // speed first for many frames (snapshots use 4)
   std::string out_dir;
 };
 

@@ -234,7 +234,7 @@ struct Renderer::Gl {
 
 Eigen::Vector3d Renderer::sunDirection() { return Eigen::Vector3d(0.30, 0.20, -1.0).normalized(); }
 
-Renderer::Renderer(const Model& model, int width, int height)
+Renderer::Renderer(const Model& model, int width, int height, int msaa_samples)
     : model_(model),
       context_(std::make_unique<OsMesaContext>(width, height)),
       gl_(std::make_unique<Gl>()),
@@ -284,7 +284,7 @@ Renderer::Renderer(const Model& model, int width, int height)
 
   GLint max_samples = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  g.samples = std::min<GLint>(4, max_samples);
+  g.samples = std::clamp<GLint>(msaa_samples, 0, max_samples);
   g.makeFbo(width, height);
   if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
     char hex[16];

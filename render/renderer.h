@@ -38,7 +38,8 @@ struct RenderOptions {
 class Renderer {
  public:
   /// Throws RuntimeFailure when no GL 3.3 context can be made or a shader fails.
-  Renderer(const Model& model, int width = 640, int height = 480);
+  /// `msaa_samples` antialiasing samples per pixel (0 = none, at most what Mesa offers).
+  Renderer(const Model& model, int width = 640, int height = 480, int msaa_samples = 4);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;

@@ -362,6 +362,7 @@ int renderVerb(const std::vector<std::string>& args) {
       "size", po::value<std::string>()->default_value("640x480"), "frame size WIDTHxHEIGHT")(
       "out,o", po::value<std::string>(), "folder for the frames (default: frames/ next to LOG)")(
       "video", po::value<std::string>(), "also write this video file with ffmpeg (e.g. flight.mp4)")(
+      "msaa", po::value<int>()->default_value(0), "antialiasing samples per pixel (4 smooths edges, ~40% slower)")(
       "no-shadow", "draw no shadow")("no-trail", "draw no trail")("no-overlay", "draw no text")(
       "quiet,q", "no progress bar, no result line");
   po::options_description hidden;
@@ -397,6 +398,9 @@ int renderVerb(const std::vector<std::string>& args) {
   if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
       lo.height < 16 || lo.width > 4096 || lo.height > 4096)
     throw InputError("--size", 0, "", "expected WIDTHxHEIGHT within 16..4096, got \"" + size + "\"");
+  lo.msaa_samples = p.vm["msaa"].as<int>();
+  if (lo.msaa_samples < 0 || lo.msaa_samples > 16)
+    throw InputError("--msaa", 0, "", "expected 0..16 samples");
   lo.render.shadow = !p.vm.count("no-shadow");
   lo.render.trail = !p.vm.count("no-trail");
   lo.render.overlay = !p.vm.count("no-overlay");
