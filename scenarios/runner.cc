@@ -19,6 +19,7 @@
 #include "engine/wind.h"
 #include "faults/fault_set.h"
 #include "hil/external_controller.h"
+#include "render/snapshot.h"
 #include "engine/world.h"
 #include "scenarios/commander.h"
 #include "scenarios/metrics.h"
@@ -217,6 +218,13 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     for (const char* c : {"stick_throttle_deg", "stick_roll_deg", "stick_pitch_deg", "stick_yaw_deg"})
       columns.push_back({c, 3});
 
+  // Snapshots: the model loads now (a bad model file is bad input before anything runs);
+  // the GL context only at the first snapshot. Rendering reads the state, never writes it.
+  std::unique_ptr<Snapshotter> snapshots;
+  for (const TimelineEntry& e : sc.timeline)
+    if (e.command.kind == Command::Kind::kSnapshot && !snapshots)
+      snapshots = std::make_unique<Snapshotter>(sc.vehicle, dir.string());
+
   FlightLog log((dir / "log.csv").string(), vehicle, columns);
   EventLog events((dir / "events.csv").string());
   std::vector<std::string> event_kinds;  // for `when: {after_event: ...}`
@@ -283,6 +291,19 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         event("motors", joinNumbers(e.motors));
       } else if (e.command.kind == Command::Kind::kFault) {
         faults.activate(*e.command.fault, k);
+      } else if (e.command.kind == Command::Kind::kSnapshot) {
+        FrameState frame;
+        frame.t_s = now_s;
+        frame.p_WB = truth.p_WB;
+        frame.q_WB = truth.q_WB;
+        for (size_t i = 0; i < vehicle.rotorCount(); ++i)
+          frame.rotor_angle_rad.push_back(vehicle.rotor(i).state().angle_rad);
+        for (const FiredFault& f : faults.fired())
+          if (f.off_tick < 0 || f.off_tick > k) frame.active_faults.push_back(f.detail);
+        snapshots->take(*e.command.snapshot, frame);
+        std::string detail = e.command.snapshot->file;
+        detail.append(" (").append(cameraName(e.command.snapshot->camera.kind)).append(" camera)");
+        event("snapshot", detail);
       } else if (e.command.kind == Command::Kind::kClearFault) {
         if (faults.clear(e.command.clear, k) == 0)
           event("rejected", "clear_fault " + e.command.clear + ": no such active fault");
@@ -376,6 +397,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
                                sticks_now ? sticks_now->pitch_deg : nan, sticks_now ? sticks_now->yaw_deg : nan});
       }
       log.append(now_s, vehicle, row);
+      if (snapshots) snapshots->addTrailPoint(truth.p_WB);
     }
     if (k % per_metric == 0) {
       MetricSample m;
