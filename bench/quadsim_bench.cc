@@ -4,6 +4,7 @@
 // render and PNG cost, `quadsim render` frames per second), HIL lockstep with quadsim-fc
 // and a 60 s paced (--realtime) run. Figures, not pass/fail.
 #include <btBulletDynamicsCommon.h>
+#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -102,12 +103,14 @@ double worldStep_s(const quadsim::VehicleConfig& iris, int n_vehicles, int steps
 
 // Peak resident memory of a child `quadsim run`, in MiB.
 double childPeakMiB(const std::string& binary, const std::string& scenario, const std::string& out) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl(binary.c_str(), binary.c_str(), "run", scenario.c_str(), "--quiet", "--out",
-          out.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  // posix_spawn, not fork: a forked child starts with the bench's own resident pages
+  // (the renderer linked in here) and ru_maxrss would count them.
+  std::vector<std::string> args = {binary, "run", scenario, "--quiet", "--out", out};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, binary.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
   int status = 0;
   rusage usage{};
   wait4(pid, &status, 0, &usage);
@@ -121,6 +124,10 @@ void realtimeSection(const std::string& src, const fs::path& out) {
   const char* env = std::getenv("QUADSIM_BENCH_REALTIME_S");
   const double seconds = env != nullptr ? std::atof(env) : 60.0;
   if (!(seconds > 0)) return;
+  // The sections before wrote hundreds of files (frames, campaign cases): flush them first,
+  // or the kernel's write-back stalls this run's own log writes and the count measures the
+  // disk, not the pacing.
+  sync();
   std::vector<std::string> set = {"duration_s=" + std::to_string(seconds)};
   const quadsim::ScenarioConfig sc = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml", set);
   quadsim::RunOptions o{(out / "realtime").string(), false, nullptr};

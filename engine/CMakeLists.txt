@@ -30,3 +30,7 @@ target_include_directories(quadsim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadsim_engine
   PUBLIC PkgConfig::BULLET Eigen3::Eigen yaml-cpp
   PRIVATE quadsim_warnings)
+# Position-independent so the rendering plugin (render/CMakeLists.txt) can link the parts it
+# uses; no semantic interposition keeps the calls inside the engine as direct as without.
+set_target_properties(quadsim_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(quadsim_engine PRIVATE -fno-semantic-interposition)

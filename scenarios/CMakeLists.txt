@@ -12,7 +12,7 @@ add_library(quadsim_scenarios
 )
 target_include_directories(quadsim_scenarios PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadsim_scenarios
-  PUBLIC quadsim_hil quadsim_faults quadsim_vehicles quadsim_render quadsim_engine quadsim_realtime nlohmann_json::nlohmann_json
+  PUBLIC quadsim_hil quadsim_faults quadsim_vehicles quadsim_render_loader quadsim_engine quadsim_realtime nlohmann_json::nlohmann_json
   PRIVATE quadsim_warnings)
 
 add_executable(quadsim main.cc)

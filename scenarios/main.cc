@@ -13,8 +13,7 @@
 
 #include "engine/config_node.h"
 #include "engine/errors.h"
-#include "render/log_frames.h"
-#include "render/model.h"
+#include "render/render_plugin.h"
 #include "scenarios/campaign.h"
 #include "scenarios/progress_bar.h"
 #include "scenarios/replay.h"
@@ -520,11 +519,9 @@ int renderVerb(const std::vector<std::string>& args) {
   const ConfigNode where = ConfigNode::parse("vehicle", "--vehicle");
   const VehicleConfig vehicle =
       loadVehicleFile(resolveVehicleFile(p.vm["vehicle"].as<std::string>(), ".", where));
-  const Model model = Model::load(vehicle);
-  const LoggedFlight flight = readLoggedFlight(log_path, vehicle);
   const bool quiet = p.vm.count("quiet") > 0;
   std::unique_ptr<ProgressBar> bar;
-  const size_t frames = renderLogFrames(flight, model, lo, [&](size_t done, size_t total) {
+  const size_t frames = renderPlugin().renderLog(log_path, vehicle, lo, [&](size_t done, size_t total) {
     if (!bar) bar = std::make_unique<ProgressBar>("render", total, !quiet);
     bar->update(done, 0, 0);
   });

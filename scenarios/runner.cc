@@ -19,7 +19,7 @@
 #include "engine/wind.h"
 #include "faults/fault_set.h"
 #include "hil/external_controller.h"
-#include "render/snapshot.h"
+#include "render/render_plugin.h"
 #include "engine/world.h"
 #include "scenarios/commander.h"
 #include "scenarios/metrics.h"
@@ -218,12 +218,13 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     for (const char* c : {"stick_throttle_deg", "stick_roll_deg", "stick_pitch_deg", "stick_yaw_deg"})
       columns.push_back({c, 3});
 
-  // Snapshots: the model loads now (a bad model file is bad input before anything runs);
-  // the GL context only at the first snapshot. Rendering reads the state, never writes it.
-  std::unique_ptr<Snapshotter> snapshots;
+  // Snapshots: the rendering plugin opens and the model loads now (a bad model file is bad
+  // input before anything runs); the GL context only at the first snapshot. Rendering reads
+  // the state, never writes it. A run without snapshots never opens the plugin.
+  std::unique_ptr<SnapshotSink> snapshots;
   for (const TimelineEntry& e : sc.timeline)
     if (e.command.kind == Command::Kind::kSnapshot && !snapshots)
-      snapshots = std::make_unique<Snapshotter>(sc.vehicle, dir.string());
+      snapshots = renderPlugin().snapshots(sc.vehicle, dir.string());
 
   FlightLog log((dir / "log.csv").string(), vehicle, columns);
   EventLog events((dir / "events.csv").string());

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -165,6 +166,31 @@ TEST(Snapshot, RunWithoutSnapshotsNeverTouchesGl) {
   unsetenv("GALLIUM_DRIVER");
   EXPECT_EQ(plain, 0);
   EXPECT_NE(with, 0);
+}
+
+TEST(Snapshot, RendererIsAPluginOpenedOnlyForSnapshots) {
+  // quadsim itself links no GL, model or font library (render/render_plugin.h: they would
+  // cost every process, campaign children too, ~0.1 s and ~50 MB at start-up)...
+  const std::string ldd = "ldd " + test::shellQuote(QUADSIM_BINARY) + " | grep -E -c 'OSMesa|LLVM|assimp|freetype'";
+  FILE* pipe = popen(ldd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char count[16] = {};
+  ASSERT_NE(std::fgets(count, sizeof count, pipe), nullptr);
+  pclose(pipe);
+  EXPECT_STREQ(count, "0\n");
+  // ...and opens the plugin only when a run asks for a snapshot: without one, a run needs
+  // no plugin at all; with one, a missing plugin is a runtime failure naming the path.
+  TempDir dir;
+  writeFile(dir.path() / "plain.yaml", withoutSnapshots(readFile(source(kFixture))));
+  const std::string missing = dir.str("nowhere/libquadsim_render.so");
+  setenv("QUADSIM_RENDER_PLUGIN", missing.c_str(), 1);
+  const test::Result plain = quadsim({"run", dir.str("plain.yaml"), "--quiet", "--out", dir.str("a")});
+  const test::Result with = quadsim({"run", kFixture, "--quiet", "--out", dir.str("b")});
+  unsetenv("QUADSIM_RENDER_PLUGIN");
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(with.exit_code, 3);
+  EXPECT_EQ(with.err, "quadsim run: cannot load the renderer (libquadsim_render.so); tried:\n  " + missing +
+                          ": no such file\n");
 }
 
 // ------------------------------------------------------------------------------ bad input

@@ -1,0 +1,64 @@
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "engine/errors.h"
+#include "render/render_plugin.h"
+
+namespace quadsim {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr const char* kPluginFile = "libquadsim_render.so";
+
+std::vector<std::string> candidates() {
+  std::vector<std::string> paths;
+  if (const char* env = std::getenv("QUADSIM_RENDER_PLUGIN"); env != nullptr && *env != '\0')
+    return {env};  // set: exactly this one
+  paths.emplace_back(QUADSIM_RENDER_PLUGIN_BUILT);  // the build tree's copy
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) paths.push_back((exe.parent_path() / kPluginFile).string());
+  return paths;
+}
+
+RenderPlugin* load() {
+  std::string tried;
+  for (const std::string& path : candidates()) {
+    if (!fs::exists(path)) {
+      tried.append("\n  ").append(path).append(": no such file");
+      continue;
+    }
+    // RTLD_LOCAL: the plugin keeps its own copy of the engine code it uses.
+    void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      tried.append("\n  ").append(path).append(": ").append(dlerror());
+      continue;
+    }
+    using Entry = RenderPlugin* (*)();
+    auto entry = reinterpret_cast<Entry>(dlsym(handle, "quadsim_render_plugin"));
+    if (entry == nullptr) {
+      tried.append("\n  ").append(path).append(": no quadsim_render_plugin symbol");
+      dlclose(handle);
+      continue;
+    }
+    return entry();  // never closed: the plugin lives as long as the process
+  }
+  throw RuntimeFailure("cannot load the renderer (" + std::string(kPluginFile) + "); tried:" + tried);
+}
+
+}  // namespace
+
+RenderPlugin& renderPlugin() {
+  static std::once_flag once;
+  static RenderPlugin* plugin = nullptr;
+  std::call_once(once, [] { plugin = load(); });
+  return *plugin;
+}
+
+}  // namespace quadsim

@@ -1,0 +1,51 @@
+// The rendering plugin (DESIGN.md §7). Everything that draws (OSMesa, whose llvmpipe pulls in
+// LLVM, assimp, FreeType, libpng) lives in libquadsim_render.so, which quadsim opens with
+// dlopen at the first snapshot or `quadsim render`. Linked in, those libraries cost every
+// quadsim process ~0.1 s and ~50 MB at start-up, snapshots or not (campaigns start one
+// process per case). This header is the whole interface between the two; it has no GL in it.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "engine/vehicle_config.h"
+#include "render/log_frames.h"
+#include "render/renderer.h"
+#include "render/snapshot.h"
+
+namespace quadsim {
+
+/// Draws one run's snapshots into its run folder.
+class SnapshotSink {
+ public:
+  virtual ~SnapshotSink() = default;
+  /// Adds a point to the trajectory trail (call at a fixed rate).
+  virtual void addTrailPoint(const Eigen::Vector3d& p_W) = 0;
+  /// Renders `state` (its trail replaced by the recorded one) and writes the PNG; returns
+  /// the path written. Throws RuntimeFailure when rendering or writing fails.
+  virtual std::string take(const SnapshotSpec& spec, FrameState state) = 0;
+};
+
+class RenderPlugin {
+ public:
+  virtual ~RenderPlugin() = default;
+  /// Loads the vehicle's model now (InputError naming the model file and assimp's reason);
+  /// the GL context is made at the first take().
+  virtual std::unique_ptr<SnapshotSink> snapshots(const VehicleConfig& vehicle, std::string out_dir) = 0;
+  /// `quadsim render`: reads log_path, writes the frames, returns how many.
+  virtual size_t renderLog(const std::string& log_path, const VehicleConfig& vehicle,
+                           const LogRenderOptions& options,
+                           const std::function<void(size_t, size_t)>& progress) = 0;
+};
+
+/// Opens libquadsim_render.so once and returns its plugin: $QUADSIM_RENDER_PLUGIN when set
+/// (that file only), else the build tree's copy, else the one beside the running executable.
+/// Throws RuntimeFailure naming every path tried and dlopen's reason.
+RenderPlugin& renderPlugin();
+
+}  // namespace quadsim
+
+/// The plugin's one exported symbol.
+extern "C" quadsim::RenderPlugin* quadsim_render_plugin();

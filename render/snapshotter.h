@@ -1,0 +1,34 @@
+// Draws a run's snapshots (inside the rendering plugin; quadsim reaches it through
+// render/render_plugin.h).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/vehicle_config.h"
+#include "render/model.h"
+#include "render/render_plugin.h"
+#include "render/renderer.h"
+#include "render/snapshot.h"
+
+namespace quadsim {
+
+/// Constructing one loads the model (InputError naming the model file and assimp's reason
+/// when it cannot); the GL context is created at the first take().
+class Snapshotter : public SnapshotSink {
+ public:
+  Snapshotter(const VehicleConfig& vehicle, std::string out_dir);
+  ~Snapshotter() override;
+  void addTrailPoint(const Eigen::Vector3d& p_W) override { trail_.push_back(p_W); }
+  std::string take(const SnapshotSpec& spec, FrameState state) override;
+
+ private:
+  Model model_;
+  std::string out_dir_;
+  std::unique_ptr<Renderer> renderer_;
+  std::vector<Eigen::Vector3d> trail_;
+};
+
+}  // namespace quadsim
