@@ -30,7 +30,8 @@ Pacer::Pacer(double dt_s, double speed, double spin_s)
     : speed_(speed),
       period_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt_s / speed))),
       spin_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(spin_s))) {
-  QUADSIM_DEMAND(dt_s > 0 && speed > 0 && period_.count() > 0);
+  QUADSIM_DEMAND(dt_s > 0 && speed > 0 && period_.count() > 0 && spin_s >= 0);
+  spin_ = std::min(spin_, period_ / 2);  // never the whole period: see the header
 }
 
 Pacer::~Pacer() {

@@ -32,8 +32,13 @@ class Pacer {
   using Clock = std::chrono::steady_clock;
 
   /// `dt_s` the simulation step, `speed` > 0 (2 = twice real time). `spin_s` is the last
-  /// stretch before a deadline that is busy-waited instead of slept (wake-up precision).
-  Pacer(double dt_s, double speed, double spin_s = 20e-6);
+  /// stretch before a deadline that is busy-waited instead of slept (wake-up precision),
+  /// at most half the period. On the 2-core VM quadsim is developed on, a thread that sleeps
+  /// wakes up to ~0.8 ms late (p99; the idle vCPU is halted): with a 20 us spin 1.5 % of
+  /// 1 kHz ticks were missed, with 300-500 us 0.1-0.2 % (the rest are stalls of the whole
+  /// VM of 2-12 ms); a spin of the whole period trips the kernel's RT throttling (50 ms
+  /// stalls). 400 us costs 40 % of one core at 1 kHz.
+  Pacer(double dt_s, double speed, double spin_s = 400e-6);
   /// Gives back the scheduling policy start() took.
   ~Pacer();
   Pacer(const Pacer&) = delete;
