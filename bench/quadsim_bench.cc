@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -103,19 +104,37 @@ double worldStep_s(const quadsim::VehicleConfig& iris, int n_vehicles, int steps
 
 // Peak resident memory of a child `quadsim run`, in MiB.
 double childPeakMiB(const std::string& binary, const std::string& scenario, const std::string& out) {
-  // posix_spawn, not fork: a forked child starts with the bench's own resident pages
-  // (the renderer linked in here) and ru_maxrss would count them.
+  // Read from the child's own /proc/PID/status (VmHWM, the high-water mark of the address
+  // space exec gave it), polled until it exits: the child's ru_maxrss would also count the
+  // pages of this bench process it was forked from (the renderer is linked in here).
   std::vector<std::string> args = {binary, "run", scenario, "--quiet", "--out", out};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
   if (posix_spawn(&pid, binary.c_str(), nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  const std::string status_file = "/proc/" + std::to_string(pid) + "/status";
+  long hwm_kib = 0;
   int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-  return usage.ru_maxrss / 1024.0;
+  bool exec_done = false;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    std::FILE* f = std::fopen(status_file.c_str(), "r");
+    if (f != nullptr) {
+      char line[256];
+      bool is_quadsim = false;
+      long kib = 0;
+      while (std::fgets(line, sizeof line, f) != nullptr) {
+        if (std::strncmp(line, "Name:", 5) == 0) is_quadsim = std::strstr(line, "quadsim") != nullptr &&
+                                                             std::strstr(line, "bench") == nullptr;
+        if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1 && is_quadsim) hwm_kib = std::max(hwm_kib, kib);
+      }
+      exec_done = exec_done || is_quadsim;
+      std::fclose(f);
+    }
+    usleep(200);
+  }
+  if (!exec_done || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  return hwm_kib / 1024.0;
 }
 
 // A paced run at 1 kHz (the demo flight, QUADSIM_BENCH_REALTIME_S seconds, default 60,
@@ -129,7 +148,12 @@ void realtimeSection(const std::string& src, const fs::path& out) {
   // disk, not the pacing.
   sync();
   std::vector<std::string> set = {"duration_s=" + std::to_string(seconds)};
-  const quadsim::ScenarioConfig sc = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml", set);
+  quadsim::ScenarioConfig sc = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml", set);
+  // Without the demo's snapshots: the first one makes the GL context inside a tick
+  // (~0.1-0.2 s, a hundred missed ticks), which would hide what the pacing does.
+  std::erase_if(sc.timeline, [](const quadsim::TimelineEntry& e) {
+    return e.command.kind == quadsim::Command::Kind::kSnapshot;
+  });
   quadsim::RunOptions o{(out / "realtime").string(), false, nullptr};
   o.realtime.realtime = true;
   const quadsim::RunReport r = quadsim::runScenario(sc, o);
