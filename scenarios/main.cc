@@ -53,15 +53,24 @@ struct Parsed {
   bool help = false;
 };
 
-// Parses a verb's arguments; `positional` names the option that takes positional values.
+// Parses a verb's arguments: `opts` (what --help shows, printed here when asked) and the
+// positional `positional`, one value (max_positional 1) or a list (-1).
 Parsed parseVerb(const std::vector<std::string>& args, const po::options_description& opts,
                  const char* positional, int max_positional) {
+  po::options_description hidden;
+  if (max_positional == 1)
+    hidden.add_options()(positional, po::value<std::string>());
+  else
+    hidden.add_options()(positional, po::value<std::vector<std::string>>());
+  po::options_description all;
+  all.add(opts).add(hidden);
   po::positional_options_description pos;
-  if (positional != nullptr) pos.add(positional, max_positional);
+  pos.add(positional, max_positional);
   Parsed p;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), p.vm);
+  po::store(po::command_line_parser(args).options(all).positional(pos).run(), p.vm);
   po::notify(p.vm);
   p.help = p.vm.count("help") > 0;
+  if (p.help) std::cout << opts << "\n";
   return p;
 }
 
@@ -94,15 +103,8 @@ int runVerb(const std::vector<std::string>& args) {
       "stream FlightGear native-fdm packets to host:port (30 Hz unless the scenario's outputs say)")(
       "joystick", po::value<std::string>(),
       "with --realtime: a pilot's joystick (/dev/input/jsN) drives the sticks; axes in `pilot:`");
-  po::options_description hidden;
-  hidden.add_options()("scenario", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  const Parsed p = parseVerb(args, all, "scenario", 1);
-  if (p.help) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  const Parsed p = parseVerb(args, opts, "scenario", 1);
+  if (p.help) return kExitOk;
   if (!p.vm.count("scenario")) {
     std::cerr << "quadsim run: missing SCENARIO (see quadsim run --help)\n";
     return kExitBadInput;
@@ -158,15 +160,8 @@ int checkVerb(const std::vector<std::string>& args) {
       "Validates scenario and vehicle files (a file with a rotors: list is a vehicle)\n"
       "without flying. Prints one line per file; exits 2 if any file is bad.\n\noptions");
   opts.add_options()("help,h", "show this help");
-  po::options_description hidden;
-  hidden.add_options()("files", po::value<std::vector<std::string>>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  const Parsed p = parseVerb(args, all, "files", -1);
-  if (p.help) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  const Parsed p = parseVerb(args, opts, "files", -1);
+  if (p.help) return kExitOk;
   if (!p.vm.count("files")) {
     std::cerr << "quadsim check: no files given (see quadsim check --help)\n";
     return kExitBadInput;
@@ -196,15 +191,8 @@ int listVerb(const std::vector<std::string>& args) {
       "Lists the vehicles (by the name a scenario uses) or the scenario files shipped in\n"
       "the data folder ($QUADSIM_DATA_DIR, default: the source tree).\n\noptions");
   opts.add_options()("help,h", "show this help");
-  po::options_description hidden;
-  hidden.add_options()("what", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  const Parsed p = parseVerb(args, all, "what", 1);
-  if (p.help) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  const Parsed p = parseVerb(args, opts, "what", 1);
+  if (p.help) return kExitOk;
   const std::string what = p.vm.count("what") ? p.vm["what"].as<std::string>() : "";
   if (what == "vehicles") {
     for (const std::string& name : listVehicles()) {
@@ -281,15 +269,8 @@ int campaignMergeVerb(const std::vector<std::string>& args) {
                                                  "output folder (required)")(
       "partial", "merge even when some cases are missing (campaign.md says so)")(
       "quiet,q", "no result line");
-  po::options_description hidden;
-  hidden.add_options()("dirs", po::value<std::vector<std::string>>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  const Parsed p = parseVerb(args, all, "dirs", -1);
-  if (p.help) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  const Parsed p = parseVerb(args, opts, "dirs", -1);
+  if (p.help) return kExitOk;
   if (!p.vm.count("dirs")) {
     std::cerr << "quadsim campaign merge: no folders given (see quadsim campaign merge --help)\n";
     return kExitBadInput;
@@ -333,15 +314,8 @@ int campaignVerb(const std::vector<std::string>& args) {
       "join the slices with quadsim campaign merge")(
       "list", "print the cases (id and run command) of this shard, run nothing")(
       "quiet,q", "no progress bar, no result line");
-  po::options_description hidden;
-  hidden.add_options()("plan", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  const Parsed p = parseVerb(args, all, "plan", 1);
-  if (p.help) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  const Parsed p = parseVerb(args, opts, "plan", 1);
+  if (p.help) return kExitOk;
   if (!p.vm.count("plan")) {
     std::cerr << "quadsim campaign: missing PLAN (see quadsim campaign --help)\n";
     return kExitBadInput;
@@ -384,15 +358,8 @@ int replayVerb(const std::vector<std::string>& args) {
       "speed", po::value<double>(), "wall clock runs at log time / X (default 1)")(
       "rate-hz", po::value<double>(), "packets per second of log time (default 30)")(
       "home", po::value<std::string>(), "LAT,LON,ALT in degrees and metres")("quiet,q", "no result line");
-  po::options_description hidden;
-  hidden.add_options()("log", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  const Parsed p = parseVerb(args, all, "log", 1);
-  if (p.help) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  const Parsed p = parseVerb(args, opts, "log", 1);
+  if (p.help) return kExitOk;
   if (!p.vm.count("log") || !p.vm.count("flightgear")) {
     std::cerr << "quadsim replay: needs LOG and --flightgear HOST:PORT (see quadsim replay --help)\n";
     return kExitBadInput;
@@ -432,15 +399,8 @@ int replaySticksVerb(const std::vector<std::string>& args) {
       "pass them again).\n\noptions");
   opts.add_options()("help,h", "show this help")("out,o", po::value<std::string>(), "scenario file to write (required)")(
       "scenario", po::value<std::string>(), "the scenario the log was flown from");
-  po::options_description hidden;
-  hidden.add_options()("log", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  const Parsed p = parseVerb(args, all, "log", 1);
-  if (p.help) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  const Parsed p = parseVerb(args, opts, "log", 1);
+  if (p.help) return kExitOk;
   if (!p.vm.count("log") || !p.vm.count("out")) {
     std::cerr << "quadsim replay-sticks: needs LOG and --out FILE (see quadsim replay-sticks --help)\n";
     return kExitBadInput;
@@ -475,15 +435,8 @@ int renderVerb(const std::vector<std::string>& args) {
       "msaa", po::value<int>()->default_value(0), "antialiasing samples per pixel (4 smooths edges, ~40% slower)")(
       "no-shadow", "draw no shadow")("no-trail", "draw no trail")("no-overlay", "draw no text")(
       "quiet,q", "no progress bar, no result line");
-  po::options_description hidden;
-  hidden.add_options()("log", po::value<std::string>());
-  po::options_description all;
-  all.add(opts).add(hidden);
-  const Parsed p = parseVerb(args, all, "log", 1);
-  if (p.help) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
+  const Parsed p = parseVerb(args, opts, "log", 1);
+  if (p.help) return kExitOk;
   if (!p.vm.count("log")) {
     std::cerr << "quadsim render: missing LOG.csv (see quadsim render --help)\n";
     return kExitBadInput;
