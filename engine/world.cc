@@ -14,7 +14,13 @@ double perBodyCoefficient(double effective) { return std::sqrt(effective); }
 
 World::World(const WorldConfig& config) : config_(config), dt_s_(1.0 / config.rate_hz) {
   QUADSIM_DEMAND(config.rate_hz > 0);
-  collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools hold 4096 contact manifolds and 4096 collision algorithms, some
+  // MB zeroed at construction (a measurable share of a short run, and of its memory); a
+  // world holds a few bodies, and past the pool Bullet allocates from the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = 256;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = 256;
+  collision_config_ = std::make_unique<btDefaultCollisionConfiguration>(pools);
   dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_config_.get());
   broadphase_ = std::make_unique<btDbvtBroadphase>();
   solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
