@@ -87,21 +87,26 @@ CsvRow& CsvRow::add(double value, int decimals) {
     // Fast path: the value rounded to an integer count of 10^-decimals, printed with the
     // decimal point put back, in one local buffer (several times cheaper than to_chars with
     // a precision). Zero, and values rounding to it, print unsigned.
-    const long long units = std::llround(scaled);
+    // Rounded half away from zero, as llround, inline (scaled - trunc(scaled) is exact).
+    long long units = static_cast<long long>(scaled);
+    const double frac = scaled - static_cast<double>(units);
+    if (frac >= 0.5) {
+      ++units;
+    } else if (frac <= -0.5) {
+      --units;
+    }
     const unsigned long long mag = units < 0 ? 0ULL - static_cast<unsigned long long>(units)
                                              : static_cast<unsigned long long>(units);
-    static constexpr unsigned long long kPow10Int[] = {1,         10,         100,
-                                                        1000,      10000,      100000,
-                                                        1000000,   10000000,   100000000,
-                                                        1000000000};
     char* end = buf + sizeof buf;
-    char* p = end;
+    // Every digit at once (at least one before the point), then the integer part moved one
+    // place left to open the point: no division by a variable power of ten.
+    char* p = writeDigits(mag, decimals + 1, end);
     if (decimals > 0) {
-      // The fraction as exactly `decimals` digits, then the point.
-      p = writeDigits(mag % kPow10Int[decimals], decimals, p);
-      *--p = '.';
+      const auto int_len = static_cast<size_t>((end - p) - decimals);
+      std::memmove(p - 1, p, int_len);
+      --p;
+      p[int_len] = '.';
     }
-    p = writeDigits(mag / kPow10Int[decimals], 1, p);
     if (units < 0) *--p = '-';
     if (!text_.empty()) *--p = ',';  // the separator goes in with the number: one append
     text_.append(p, static_cast<size_t>(end - p));

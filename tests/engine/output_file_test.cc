@@ -43,6 +43,16 @@ TEST(CsvRow, FixedDecimalsEqualToChars) {
   }
 }
 
+TEST(CsvRow, TiesRoundAwayFromZero) {
+  EXPECT_EQ(printed(0.125, 2), "0.13");  // 12.5 exactly
+  EXPECT_EQ(printed(-0.125, 2), "-0.13");
+  EXPECT_EQ(printed(2.5, 0), "3");
+  EXPECT_EQ(printed(-2.5, 0), "-3");
+  EXPECT_EQ(printed(0.49999999999999994, 0), "0");  // x + 0.5 would make it 1
+  EXPECT_EQ(printed(-0.49999999999999994, 0), "0");
+  EXPECT_EQ(printed(4503599627370495.5, 0), "4503599627370496");  // 2^52 - 0.5
+}
+
 TEST(CsvRow, EdgeValues) {
   EXPECT_EQ(printed(0.0, 4), "0.0000");
   EXPECT_EQ(printed(-0.0, 3), "0.000");
