@@ -14,7 +14,9 @@ Eigen::Matrix4d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target
                        const Eigen::Vector3d& up_hint) {
   const Eigen::Vector3d f = (target - eye).normalized();
   Eigen::Vector3d up = up_hint;
-  if (std::abs(f.dot(up.normalized())) > 0.999) up = Eigen::Vector3d::UnitY();
+  // Looking along the hint: any axis across the view will do (not y when looking along y).
+  if (std::abs(f.dot(up.normalized())) > 0.999)
+    up = std::abs(f.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d s = f.cross(up).normalized();
   const Eigen::Vector3d u = s.cross(f);
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();

@@ -94,15 +94,29 @@ LoggedFlight readLoggedFlight(const std::string& log_path, const VehicleConfig& 
 
 size_t renderLogFrames(const LoggedFlight& flight, const Model& model, const LogRenderOptions& options,
                        const std::function<void(size_t, size_t)>& progress) {
-  // Row indices of the frames: the first row at or after k * every_s (an integer count,
-  // not a sum of steps).
+  // Row indices of the frames: frame k shows the first row at or after k * every_s (an
+  // integer count, not a sum of steps), so a row repeats when frames are closer than rows
+  // and the frames keep the flight's pace at 1 / every_s frames per second.
   std::vector<size_t> picks;
   const double t0 = flight.rows.front().t_s;
-  for (size_t i = 0; i < flight.rows.size(); ++i) {
-    const double k = static_cast<double>(picks.size());
-    if (flight.rows[i].t_s - t0 >= k * options.every_s - 1e-9) picks.push_back(i);
+  const double span = flight.rows.back().t_s - t0;
+  if (span / options.every_s > 1e6)
+    throw InputError("--every", 0, "", "a frame every " + std::to_string(options.every_s) + " s of a " +
+                                          std::to_string(span) + " s log is over a million frames");
+  size_t row = 0;
+  for (size_t k = 0;; ++k) {
+    const double t = static_cast<double>(k) * options.every_s;
+    if (t > span + 1e-9) break;
+    while (row + 1 < flight.rows.size() && flight.rows[row].t_s - t0 < t - 1e-9) ++row;
+    picks.push_back(row);
   }
+  // Frames of an earlier render in the same folder would join this one's numbered run.
   fs::create_directories(options.out_dir);
+  for (const auto& e : fs::directory_iterator(options.out_dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("frame_", 0) == 0 && (e.path().extension() == ".png" || e.path().extension() == ".tmp"))
+      fs::remove(e.path());
+  }
   Renderer renderer(model, options.width, options.height, options.msaa_samples);
   std::vector<Eigen::Vector3d> trail;
   size_t next_trail = 0;

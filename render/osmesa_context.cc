@@ -49,7 +49,13 @@ OsMesaContext::OsMesaContext(int width, int height) {
                          "a driver without core GL?)");
   width_ = width;
   height_ = height;
-  makeCurrent();
+  try {
+    makeCurrent();
+  } catch (...) {
+    OSMesaDestroyContext(static_cast<OSMesaContext>(context_));  // no destructor runs
+    context_ = nullptr;
+    throw;
+  }
   GLint major = 0, minor = 0;
   glGetIntegerv(GL_MAJOR_VERSION, &major);
   glGetIntegerv(GL_MINOR_VERSION, &minor);

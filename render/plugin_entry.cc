@@ -22,6 +22,11 @@ class Plugin final : public RenderPlugin {
 }  // namespace
 }  // namespace quadsim
 
+extern "C" __attribute__((visibility("default"))) const char* quadsim_render_plugin_abi() {
+  static const std::string abi = quadsim::renderPluginAbi();
+  return abi.c_str();
+}
+
 extern "C" __attribute__((visibility("default"))) quadsim::RenderPlugin* quadsim_render_plugin() {
   static quadsim::Plugin plugin;
   return &plugin;

@@ -20,10 +20,10 @@ std::vector<std::string> candidates() {
   std::vector<std::string> paths;
   if (const char* env = std::getenv("QUADSIM_RENDER_PLUGIN"); env != nullptr && *env != '\0')
     return {env};  // set: exactly this one
-  paths.emplace_back(QUADSIM_RENDER_PLUGIN_BUILT);  // the build tree's copy
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) paths.push_back((exe.parent_path() / kPluginFile).string());
+  paths.emplace_back(QUADSIM_RENDER_PLUGIN_BUILT);  // the build tree's copy
   return paths;
 }
 
@@ -40,10 +40,18 @@ RenderPlugin* load() {
       tried.append("\n  ").append(path).append(": ").append(dlerror());
       continue;
     }
+    using Abi = const char* (*)();
     using Entry = RenderPlugin* (*)();
+    auto abi = reinterpret_cast<Abi>(dlsym(handle, "quadsim_render_plugin_abi"));
     auto entry = reinterpret_cast<Entry>(dlsym(handle, "quadsim_render_plugin"));
-    if (entry == nullptr) {
-      tried.append("\n  ").append(path).append(": no quadsim_render_plugin symbol");
+    if (abi == nullptr || entry == nullptr) {
+      tried.append("\n  ").append(path).append(": not a quadsim renderer plugin");
+      dlclose(handle);
+      continue;
+    }
+    if (abi() != renderPluginAbi()) {
+      tried.append("\n  ").append(path).append(": built from other sources (interface ").append(abi());
+      tried.append(", quadsim has ").append(renderPluginAbi()).append(")");
       dlclose(handle);
       continue;
     }

@@ -40,12 +40,24 @@ class RenderPlugin {
                            const std::function<void(size_t, size_t)>& progress) = 0;
 };
 
+/// What both sides must agree on: the interface's version (bump it when this header
+/// changes) and the sizes of the types that cross. The loader refuses a plugin built from
+/// other sources (an older build tree, another checkout).
+inline std::string renderPluginAbi() {
+  std::string abi = "quadsim-render-1";
+  for (size_t n : {sizeof(VehicleConfig), sizeof(RotorConfig), sizeof(SnapshotSpec), sizeof(FrameState),
+                   sizeof(LogRenderOptions), sizeof(CameraConfig), sizeof(RenderOptions)})
+    abi.append(":").append(std::to_string(n));
+  return abi;
+}
+
 /// Opens libquadsim_render.so once and returns its plugin: $QUADSIM_RENDER_PLUGIN when set
-/// (that file only), else the build tree's copy, else the one beside the running executable.
-/// Throws RuntimeFailure naming every path tried and dlopen's reason.
+/// (that file only), else the one beside the running executable, else the build tree's copy.
+/// Throws RuntimeFailure naming every path tried and why each failed.
 RenderPlugin& renderPlugin();
 
 }  // namespace quadsim
 
-/// The plugin's one exported symbol.
+/// The plugin's exported symbols: its renderPluginAbi() (a C string), and the plugin.
+extern "C" const char* quadsim_render_plugin_abi();
 extern "C" quadsim::RenderPlugin* quadsim_render_plugin();

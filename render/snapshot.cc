@@ -16,6 +16,7 @@ SnapshotSpec parseSnapshot(const ConfigNode& n) {
   if (p.is_absolute()) file.fail("must be relative to the run folder, got \"" + s.file + "\"");
   for (const auto& part : p)
     if (part == "..") file.fail("must stay inside the run folder, got \"" + s.file + "\"");
+  s.file = p.lexically_normal().string();  // "./a.png" and "a.png" are one file
   if (n.has("size")) {
     const ConfigNode size = n.get("size");
     const std::vector<double> wh = size.asDoubles();

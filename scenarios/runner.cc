@@ -299,8 +299,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         frame.q_WB = truth.q_WB;
         for (size_t i = 0; i < vehicle.rotorCount(); ++i)
           frame.rotor_angle_rad.push_back(vehicle.rotor(i).state().angle_rad);
-        for (const FiredFault& f : faults.fired())
-          if (f.off_tick < 0 || f.off_tick > k) frame.active_faults.push_back(f.detail);
+        frame.active_faults = faults.activeDescriptions(k);  // as the log's flags at tick k
         snapshots->take(*e.command.snapshot, frame);
         std::string detail = e.command.snapshot->file;
         detail.append(" (").append(cameraName(e.command.snapshot->camera.kind)).append(" camera)");

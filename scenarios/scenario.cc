@@ -293,9 +293,18 @@ void readTimeline(const ConfigNode& root, ScenarioConfig* s) {
     }
     entry.command = readCommand(e, action, *s, &entry.motors);
     if (entry.command.snapshot) {
-      for (const TimelineEntry& other : s->timeline)
-        if (other.command.snapshot && other.command.snapshot->file == entry.command.snapshot->file)
+      // Names are normal paths (parseSnapshot); one that is a folder of another fails too.
+      const std::filesystem::path mine(entry.command.snapshot->file);
+      for (const TimelineEntry& other : s->timeline) {
+        if (!other.command.snapshot) continue;
+        const std::filesystem::path theirs(other.command.snapshot->file);
+        if (mine == theirs)
           e.get("snapshot").get("file").fail("already written by " + other.key + " (" + other.where + ")");
+        const auto [a, b] = std::mismatch(mine.begin(), mine.end(), theirs.begin(), theirs.end());
+        if (a == mine.end() || b == theirs.end())
+          e.get("snapshot").get("file").fail("\"" + mine.string() + "\" and \"" + theirs.string() + "\" of " +
+                                             other.key + " (" + other.where + "): one would be a folder of the other");
+      }
     }
     s->timeline.push_back(entry);
   }

@@ -48,15 +48,24 @@ def read_events(path):
     return [(float(r[0]), r[1], r[2] if len(r) > 2 else "") for r in rows[1:] if len(r) >= 2]
 
 
+def fault_key(detail):
+    """The fault's own description: events.csv details add " (id ..., reason)"."""
+    return detail.split(" (")[0]
+
+
 def fault_spans(events, t_end):
-    """(t_on, t_off, label) per fault activation, from fault_on / fault_off events."""
+    """(t_on, t_off, label) per fault activation: each fault_off closes the oldest open
+    fault_on of the same fault (faults of different lengths overlap)."""
     spans, open_ = [], []
     for t, kind, detail in events:
         if kind == "fault_on":
             open_.append((t, detail))
-        elif kind == "fault_off" and open_:
-            t_on, label = open_.pop(0)
-            spans.append((t_on, t, label))
+        elif kind == "fault_off":
+            for i, (t_on, label) in enumerate(open_):
+                if fault_key(label) == fault_key(detail):
+                    spans.append((t_on, t, label))
+                    del open_[i]
+                    break
     spans += [(t_on, t_end, label) for t_on, label in open_]
     return spans
 
@@ -70,6 +79,8 @@ def mark(ax, spans, events):
             ax.axvline(t, color="black", linestyle="--", linewidth=1, label="crash")
         elif kind == "motor_failure_detected":
             ax.axvline(t, color="tab:red", linestyle=":", linewidth=1, label="failure detected")
+        elif kind == "snapshot":
+            ax.axvline(t, color="tab:gray", linestyle=":", linewidth=1, label="snapshot")
 
 
 def finish(fig, path):

@@ -156,16 +156,18 @@ TEST(Snapshot, AfterEventTriggerFiresOnTheTickAfterTheFault) {
 }
 
 TEST(Snapshot, RunWithoutSnapshotsNeverTouchesGl) {
-  // A Gallium driver that does not exist breaks any GL context; a run without snapshots
-  // must not notice, while a run with them does (so the variable really reaches Mesa).
+  // Mesa told to offer GL 3.2 cannot make the 3.3 core context the renderer needs: a run
+  // without snapshots must not notice, while a run with them fails cleanly (exit 3 and the
+  // reason, not a crash), so the variable really reaches Mesa.
   TempDir dir;
   writeFile(dir.path() / "plain.yaml", withoutSnapshots(readFile(source(kFixture))));
-  setenv("GALLIUM_DRIVER", "no_such_driver", 1);
-  const int plain = quadsim({"run", dir.str("plain.yaml"), "--quiet", "--out", dir.str("a")}).exit_code;
-  const int with = quadsim({"run", kFixture, "--quiet", "--out", dir.str("b")}).exit_code;
-  unsetenv("GALLIUM_DRIVER");
-  EXPECT_EQ(plain, 0);
-  EXPECT_NE(with, 0);
+  setenv("MESA_GL_VERSION_OVERRIDE", "3.2", 1);
+  const test::Result plain = quadsim({"run", dir.str("plain.yaml"), "--quiet", "--out", dir.str("a")});
+  const test::Result with = quadsim({"run", kFixture, "--quiet", "--out", dir.str("b")});
+  unsetenv("MESA_GL_VERSION_OVERRIDE");
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(with.exit_code, 3);
+  EXPECT_EQ(with.err.rfind("quadsim run: OSMesa could not create an OpenGL 3.3 core context", 0), 0u) << with.err;
 }
 
 TEST(Snapshot, RendererIsAPluginOpenedOnlyForSnapshots) {
@@ -191,6 +193,14 @@ TEST(Snapshot, RendererIsAPluginOpenedOnlyForSnapshots) {
   EXPECT_EQ(with.exit_code, 3);
   EXPECT_EQ(with.err, "quadsim run: cannot load the renderer (libquadsim_render.so); tried:\n  " + missing +
                           ": no such file\n");
+  // A library that is not the renderer (here zlib) is refused, not called.
+  const std::string zlib = "/lib/x86_64-linux-gnu/libz.so.1";
+  setenv("QUADSIM_RENDER_PLUGIN", zlib.c_str(), 1);
+  const test::Result other = quadsim({"run", kFixture, "--quiet", "--out", dir.str("c")});
+  unsetenv("QUADSIM_RENDER_PLUGIN");
+  EXPECT_EQ(other.exit_code, 3);
+  EXPECT_EQ(other.err, "quadsim run: cannot load the renderer (libquadsim_render.so); tried:\n  " + zlib +
+                           ": not a quadsim renderer plugin\n");
 }
 
 // ------------------------------------------------------------------------------ bad input
@@ -225,6 +235,11 @@ TEST(SnapshotBadInput, KeysAreCheckedWithFileLineAndKey) {
             "overlay, shadow)\n");
   EXPECT_EQ(runError("  - {at_s: 0, snapshot: {file: a.png}}\n  - {at_s: 0.05, snapshot: {file: a.png}}"),
             "x.yaml:7: timeline[1].snapshot.file: already written by timeline[0] (x.yaml:6)\n");
+  EXPECT_EQ(runError("  - {at_s: 0, snapshot: {file: a.png}}\n  - {at_s: 0.05, snapshot: {file: ./a.png}}"),
+            "x.yaml:7: timeline[1].snapshot.file: already written by timeline[0] (x.yaml:6)\n");
+  EXPECT_EQ(runError("  - {at_s: 0, snapshot: {file: b.png}}\n  - {at_s: 0.05, snapshot: {file: b.png/c.png}}"),
+            "x.yaml:7: timeline[1].snapshot.file: \"b.png/c.png\" and \"b.png\" of timeline[0] (x.yaml:6): "
+            "one would be a folder of the other\n");
 }
 
 TEST(SnapshotBadInput, BrokenModelIsExitTwoNamingThePathAndAssimpsReason) {

@@ -280,6 +280,41 @@ TEST(Camera, ParsesNamesAndMapsAndRejectsUnknownOnes) {
   }
 }
 
+TEST(Camera, ImagesAreNotMirrored) {
+  // Closed forms of handedness (the renderer draws with these same matrices, and
+  // VehiclePixelsAreWhereItsPositionProjects ties its pixels to project()).
+  const Eigen::Vector3d target(0, 0, 2);
+  // An observer south of the target looking north: east is to the right, up is up.
+  CameraConfig fixed;
+  fixed.kind = CameraKind::kFixed;
+  fixed.position_m = Eigen::Vector3d(0, -10, 2);
+  const CameraView f = poseCamera(fixed, target, Eigen::Quaterniond::Identity(), 0.4, 640, 480);
+  EXPECT_GT(f.project(target + Eigen::Vector3d::UnitX())->x(), 320 + 10);
+  EXPECT_LT(f.project(target + Eigen::Vector3d::UnitZ())->y(), 240 - 10);
+  // From the top: north up, east right.
+  CameraConfig top;
+  top.kind = CameraKind::kTop;
+  const CameraView t = poseCamera(top, target, Eigen::Quaterniond::Identity(), 0.4, 640, 480);
+  const Eigen::Vector2d c = *t.project(target);
+  EXPECT_GT(t.project(target + Eigen::Vector3d::UnitX())->x(), c.x() + 10);
+  EXPECT_LT(t.project(target + Eigen::Vector3d::UnitY())->y(), c.y() - 10);
+  // A top camera offset along y only (it looks straight down the old fallback axis).
+  top.position_m = Eigen::Vector3d(0, 3, 0);
+  const CameraView ty = poseCamera(top, target, Eigen::Quaterniond::Identity(), 0.4, 640, 480);
+  EXPECT_TRUE(ty.view.allFinite());
+  // First person on a vehicle yawed 90 degrees (nose north): a point ahead is centred, one
+  // to the west (the vehicle's left) is left of centre, one above is above.
+  CameraConfig fpv;
+  fpv.kind = CameraKind::kFpv;
+  const Eigen::Quaterniond north(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()));
+  const CameraView v = poseCamera(fpv, target, north, 0.4, 640, 480);
+  const Eigen::Vector3d ahead = target + Eigen::Vector3d(0, 10, 0);
+  ASSERT_TRUE(v.project(ahead).has_value());
+  const double cx = v.project(ahead)->x();
+  EXPECT_LT(v.project(ahead + Eigen::Vector3d(-2, 0, 0))->x(), cx - 10);
+  EXPECT_LT(v.project(ahead + Eigen::Vector3d(0, 0, 2))->y(), v.project(ahead)->y() - 10);
+}
+
 TEST(Camera, ProjectionPutsTheLookedAtPointInTheCentre) {
   CameraConfig cam;
   cam.kind = CameraKind::kFixed;

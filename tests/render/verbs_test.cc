@@ -34,6 +34,21 @@ TEST(RenderVerb, WritesOneNumberedFramePerIntervalOfTheLog) {
   EXPECT_EQ(last.width, 320);
   EXPECT_EQ(last.height, 240);
   EXPECT_NE(r.out.find("9 frames -> "), std::string::npos) << r.out;
+
+  // A second render into the same folder replaces the first one's frames (a video made of
+  // the numbered run must not pick up stale ones).
+  const test::Result again = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--every", "0.8",
+                                      "--size", "16x16", "--quiet", "--out", dir.str("frames")});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_TRUE(fs::exists(dir.path() / "frames" / "frame_00002.png"));
+  EXPECT_FALSE(fs::exists(dir.path() / "frames" / "frame_00003.png"));
+
+  // Frames closer than the log's rows (100 Hz) repeat rows, so the frames keep the flight's
+  // pace: 1.6 s at 200 frames/s is 321 frames, not one per row (161).
+  const test::Result fine = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--every", "0.005",
+                                     "--size", "16x16", "--no-shadow", "--out", dir.str("fine")});
+  ASSERT_EQ(fine.exit_code, 0) << fine.err;
+  EXPECT_NE(fine.out.find("321 frames -> "), std::string::npos) << fine.out;
 }
 
 TEST(RenderVerb, BadArgumentsAreExitTwo) {
