@@ -300,10 +300,20 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
         for (size_t i = 0; i < vehicle.rotorCount(); ++i)
           frame.rotor_angle_rad.push_back(vehicle.rotor(i).state().angle_rad);
         frame.active_faults = faults.activeDescriptions(k);  // as the log's flags at tick k
-        snapshots->take(*e.command.snapshot, frame);
         std::string detail = e.command.snapshot->file;
-        detail.append(" (").append(cameraName(e.command.snapshot->camera.kind)).append(" camera)");
-        event("snapshot", detail);
+        try {
+          snapshots->take(*e.command.snapshot, frame);
+          detail.append(" (").append(cameraName(e.command.snapshot->camera.kind)).append(" camera)");
+          event("snapshot", detail);
+        } catch (const RuntimeFailure& failure) {
+          // The flight goes on and its outputs are written; the run ends with exit 3.
+          detail.append(": ").append(failure.what());
+          event("snapshot_failed", detail);
+          if (report.exit_code == 0) {
+            report.exit_code = 3;
+            report.error = "snapshot " + detail;
+          }
+        }
       } else if (e.command.kind == Command::Kind::kClearFault) {
         if (faults.clear(e.command.clear, k) == 0)
           event("rejected", "clear_fault " + e.command.clear + ": no such active fault");

@@ -167,7 +167,12 @@ TEST(Snapshot, RunWithoutSnapshotsNeverTouchesGl) {
   unsetenv("MESA_GL_VERSION_OVERRIDE");
   EXPECT_EQ(plain.exit_code, 0) << plain.err;
   EXPECT_EQ(with.exit_code, 3);
-  EXPECT_EQ(with.err.rfind("quadsim run: OSMesa could not create an OpenGL 3.3 core context", 0), 0u) << with.err;
+  EXPECT_NE(with.err.find(": snapshot "), std::string::npos) << with.err;
+  EXPECT_NE(with.err.find("OSMesa could not create an OpenGL 3.3 core context"), std::string::npos) << with.err;
+  // The flight itself is not lost: log, events (with the failure) and summary are written.
+  EXPECT_EQ(readFile(dir.path() / "b" / "log.csv"), readFile(dir.path() / "a" / "log.csv"));
+  EXPECT_NE(readFile(dir.path() / "b" / "events.csv").find(",snapshot_failed,"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir.path() / "b" / "summary.json"));
 }
 
 TEST(Snapshot, RendererIsAPluginOpenedOnlyForSnapshots) {
