@@ -11,7 +11,7 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 
-add_library(quadsim_render_spec camera.cc snapshot.cc)
+add_library(quadsim_render_spec camera.cc sanitizer_hooks.cc snapshot.cc)
 target_include_directories(quadsim_render_spec PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadsim_render_spec PUBLIC quadsim_engine PRIVATE quadsim_warnings)
 set_target_properties(quadsim_render_spec PROPERTIES POSITION_INDEPENDENT_CODE ON)

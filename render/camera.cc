@@ -5,6 +5,10 @@
 #include "engine/euler.h"
 
 namespace quadsim {
+extern const int kRenderSanitizerHooks;  // render/sanitizer_hooks.cc: linked along with this file
+namespace {
+[[maybe_unused]] __attribute__((used)) const int* const kPullSanitizerHooks = &kRenderSanitizerHooks;
+}  // namespace
 namespace {
 
 constexpr double kNear_m = 0.05;
