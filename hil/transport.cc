@@ -9,9 +9,11 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "engine/errors.h"
@@ -147,14 +149,14 @@ HostPort UdpSocket::local() const {
 }
 
 SerialPort::SerialPort(const std::string& device, int baud, StreamFraming framing)
-    : name_(device), framing_(framing) {
+    : name_(device), framer_(framing) {
   fd_ = open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) throw RuntimeFailure("cannot open serial device " + device + ": " + errnoText());
   configure(baud);
 }
 
 SerialPort::SerialPort(int fd, const std::string& name, int baud, StreamFraming framing)
-    : fd_(fd), name_(name), framing_(framing) {
+    : fd_(fd), name_(name), framer_(framing) {
   configure(baud);
 }
 
@@ -200,50 +202,119 @@ void SerialPort::send(const uint8_t* data, size_t n) {
   }
 }
 
-bool SerialPort::extract(std::vector<uint8_t>* msg) {
+void StreamFramer::drop(size_t n) {
+  garbage_ += n;
+  rx_.erase(rx_.begin(), rx_.begin() + static_cast<long>(n));
+}
+
+bool StreamFramer::extract(std::vector<uint8_t>* msg) {
+  return framing_ == StreamFraming::kAscii ? extractAscii(msg) : extractFramed(msg);
+}
+
+bool StreamFramer::extractAscii(std::vector<uint8_t>* msg) {
   for (;;) {
-    if (framing_ == StreamFraming::kAscii) {
-      const auto start = std::find(rx_.begin(), rx_.end(), static_cast<uint8_t>('$'));
-      garbage_ += static_cast<uint64_t>(start - rx_.begin());
-      rx_.erase(rx_.begin(), start);
-      if (rx_.empty()) return false;
-      const auto end = std::find(rx_.begin(), rx_.end(), static_cast<uint8_t>('\n'));
-      const auto next = std::find(rx_.begin() + 1, end, static_cast<uint8_t>('$'));
-      if (next != end) {  // a sentence cut short by the start of another
-        garbage_ += static_cast<uint64_t>(next - rx_.begin());
-        rx_.erase(rx_.begin(), next);
-        continue;
-      }
-      if (end == rx_.end()) {
-        if (rx_.size() > QSHL_ASCII_MAX_LINE + 2) {  // no end in sight: drop the start
-          garbage_ += 1;
-          rx_.erase(rx_.begin());
-          continue;
-        }
-        return false;
-      }
-      msg->assign(rx_.begin(), end + 1);
-      rx_.erase(rx_.begin(), end + 1);
-      return true;
-    }
-    // Framed: sync on the magic, then take `length` bytes; a bad length skips one byte.
-    static const uint8_t kMagic[4] = {'Q', 'S', 'H', 'L'};
-    const auto start = std::search(rx_.begin(), rx_.end(), kMagic, kMagic + 4);
-    const size_t keep = start == rx_.end() ? std::min<size_t>(rx_.size(), 3) : 0;
-    const auto cut = start == rx_.end() ? rx_.end() - static_cast<long>(keep) : start;
-    garbage_ += static_cast<uint64_t>(cut - rx_.begin());
-    rx_.erase(rx_.begin(), cut);
-    if (rx_.size() < 8) return false;
-    const size_t length = qshl_peek_length(rx_.data(), rx_.size());
-    if (length == 0) {
-      garbage_ += 1;
-      rx_.erase(rx_.begin());
+    const auto start = std::find(rx_.begin(), rx_.end(), static_cast<uint8_t>('$'));
+    drop(static_cast<size_t>(start - rx_.begin()));
+    if (rx_.empty()) return false;
+    const auto end = std::find(rx_.begin(), rx_.end(), static_cast<uint8_t>('\n'));
+    const auto next = std::find(rx_.begin() + 1, end, static_cast<uint8_t>('$'));
+    if (next != end) {  // a sentence cut short by the start of another
+      drop(static_cast<size_t>(next - rx_.begin()));
       continue;
     }
-    if (rx_.size() < length) return false;
-    msg->assign(rx_.begin(), rx_.begin() + static_cast<long>(length));
-    rx_.erase(rx_.begin(), rx_.begin() + static_cast<long>(length));
+    if (end == rx_.end()) {
+      if (rx_.size() > QSHL_ASCII_MAX_LINE + 2) {  // no end in sight: drop the start
+        drop(1);
+        continue;
+      }
+      return false;
+    }
+    msg->assign(rx_.begin(), end + 1);
+    rx_.erase(rx_.begin(), end + 1);
     return true;
+  }
+}
+
+namespace {
+
+constexpr uint8_t kMagic[4] = {'Q', 'S', 'H', 'L'};
+
+// Index of the first magic that starts in [from, limit) of rx (the magic itself may run
+// past limit), or SIZE_MAX.
+size_t findMagic(const std::vector<uint8_t>& rx, size_t from, size_t limit) {
+  const size_t stop = std::min(rx.size(), limit + 3);
+  if (from >= stop) return SIZE_MAX;
+  const auto it = std::search(rx.begin() + static_cast<long>(from), rx.begin() + static_cast<long>(stop),
+                              kMagic, kMagic + 4);
+  return it == rx.begin() + static_cast<long>(stop) ? SIZE_MAX : static_cast<size_t>(it - rx.begin());
+}
+
+// Whether the bytes from some k in [from, limit) to the end of rx are a proper prefix of
+// the magic (one that more bytes may complete).
+bool magicMayStartIn(const std::vector<uint8_t>& rx, size_t from, size_t limit) {
+  for (size_t k = from; k < limit; ++k) {
+    const size_t have = rx.size() - k;
+    if (have < 4 && std::equal(rx.begin() + static_cast<long>(k), rx.end(), kMagic)) return true;
+  }
+  return false;
+}
+
+// The length field of a header at p (8 bytes readable), or 0 when no message can be that
+// long or short. Any version: a frame of another version with a good CRC is a message,
+// for the parser to count as bad_version.
+size_t announcedLength(const uint8_t* p) {
+  const size_t length = static_cast<size_t>(p[6]) | (static_cast<size_t>(p[7]) << 8);
+  return length < QSHL_HEADER_BYTES + QSHL_CRC_BYTES || length > QSHL_MAX_MESSAGE_BYTES ? 0 : length;
+}
+
+bool crcHolds(const uint8_t* p, size_t length) {
+  const uint8_t* q = p + length - QSHL_CRC_BYTES;
+  return qshl_get_u32(&q) == qshl_crc32(p, length - QSHL_CRC_BYTES);
+}
+
+}  // namespace
+
+bool StreamFramer::extractFramed(std::vector<uint8_t>* msg) {
+  for (;;) {
+    // Sync on the magic; keep the last 3 bytes when none is found (a magic may be arriving).
+    const size_t start = findMagic(rx_, 0, rx_.size());
+    drop(start == SIZE_MAX ? rx_.size() - std::min<size_t>(rx_.size(), 3) : start);
+    if (rx_.size() < 8) return false;
+    const size_t length = announcedLength(rx_.data());
+    if (length == 0) {  // not a header: a magic inside other bytes
+      drop(1);
+      continue;
+    }
+    // Another magic inside the candidate: where the stream may really go on.
+    const size_t inner = findMagic(rx_, 1, length);
+    if (rx_.size() < length) {
+      // Incomplete. If a complete frame with a good CRC already starts at a later magic,
+      // this candidate's length is wrong (damaged, or the magic was in other bytes):
+      // resynchronise there now rather than wait for bytes that may not come.
+      bool resynchronised = false;
+      for (size_t j = inner; j != SIZE_MAX && !resynchronised; j = findMagic(rx_, j + 1, rx_.size())) {
+        if (rx_.size() - j < 8) break;
+        const size_t n = announcedLength(rx_.data() + j);
+        if (n != 0 && j + n <= rx_.size() && crcHolds(rx_.data() + j, n)) {
+          drop(j);
+          resynchronised = true;
+        }
+      }
+      if (resynchronised) continue;
+      return false;
+    }
+    const bool good = crcHolds(rx_.data(), length);
+    // A bad CRC with no other magic inside, at this version: a frame with damaged bytes,
+    // not a mis-sync; the parser counts it (bad_crc). Otherwise skip one byte and resync.
+    // Whether a magic starts in the candidate's last 3 bytes is only known once the bytes
+    // after it are here: until then, wait (the frame is not good either way).
+    if (!good && inner == SIZE_MAX && magicMayStartIn(rx_, length - 3, length)) return false;
+    if (good || (inner == SIZE_MAX && rx_[4] == QSHL_VERSION)) {
+      msg->assign(rx_.begin(), rx_.begin() + static_cast<long>(length));
+      rx_.erase(rx_.begin(), rx_.begin() + static_cast<long>(length));
+      return true;
+    }
+    drop(1);
   }
 }
 
@@ -252,10 +323,10 @@ Received SerialPort::receive(std::vector<uint8_t>* msg, double timeout_s) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(0.0, timeout_s));
   uint8_t buf[4096];
   for (;;) {
-    if (extract(msg)) return Received::kMessage;
+    if (framer_.extract(msg)) return Received::kMessage;
     const ssize_t n = read(fd_, buf, sizeof(buf));
     if (n > 0) {
-      rx_.insert(rx_.end(), buf, buf + n);
+      framer_.append(buf, static_cast<size_t>(n));
       continue;
     }
     // EIO: the other end of a pty is closed; treat as silence.

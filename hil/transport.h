@@ -60,6 +60,32 @@ class UdpSocket : public Transport {
 /// How a byte stream is cut into messages.
 enum class StreamFraming { kFramed, kAscii };
 
+/// Cuts a byte stream into framed messages or ASCII lines (docs/hil-protocol.md, "Over
+/// serial"). Framed: a candidate starts at the magic and is accepted only when its CRC
+/// holds over the length it announces; a candidate that fails is dropped one byte at a
+/// time (garbage) and the search restarts at the next magic, so a damaged length field
+/// never swallows the good frames after it. A CRC failure that cannot be a mis-sync (no
+/// other magic inside the candidate, this version) is handed on for the parser to count
+/// as bad_crc.
+class StreamFramer {
+ public:
+  explicit StreamFramer(StreamFraming framing) : framing_(framing) {}
+  void append(const uint8_t* data, size_t n) { rx_.insert(rx_.end(), data, data + n); }
+  /// One complete message out of the bytes appended so far; false when none is complete.
+  bool extract(std::vector<uint8_t>* msg);
+  /// Bytes that were not part of any message.
+  uint64_t garbageBytes() const { return garbage_; }
+
+ private:
+  bool extractFramed(std::vector<uint8_t>* msg);
+  bool extractAscii(std::vector<uint8_t>* msg);
+  void drop(size_t n);
+
+  StreamFraming framing_;
+  std::vector<uint8_t> rx_;
+  uint64_t garbage_ = 0;
+};
+
 /// A serial device or pty: termios raw mode, 8N1, no flow control, at `baud`.
 class SerialPort : public Transport {
  public:
@@ -74,17 +100,14 @@ class SerialPort : public Transport {
   void send(const uint8_t* data, size_t n) override;
   Received receive(std::vector<uint8_t>* msg, double timeout_s) override;
   std::string peerName() const override { return "serial " + name_; }
-  uint64_t garbageBytes() const override { return garbage_; }
+  uint64_t garbageBytes() const override { return framer_.garbageBytes(); }
 
  private:
   void configure(int baud);
-  bool extract(std::vector<uint8_t>* msg);  // one complete message out of rx_
 
   int fd_ = -1;
   std::string name_;
-  StreamFraming framing_;
-  std::vector<uint8_t> rx_;
-  uint64_t garbage_ = 0;
+  StreamFramer framer_;
 };
 
 /// Opens a pseudo-terminal master (posix_openpt); returns its fd and the slave's path.
