@@ -49,15 +49,15 @@ std::vector<uint8_t> FlightComputer::answer(const std::vector<uint8_t>& m) {
     qshl_raw_parse_state(m.data(), state);
     return answerRaw(state, 0, static_cast<double>(raw_messages_) * control_dt_s_);
   }
-  double f[11];
-  if (qshl_ascii_parse(reinterpret_cast<const char*>(m.data()), m.size(), "STA", f, 11) != QSHL_OK) {
+  double f[10];  // t_s and the 9 floats; the seq must be a plain unsigned 32-bit integer
+  uint32_t seq = 0;
+  if (qshl_ascii_parse_seq(reinterpret_cast<const char*>(m.data()), m.size(), "STA", &seq, f, 10) != QSHL_OK) {
     ++rejected_;
     return {};
   }
-  const auto seq = static_cast<uint32_t>(f[0]);
   if (has_last_ && seq == last_seq_) return last_answer_;
-  for (int i = 0; i < 9; ++i) state[i] = static_cast<float>(f[2 + i]);
-  return answerRaw(state, seq, f[1]);
+  for (int i = 0; i < 9; ++i) state[i] = static_cast<float>(f[1 + i]);
+  return answerRaw(state, seq, f[0]);
 }
 
 // Feeds the estimator every sample of the message, tick by tick in order, as the simulator

@@ -153,10 +153,11 @@ bool ExternalController::answersCurrent(const std::vector<uint8_t>& b) const {
       return qshl_parse_command(b.data(), b.size(), &c) == QSHL_OK && c.seq == seq_;
     }
     case LinkProtocol::kAscii: {
-      double f[1 + QSHL_MAX_MOTORS];
-      return qshl_ascii_parse(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", f,
-                              static_cast<unsigned>(1 + n_motors_)) == QSHL_OK &&
-             static_cast<uint32_t>(f[0]) == seq_;
+      double f[QSHL_MAX_MOTORS];
+      uint32_t seq = 0;
+      return qshl_ascii_parse_seq(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", &seq, f,
+                                  static_cast<unsigned>(n_motors_)) == QSHL_OK &&
+             seq == seq_;
     }
   }
   return false;
@@ -178,16 +179,16 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
     seq = c.seq;
     std::copy(c.sigma, c.sigma + QSHL_MAX_MOTORS, sigma);
   } else {
-    double f[1 + QSHL_MAX_MOTORS] = {};
-    r = qshl_ascii_parse(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", f,
-                         static_cast<unsigned>(1 + n_motors_));
+    // A sequence field that is not a plain unsigned 32-bit integer (-5, 1.5, 4294967296)
+    // is QSHL_ERR_COUNT, like any other malformed field: bad_count.
+    double f[QSHL_MAX_MOTORS] = {};
+    r = qshl_ascii_parse_seq(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", &seq, f,
+                             static_cast<unsigned>(n_motors_));
     if (r == QSHL_OK) {
-      if (!(f[0] >= 0 && f[0] < 4294967296.0)) r = QSHL_ERR_COUNT;
-      seq = static_cast<uint32_t>(f[0]);
       for (size_t i = 0; i < n_motors_; ++i) {
-        sigma[i] = static_cast<float>(f[1 + i]);
-        if (r == QSHL_OK && !std::isfinite(f[1 + i])) r = QSHL_ERR_NAN;
-        if (r == QSHL_OK && (f[1 + i] < 0 || f[1 + i] > 1)) r = QSHL_ERR_RANGE;
+        sigma[i] = static_cast<float>(f[i]);
+        if (r == QSHL_OK && !std::isfinite(f[i])) r = QSHL_ERR_NAN;
+        if (r == QSHL_OK && (f[i] < 0 || f[i] > 1)) r = QSHL_ERR_RANGE;
       }
     }
   }

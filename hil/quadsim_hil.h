@@ -489,12 +489,25 @@ static inline size_t qshl_ascii_format_command(char* out, size_t cap, uint32_t s
   return qshl_ascii_finish(out, (size_t)n, cap);
 }
 
-/* Splits a sentence "$TAG,f1,...,fK*CS" (trailing \r\n optional) after checking its checksum;
- * writes up to max_fields numbers. Returns QSHL_OK, QSHL_ERR_TRUNCATED (no '*CS'),
- * QSHL_ERR_CRC (checksum), QSHL_ERR_TYPE (other tag), QSHL_ERR_COUNT (not a number or
- * wrong count), QSHL_ERR_OVERSIZED (longer than QSHL_ASCII_MAX_LINE). */
-static inline int qshl_ascii_parse(const char* line, size_t n, const char* tag, double* fields,
-                                   unsigned n_fields) {
+/* Reads a sequence number at p: decimal digits only (no sign, point, exponent or blank),
+ * at most 4294967295. Returns 1 and sets *value and *end past the digits, or 0. */
+static inline int qshl_ascii_parse_u32(const char* p, uint32_t* value, const char** end) {
+  uint64_t v = 0;
+  const char* q = p;
+  while (*q >= '0' && *q <= '9') {
+    v = v * 10u + (uint64_t)(*q - '0');
+    if (v > 0xFFFFFFFFu) return 0;
+    ++q;
+  }
+  if (q == p) return 0;
+  *value = (uint32_t)v;
+  *end = q;
+  return 1;
+}
+
+/* qshl_ascii_parse and qshl_ascii_parse_seq: seq NULL, or the first field is a u32. */
+static inline int qshl_ascii_split(const char* line, size_t n, const char* tag, uint32_t* seq,
+                                   double* fields, unsigned n_fields) {
   char buf[QSHL_ASCII_MAX_LINE + 1];
   size_t star, tag_len = strlen(tag);
   unsigned cs, count = 0;
@@ -514,6 +527,12 @@ static inline int qshl_ascii_parse(const char* line, size_t n, const char* tag, 
     return QSHL_ERR_TYPE;
   buf[star] = '\0';
   p = buf + 1 + tag_len;
+  if (seq != NULL) {
+    const char* after;
+    if (*p != ',' || !qshl_ascii_parse_u32(p + 1, seq, &after) || (*after != ',' && *after != '\0'))
+      return QSHL_ERR_COUNT;
+    p = buf + (after - buf);
+  }
   while (*p == ',') {
     double v;
     ++p;
@@ -524,6 +543,23 @@ static inline int qshl_ascii_parse(const char* line, size_t n, const char* tag, 
     p = end;
   }
   return count == n_fields ? QSHL_OK : QSHL_ERR_COUNT;
+}
+
+/* Splits a sentence "$TAG,f1,...,fK*CS" (trailing \r\n optional) after checking its checksum;
+ * writes up to max_fields numbers. Returns QSHL_OK, QSHL_ERR_TRUNCATED (no '*CS'),
+ * QSHL_ERR_CRC (checksum), QSHL_ERR_TYPE (other tag), QSHL_ERR_COUNT (not a number or
+ * wrong count), QSHL_ERR_OVERSIZED (longer than QSHL_ASCII_MAX_LINE). */
+static inline int qshl_ascii_parse(const char* line, size_t n, const char* tag, double* fields,
+                                   unsigned n_fields) {
+  return qshl_ascii_split(line, n, tag, NULL, fields, n_fields);
+}
+
+/* "$TAG,seq,f1,...,fK*CS": as qshl_ascii_parse, with the first field read as the sequence
+ * number (decimal digits, 0..4294967295; anything else, such as -5, 1.5 or 4294967296, is
+ * QSHL_ERR_COUNT) and the K = n_fields numbers after it into fields. */
+static inline int qshl_ascii_parse_seq(const char* line, size_t n, const char* tag, uint32_t* seq,
+                                       double* fields, unsigned n_fields) {
+  return qshl_ascii_split(line, n, tag, seq, fields, n_fields);
 }
 
 #ifdef __cplusplus

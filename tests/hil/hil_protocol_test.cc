@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -168,6 +169,23 @@ TEST(HilProtocol, AsciiSentencesCarryAnXorChecksum) {
   bad[6] = '3';  // seq 43: the checksum no longer matches
   EXPECT_EQ(qshl_ascii_parse(bad.data(), bad.size(), "CMD", f, 5), QSHL_ERR_CRC);
   EXPECT_EQ(qshl_ascii_parse(line, 10, "CMD", f, 5), QSHL_ERR_TRUNCATED);
+}
+
+TEST(HilProtocol, AsciiSequenceNumbersArePlainUnsigned32BitIntegers) {
+  auto parse = [](const std::string& seq_text, uint32_t* seq) {
+    char line[QSHL_ASCII_MAX_LINE];
+    const int n = std::snprintf(line, sizeof(line), "$CMD,%s,0.5", seq_text.c_str());
+    const size_t total = qshl_ascii_finish(line, static_cast<size_t>(n), sizeof(line));
+    double f[1];
+    return qshl_ascii_parse_seq(line, total, "CMD", seq, f, 1);
+  };
+  uint32_t seq = 7;
+  EXPECT_EQ(parse("0", &seq), QSHL_OK);
+  EXPECT_EQ(seq, 0u);
+  EXPECT_EQ(parse("4294967295", &seq), QSHL_OK);
+  EXPECT_EQ(seq, 4294967295u);
+  for (const char* bad : {"-5", "1.5", "4294967296", "99999999999999999999", "+5", " 5", "0x10", "1e3", ""})
+    EXPECT_EQ(parse(bad, &seq), QSHL_ERR_COUNT) << bad;
 }
 
 // ---- link: block ----

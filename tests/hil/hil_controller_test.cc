@@ -1,0 +1,92 @@
+// The external controller's acceptance of answers, over an in-memory transport.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <deque>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "hil/external_controller.h"
+#include "hil/quadsim_hil.h"
+
+namespace quadsim {
+namespace {
+
+using Messages = std::vector<std::vector<uint8_t>>;
+
+/// A transport that answers each message sent with what `answer` returns, at once.
+class FakeTransport : public Transport {
+ public:
+  explicit FakeTransport(std::function<Messages(const std::vector<uint8_t>&)> answer)
+      : answer_(std::move(answer)) {}
+  void send(const uint8_t* data, size_t n) override {
+    for (auto& m : answer_(std::vector<uint8_t>(data, data + n))) queue_.push_back(std::move(m));
+  }
+  Received receive(std::vector<uint8_t>* msg, double /*timeout_s*/) override {
+    if (queue_.empty()) return Received::kNothing;
+    *msg = std::move(queue_.front());
+    queue_.pop_front();
+    return Received::kMessage;
+  }
+  std::string peerName() const override { return "fake"; }
+
+ private:
+  std::function<Messages(const std::vector<uint8_t>&)> answer_;
+  std::deque<std::vector<uint8_t>> queue_;
+};
+
+VehicleConfig quad() {
+  VehicleConfig v;
+  v.name = "quad";
+  v.rotors.resize(4);
+  return v;
+}
+
+/// "$CMD,<seq_text>,s,s,s,s*CS\r\n"
+std::vector<uint8_t> asciiCommand(const std::string& seq_text, double s) {
+  char line[QSHL_ASCII_MAX_LINE];
+  int n = std::snprintf(line, sizeof(line), "$CMD,%s,%.3f,%.3f,%.3f,%.3f", seq_text.c_str(), s, s, s, s);
+  const size_t total = qshl_ascii_finish(line, static_cast<size_t>(n), sizeof(line));
+  return std::vector<uint8_t>(line, line + total);
+}
+
+uint32_t asciiStateSeq(const std::vector<uint8_t>& m) {
+  uint32_t seq = 0;
+  double f[10];
+  EXPECT_EQ(qshl_ascii_parse_seq(reinterpret_cast<const char*>(m.data()), m.size(), "STA", &seq, f, 10), QSHL_OK);
+  return seq;
+}
+
+TEST(HilController, AsciiSequenceNumbersThatAreNotPlainU32AreMalformed) {
+  LinkConfig cfg;
+  cfg.transport = LinkTransport::kSerial;
+  cfg.protocol = LinkProtocol::kAscii;
+  cfg.device = "fake";
+  cfg.startup_timeout_s = 0.2;
+  cfg.timeout_s = 0.05;
+  auto transport = std::make_unique<FakeTransport>([](const std::vector<uint8_t>& state) {
+    const uint32_t seq = asciiStateSeq(state);
+    // Before the right answer: a negative, a fractional (1.5 once read as 1) and a
+    // too-large sequence number, each with other throttles.
+    char fractional[32], plus[32], plain[32];
+    std::snprintf(fractional, sizeof(fractional), "%u.5", static_cast<unsigned>(seq));
+    std::snprintf(plus, sizeof(plus), "+%u", static_cast<unsigned>(seq));
+    std::snprintf(plain, sizeof(plain), "%u", static_cast<unsigned>(seq));
+    return Messages{asciiCommand("-5", 0.1), asciiCommand(fractional, 0.2), asciiCommand("4294967296", 0.3),
+                    asciiCommand(plus, 0.4), asciiCommand(plain, 0.5)};
+  });
+  ExternalController ec(cfg, quad(), 1000, std::move(transport));
+  for (int64_t tick = 0; tick < 6; tick += 2) {
+    ec.setTruth(tick, BodyState{}, {0, 0, 0, 0}, true);
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    EXPECT_EQ(sigma, std::vector<double>(4, 0.5));
+  }
+  EXPECT_EQ(ec.counters().commands_accepted, 3u);
+  EXPECT_EQ(ec.counters().bad_count, 12u);
+  EXPECT_EQ(ec.counters().timeouts, 0u);
+}
+
+}  // namespace
+}  // namespace quadsim
