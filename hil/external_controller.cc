@@ -354,6 +354,16 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
     } else {
       ++counters_.timeouts;
       applyFailsafe();
+      if (removed_by_fault) {
+        last_answer_wall_ = Clock::now();  // the peer did answer; a link fault removed it
+      } else if (config_.lockstep && secondsSince(last_answer_wall_) >= config_.startup_timeout_s) {
+        // Answered before, silent since: a dead controller would make every remaining
+        // exchange wait timeout_s.
+        std::ostringstream text;
+        text << "HIL peer " << transport_->peerName() << " went silent: no answer for "
+             << config_.startup_timeout_s << " s";
+        throw RuntimeFailure(text.str());
+      }
     }
   } else if (!fresh_free && secondsSince(last_answer_wall_) > config_.timeout_s) {
     // Free-running: silence longer than timeout_s applies the failsafe until an answer.

@@ -7,7 +7,8 @@
 // answer is a function of the states sent, so a lockstep run is as deterministic as a
 // built-in one. No answer within timeout_s: the failsafe (hold the last command, or cut)
 // applies for this period, the exchange counts as a timeout, and the next period sends
-// the new state. No answer at all within startup_timeout_s: RuntimeFailure (exit 3).
+// the new state. No answer at all within startup_timeout_s, or (lockstep) no accepted
+// answer for startup_timeout_s in a row after the first: RuntimeFailure (exit 3).
 // Free-running (lockstep: false): update() sends the state and takes the newest answer
 // already received; what the vehicle gets depends on wall-clock timing, so runs differ.
 #pragma once

@@ -34,13 +34,23 @@ sockaddr_in toSockaddr(const HostPort& hp) {
   return a;
 }
 
-// Waits until fd is readable or timeout_s passes; true when readable.
-bool waitReadable(int fd, double timeout_s) {
-  pollfd p{fd, POLLIN, 0};
-  const int ms = timeout_s <= 0 ? 0 : static_cast<int>(std::ceil(timeout_s * 1000));
+enum class Readiness { kTimeout, kReadable, kHungUp };
+
+// Waits until fd is readable or timeout_s passes. kHungUp: poll reports a hang-up or an
+// error (the other end is gone; poll would return at once again).
+Readiness waitReadable(int fd, double timeout_s) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(std::max(0.0, timeout_s));
   for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    const int ms = left <= 0 ? 0 : static_cast<int>(std::ceil(left * 1000));
     const int r = poll(&p, 1, ms);
-    if (r >= 0) return r > 0;
+    if (r == 0) return Readiness::kTimeout;
+    // A hung-up tty reports POLLHUP (with POLLIN too) although reads return nothing; the
+    // caller reads before it waits, so bytes still there are never left behind.
+    if (r > 0) return (p.revents & (POLLHUP | POLLERR | POLLNVAL)) ? Readiness::kHungUp : Readiness::kReadable;
+    // EINTR: wait again for what is left of the timeout, not the whole of it.
     if (errno != EINTR) throw RuntimeFailure("poll: " + errnoText());
   }
 }
@@ -128,7 +138,7 @@ Received UdpSocket::receive(std::vector<uint8_t>* msg, double timeout_s) {
     if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR && errno != ECONNREFUSED)
       throw RuntimeFailure("udp receive: " + errnoText());
     const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
-    if (left <= 0 || !waitReadable(fd_, left)) {
+    if (left <= 0 || waitReadable(fd_, left) == Readiness::kTimeout) {
       if (Clock::now() >= deadline) {
         msg->clear();
         return Received::kNothing;
@@ -329,7 +339,8 @@ Received SerialPort::receive(std::vector<uint8_t>* msg, double timeout_s) {
       framer_.append(buf, static_cast<size_t>(n));
       continue;
     }
-    // EIO: the other end of a pty is closed; treat as silence.
+    // n == 0 is "nothing there" in raw mode (VMIN = VTIME = 0) but also what a hung-up
+    // line reads; EIO: the other end of a pty is closed. Neither is an error: silence.
     if (n < 0 && errno != EAGAIN && errno != EINTR && errno != EIO)
       throw RuntimeFailure("serial read " + name_ + ": " + errnoText());
     const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
@@ -337,13 +348,13 @@ Received SerialPort::receive(std::vector<uint8_t>* msg, double timeout_s) {
       msg->clear();
       return Received::kNothing;
     }
-    if (n < 0 && errno == EIO) {
-      // poll() reports POLLHUP at once on a pty without its other end: sleep instead.
+    // A closed peer makes poll() report POLLHUP at once, every time: sleep a little
+    // instead of spinning, until the timeout or until bytes come again.
+    const bool hung_up = (n < 0 && errno == EIO) || waitReadable(fd_, left) == Readiness::kHungUp;
+    if (hung_up) {
       pollfd none{-1, 0, 0};
       poll(&none, 0, std::max(1, static_cast<int>(std::min(left, 0.01) * 1000)));
-      continue;
     }
-    waitReadable(fd_, left);
   }
 }
 

@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/errors.h"
 #include "hil/external_controller.h"
 #include "hil/quadsim_hil.h"
 
@@ -86,6 +88,46 @@ TEST(HilController, AsciiSequenceNumbersThatAreNotPlainU32AreMalformed) {
   EXPECT_EQ(ec.counters().commands_accepted, 3u);
   EXPECT_EQ(ec.counters().bad_count, 12u);
   EXPECT_EQ(ec.counters().timeouts, 0u);
+}
+
+/// Framed: answers the first `answers` states with 0.6 on every motor, then nothing.
+std::unique_ptr<FakeTransport> fallsSilentAfter(int answers) {
+  auto count = std::make_shared<int>(0);
+  return std::make_unique<FakeTransport>([count, answers](const std::vector<uint8_t>& m) {
+    qshl_state s;
+    if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK || (*count)++ >= answers) return Messages{};
+    qshl_command c{};
+    c.seq = s.seq;
+    c.n_motors = 4;
+    for (int i = 0; i < 4; ++i) c.sigma[i] = 0.6f;
+    std::vector<uint8_t> out(qshl_command_bytes(4));
+    qshl_pack_command(&c, out.data(), out.size());
+    return Messages{out};
+  });
+}
+
+TEST(HilController, ALockstepPeerSilentForTheStartupTimeoutEndsTheRun) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.01;
+  cfg.startup_timeout_s = 0.1;
+  ExternalController ec(cfg, quad(), 1000, fallsSilentAfter(3));
+  std::string error;
+  int exchanges = 0;
+  try {
+    for (; exchanges < 1000; ++exchanges) {
+      ec.setTruth(2 * exchanges, BodyState{}, {0, 0, 0, 0}, true);
+      std::vector<double> sigma;
+      ec.update(Setpoint{}, Estimate{}, &sigma);
+    }
+  } catch (const RuntimeFailure& e) {
+    error = e.what();
+  }
+  EXPECT_EQ(error, "HIL peer fake went silent: no answer for 0.1 s");
+  // 3 answered, then about 0.1 s / 0.01 s timeouts (more on a loaded machine, never many).
+  EXPECT_EQ(ec.counters().commands_accepted, 3u);
+  EXPECT_GE(ec.counters().timeouts, 9u);
+  EXPECT_LT(exchanges, 100);
 }
 
 }  // namespace

@@ -493,6 +493,30 @@ void silentAfter50(const std::string& failsafe, double expected_cmd) {
 TEST(HilLink, FailsafeHoldKeepsTheLastCommandWhenThePeerFallsSilent) { silentAfter50("hold", 0.6); }
 TEST(HilLink, FailsafeCutStopsTheMotorsWhenThePeerFallsSilent) { silentAfter50("cut", 0.0); }
 
+TEST(HilLink, ALockstepPeerThatFallsSilentEndsTheRunWithExit3) {
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);
+  std::atomic<bool> stop{false};
+  std::thread peer(fallsSilentPeer, fd, 50, &stop);
+  TempDir dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  // GIVEN a 20 s flight whose controller dies after 50 answers, with timeout_s 0.05:
+  // waiting out every exchange would take 9950 x 0.05 s (8 minutes).
+  const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
+                                  "controller.link.timeout_s=0.05", "--set", "controller.link.startup_timeout_s=0.5"});
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stop = true;
+  peer.join();
+  close(fd);
+  // THEN the run ends after 0.5 s of silence, with exit 3 and a message naming the peer.
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("HIL peer udp 127.0.0.1:" + std::to_string(port) + " went silent: no answer for 0.5 s"),
+            std::string::npos)
+      << r.err;
+  EXPECT_LT(took_s, 0.5 + 10);
+}
+
 TEST(HilLink, DuplicateAndDelayFaultsAreCountedAsInjected) {
   TempDir dir;
   const test::Result r = flyWithFc(

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstring>
+#include <ctime>
 #include <vector>
 
 #include "hil/quadsim_hil.h"
@@ -135,6 +137,45 @@ TEST(HilFramer, APtyCarryingADamagedLengthDeliversTheGoodFrames) {
   EXPECT_EQ(goodSeqs(got), (std::vector<uint32_t>{2, 3, 5, 6, 7}));
   EXPECT_EQ(port.garbageBytes(), 2 * qshl_command_bytes(4) + 1);
   close(master);
+}
+
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// CPU seconds spent by one receive() that waits 0.5 s on a line nobody is at.
+double cpuOfAHalfSecondWait(Transport* port) {
+  std::vector<uint8_t> msg;
+  const double cpu0 = threadCpuSeconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(port->receive(&msg, 0.5), Received::kNothing);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_GE(wall, 0.49);
+  EXPECT_LT(wall, 1.5);
+  return threadCpuSeconds() - cpu0;
+}
+
+TEST(HilSerial, AClosedPeerIsWaitedOutNotSpunOn) {
+  // The simulator's side (the slave) after the controller (the master) is gone.
+  {
+    std::string slave;
+    const int master = openPtyMaster(&slave);
+    SerialPort port(slave, 921600, StreamFraming::kFramed);
+    close(master);
+    EXPECT_LT(cpuOfAHalfSecondWait(&port), 0.1);
+  }
+  // The controller's side (the master) after the simulator closed the slave.
+  {
+    std::string slave;
+    const int master = openPtyMaster(&slave);
+    const int fd = open(slave.c_str(), O_RDWR | O_NOCTTY);
+    ASSERT_GE(fd, 0);
+    SerialPort port(master, "pty master", 921600, StreamFraming::kFramed);
+    close(fd);
+    EXPECT_LT(cpuOfAHalfSecondWait(&port), 0.1);
+  }
 }
 
 }  // namespace
