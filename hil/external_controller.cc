@@ -211,23 +211,16 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
       ++counters_.late;
       return false;
     }
-  } else if (any_accepted_ && recent_accepted_[seq % recent_accepted_.size()] == seq &&
-             seq <= last_accepted_seq_ && seq + recent_accepted_.size() > last_accepted_seq_) {
-    ++counters_.duplicate;
-    return false;
-  } else if (seq > seq_) {
-    ++counters_.reordered;  // answers a state never sent
-    return false;
-  } else if (config_.lockstep && (!waiting_ || seq != seq_)) {
-    ++counters_.late;
-    return false;
-  } else if (any_accepted_ && seq < last_accepted_seq_) {
-    ++counters_.reordered;
-    return false;
+  } else {
+    switch (sequence_.check(seq, seq_, config_.lockstep, waiting_)) {
+      case SeqVerdict::kAccept: break;
+      case SeqVerdict::kDuplicate: ++counters_.duplicate; return false;
+      case SeqVerdict::kLate: ++counters_.late; return false;
+      case SeqVerdict::kReordered: ++counters_.reordered; return false;
+    }
+    sequence_.accept(seq);
   }
   for (size_t i = 0; i < n_motors_; ++i) command_[i] = sigma[i];
-  last_accepted_seq_ = seq;
-  recent_accepted_[seq % recent_accepted_.size()] = seq;
   any_accepted_ = true;
   ++counters_.commands_accepted;
   return true;

@@ -27,6 +27,7 @@
 #include "hil/link_config.h"
 #include "hil/link_counters.h"
 #include "hil/quadsim_hil.h"
+#include "hil/sequence_filter.h"
 #include "hil/transport.h"
 
 namespace quadsim {
@@ -91,9 +92,8 @@ class ExternalController : public Controller {
   std::vector<double> omega_radps_;
   bool armed_ = false;
   uint32_t seq_ = 0;
-  uint32_t last_accepted_seq_ = 0;
   bool any_accepted_ = false;
-  std::array<uint32_t, 64> recent_accepted_{};  // seqs accepted lately, at seq % 64
+  SequenceFilter sequence_;  // which sequenced answers are accepted
   bool waiting_ = false;  // lockstep: the current state is not answered yet
   std::vector<double> command_;  // the last accepted command
   std::vector<uint8_t> out_;     // the state message of this exchange

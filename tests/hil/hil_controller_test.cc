@@ -90,6 +90,45 @@ TEST(HilController, AsciiSequenceNumbersThatAreNotPlainU32AreMalformed) {
   EXPECT_EQ(ec.counters().timeouts, 0u);
 }
 
+TEST(HilSequence, LockstepAcceptsEveryAnswerAcrossTheWrap) {
+  SequenceFilter f;
+  uint32_t current = 0xFFFFFFF0u;
+  for (int i = 0; i < 40; ++i, ++current) {  // ... 0xFFFFFFFF, 0, 1, ... 23
+    ASSERT_EQ(f.check(current, current, true, true), SeqVerdict::kAccept) << current;
+    f.accept(current);
+    // The same answer again, or the previous one's, is a duplicate; the next, never sent.
+    EXPECT_EQ(f.check(current, current, true, false), SeqVerdict::kDuplicate) << current;
+    if (i > 0) {
+      EXPECT_EQ(f.check(current - 1, current, true, false), SeqVerdict::kDuplicate) << current;
+    }
+    EXPECT_EQ(f.check(current + 1, current, true, true), SeqVerdict::kReordered) << current;
+  }
+  EXPECT_EQ(f.check(0xFFFFFFFFu, 24, true, false), SeqVerdict::kDuplicate);
+  EXPECT_EQ(f.check(0xFFFFFFFFu - 200, 24, true, true), SeqVerdict::kLate);  // beyond the window
+}
+
+TEST(HilSequence, FreeRunningTakesNewerAndRejectsOlderAcrossTheWrap) {
+  SequenceFilter f;
+  f.accept(0xFFFFFFFEu);
+  EXPECT_EQ(f.check(1, 3, false, true), SeqVerdict::kAccept);  // newer: 0xFFFFFFFE + 3
+  f.accept(1);
+  EXPECT_EQ(f.check(0xFFFFFFFFu, 3, false, true), SeqVerdict::kReordered);  // older than 1
+  EXPECT_EQ(f.check(0, 3, false, true), SeqVerdict::kReordered);
+  EXPECT_EQ(f.check(1, 3, false, true), SeqVerdict::kDuplicate);
+  EXPECT_EQ(f.check(3, 3, false, true), SeqVerdict::kAccept);
+  EXPECT_EQ(f.check(4, 3, false, true), SeqVerdict::kReordered);  // never sent
+}
+
+TEST(HilSequence, SeqZeroIsNoDuplicateBeforeItWasAccepted) {
+  // recent answers started zeroed: seq 0 looked accepted already.
+  SequenceFilter f;
+  f.accept(0xFFFFFFFFu);
+  EXPECT_EQ(f.check(0, 0, true, true), SeqVerdict::kAccept);
+  SequenceFilter g;
+  g.accept(5);
+  EXPECT_EQ(g.check(0, 6, false, true), SeqVerdict::kReordered);
+}
+
 /// Framed: answers the first `answers` states with 0.6 on every motor, then nothing.
 std::unique_ptr<FakeTransport> fallsSilentAfter(int answers) {
   auto count = std::make_shared<int>(0);
