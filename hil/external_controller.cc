@@ -49,6 +49,7 @@ void ExternalController::observe(int64_t tick, const SensorSamples& s) {
       m.gyro_radps[i] = f32(s.imu.gyro_B_radps[i]);
       m.accel_mps2[i] = f32(s.imu.accel_B_mps2[i]);
     }
+    // The scenario refuses a framed rate_hz this could happen at (scenarios/scenario.cc).
     if (imu_batch_.size() == QSHL_MAX_IMU) imu_batch_.erase(imu_batch_.begin());
     imu_batch_.push_back(m);
   }

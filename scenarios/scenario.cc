@@ -8,6 +8,7 @@
 #include "engine/config_node.h"
 #include "engine/errors.h"
 #include "engine/euler.h"
+#include "hil/quadsim_hil.h"
 #include "scenarios/metrics.h"
 #include "vehicles/sensor_overrides.h"
 #include "vehicles/vehicle_file.h"
@@ -440,7 +441,19 @@ ScenarioConfig parseScenario(const ConfigNode& root) {
     if (s.controller == ControllerType::kExternal) {
       s.link = parseLinkConfig(c.get("link"));
       const ConfigNode link = c.get("link");
-      divisorOf(link.has("rate_hz") ? link.get("rate_hz") : c, s.link.rate_hz, s.world.rate_hz);
+      const ConfigNode rate = link.has("rate_hz") ? link.get("rate_hz") : c;
+      divisorOf(rate, s.link.rate_hz, s.world.rate_hz);
+      // A framed state carries at most QSHL_MAX_IMU samples: every IMU sample between two
+      // exchanges must fit, or samples would be lost.
+      const double imu_hz = std::min(s.sensors.imu.rate_hz, s.world.rate_hz);
+      const double per_state = std::ceil(imu_hz / s.link.rate_hz - 1e-9);
+      if (s.link.protocol == LinkProtocol::kFramed && per_state > QSHL_MAX_IMU) {
+        std::ostringstream msg;
+        msg << "rate " << s.link.rate_hz << " Hz puts up to " << per_state << " IMU samples (sensors.imu.rate_hz "
+            << imu_hz << " Hz) in a framed state, which carries at most " << QSHL_MAX_IMU << ": use at least "
+            << imu_hz / QSHL_MAX_IMU << " Hz";
+        rate.fail(msg.str());
+      }
     }
     if (c.has("estimator")) {
       const ConfigNode est = c.get("estimator");

@@ -565,6 +565,30 @@ TEST(HilLink, ALinkRateThatDoesNotDivideThePhysicsRateIsBadInput) {
       << r.err;
 }
 
+TEST(HilLink, AFramedLinkTooSlowForItsImuSamplesIsBadInput) {
+  // IMU 1 kHz, exchanges at 50 Hz: 20 samples per state, and a state carries 16.
+  TempDir dir;
+  const std::string scenario = dir.str("slow.yaml");
+  auto write = [&](const std::string& link) {
+    test::writeFile(scenario, "name: slow\nvehicle: fg_quad\nduration_s: 1\ncontroller:\n  type: external\n"
+                              "  link:\n" + link + "\n");
+  };
+  write("    protocol: framed\n    rate_hz: 50");
+  const test::Result r = quadsim({"check", scenario});
+  EXPECT_EQ(r.exit_code, 2);
+  const std::string text = r.out + r.err;
+  EXPECT_NE(text.find(scenario + ":8: controller.link.rate_hz: rate 50 Hz puts up to 20 IMU samples "
+                      "(sensors.imu.rate_hz 1000 Hz) in a framed state, which carries at most 16: use at "
+                      "least 62.5 Hz"),
+            std::string::npos)
+      << text;
+  // 100 Hz (10 samples) is fine; raw carries no samples, any rate is.
+  write("    protocol: framed\n    rate_hz: 100");
+  EXPECT_EQ(quadsim({"check", scenario}).exit_code, 0);
+  write("    protocol: raw\n    rate_hz: 50");
+  EXPECT_EQ(quadsim({"check", scenario}).exit_code, 0);
+}
+
 TEST(HilLink, ASerialDeviceThatCannotBeOpenedIsARuntimeFailure) {
   TempDir dir;
   const test::Result r = quadsim({"run", kHover, "--out", dir.str("run"), "--set",
