@@ -92,7 +92,7 @@ void FlightComputer::replaySamples(const qshl_state& s) {
       x.gps.tick = t;
       x.gps.fresh = true;
       x.gps.measured_tick = s.gps.measured_tick;
-      x.gps.fix = s.gps_fix == 3 ? GpsFix::k3d : GpsFix::kNone;
+      x.gps.fix = s.gps_fix == 3 ? GpsFix::k3d : GpsFix::kNone;  // anything else: no fix
       x.gps.position = GeodeticPoint{s.gps.lat_deg, s.gps.lon_deg, s.gps.alt_m};
       x.gps.vel_NED_mps = Eigen::Vector3f(s.gps.vel_ned_mps).cast<double>();
       x.gps.eph_m = s.gps.eph_m;

@@ -73,7 +73,7 @@ void ExternalController::observe(int64_t tick, const SensorSamples& s) {
     for (int i = 0; i < 3; ++i) g.vel_ned_mps[i] = f32(s.gps.vel_NED_mps[i]);
     g.eph_m = f32(s.gps.eph_m);
     g.epv_m = f32(s.gps.epv_m);
-    state_.gps_fix = s.gps.fix == GpsFix::k3d ? 3 : (s.gps.fix == GpsFix::kNone ? 0 : 2);
+    state_.gps_fix = s.gps.fix == GpsFix::k3d ? 3 : 0;  // the only fixes the GPS model has
   }
 }
 

@@ -1,8 +1,12 @@
 /* quadsim hardware-in-the-loop protocols (docs/hil-protocol.md): pack and parse the framed
  * messages, the raw FlightGear-rig layout and the ASCII serial sentences.
  *
- * Dependency-free C99 (stdint, stddef, string, math only; no allocation, no globals), so
- * that firmware can include it as it is. Every multi-byte field is little-endian on the wire
+ * Dependency-free C99 (no allocation, no globals), so that firmware can include it as it
+ * is: stdint, stddef, string and math; the ASCII helpers also use stdio (snprintf) and
+ * stdlib (strtoul, strtod). qshl_ascii_format_state / _command print floats with %f and
+ * %g: with newlib-nano, link float printf support (-u _printf_float) or they print
+ * nothing for the numbers. The framed and raw functions need neither.
+ * Every multi-byte field is little-endian on the wire
  * whatever the host's byte order; floats are IEEE 754 binary32/binary64. quadsim and
  * quadsim-fc both use this file, so the tests exercise it on both ends.
  */
@@ -92,7 +96,7 @@ typedef struct {
   uint8_t n_motors; /* 1..QSHL_MAX_MOTORS */
   uint8_t n_imu;    /* IMU samples since the previous state, oldest first, 0..QSHL_MAX_IMU */
   uint8_t fresh;    /* QSHL_FRESH_* */
-  uint8_t gps_fix;  /* 0 none, 2 2-D, 3 3-D */
+  uint8_t gps_fix;  /* 0 none, 3 3-D (MAVLink GPS_FIX_TYPE); quadsim sends no other value */
   qshl_imu imu[QSHL_MAX_IMU];
   qshl_baro baro;
   qshl_mag mag;
