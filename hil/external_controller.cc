@@ -19,6 +19,7 @@ double secondsSince(Clock::time_point t0) {
 }
 
 constexpr double kStartupResend_s = 0.25;  // while waiting for a first answer
+constexpr int kMaxDrainedPerPeriod = 1024;  // stale messages read at the start of a period
 
 }  // namespace
 
@@ -273,7 +274,9 @@ void ExternalController::drainStale() {
     delayed_.pop_front();
     handle(std::move(b), true);
   }
-  for (;;) {
+  // Bounded: a peer flooding the link cannot hold the simulation here; the rest waits
+  // for the next period.
+  for (int i = 0; i < kMaxDrainedPerPeriod; ++i) {
     const Received r = transport_->receive(&msg, 0);
     if (r == Received::kNothing) break;
     if (r == Received::kOversized) {

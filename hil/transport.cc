@@ -163,6 +163,8 @@ SerialPort::SerialPort(const std::string& device, int baud, StreamFraming framin
   fd_ = open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) throw RuntimeFailure("cannot open serial device " + device + ": " + errnoText());
   configure(baud);
+  // Whatever the device received or buffered before this run is not part of it.
+  tcflush(fd_, TCIOFLUSH);
 }
 
 SerialPort::SerialPort(int fd, const std::string& name, int baud, StreamFraming framing)
@@ -175,21 +177,29 @@ SerialPort::~SerialPort() {
 }
 
 void SerialPort::configure(int baud) {
-  termios t{};
-  if (tcgetattr(fd_, &t) != 0) {
-    const std::string why = errnoText();
+  // The constructor throws on failure, so no destructor will close the descriptor: close
+  // it here, whatever fails.
+  auto fail = [this](const std::string& what) {
     close(fd_);
     fd_ = -1;
-    throw RuntimeFailure("serial device " + name_ + " is not a terminal: " + why);
+    throw RuntimeFailure(what);
+  };
+  termios t{};
+  if (tcgetattr(fd_, &t) != 0) fail("serial device " + name_ + " is not a terminal: " + errnoText());
+  speed_t speed = B0;
+  try {
+    speed = baudConstant(baud);
+  } catch (const RuntimeFailure& e) {
+    fail(std::string(e.what()) + " for " + name_);
   }
   cfmakeraw(&t);  // no echo, no line editing, no CR/LF translation, 8 bits
   t.c_cflag |= CLOCAL | CREAD;
   t.c_cflag &= ~static_cast<tcflag_t>(CRTSCTS | CSTOPB | PARENB);
   t.c_cc[VMIN] = 0;
   t.c_cc[VTIME] = 0;
-  cfsetispeed(&t, baudConstant(baud));
-  cfsetospeed(&t, baudConstant(baud));
-  if (tcsetattr(fd_, TCSANOW, &t) != 0) throw RuntimeFailure("tcsetattr " + name_ + ": " + errnoText());
+  cfsetispeed(&t, speed);
+  cfsetospeed(&t, speed);
+  if (tcsetattr(fd_, TCSANOW, &t) != 0) fail("tcsetattr " + name_ + ": " + errnoText());
   fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL) | O_NONBLOCK);
 }
 

@@ -5,9 +5,11 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <ctime>
 #include <vector>
 
+#include "engine/errors.h"
 #include "hil/quadsim_hil.h"
 #include "hil/transport.h"
 
@@ -136,6 +138,22 @@ TEST(HilFramer, APtyCarryingADamagedLengthDeliversTheGoodFrames) {
   while (port.receive(&msg, 0.5) == Received::kMessage) got.push_back(msg);
   EXPECT_EQ(goodSeqs(got), (std::vector<uint32_t>{2, 3, 5, 6, 7}));
   EXPECT_EQ(port.garbageBytes(), 2 * qshl_command_bytes(4) + 1);
+  close(master);
+}
+
+size_t openDescriptors() {
+  size_t n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) ++n;
+  return n;
+}
+
+TEST(HilSerial, AFailedConfigurationClosesTheDescriptor) {
+  std::string slave;
+  const int master = openPtyMaster(&slave);
+  const size_t before = openDescriptors();
+  EXPECT_THROW(SerialPort(slave, 1234, StreamFraming::kFramed), RuntimeFailure);  // no such baud
+  EXPECT_THROW(SerialPort("/dev/null", 921600, StreamFraming::kFramed), RuntimeFailure);  // no tty
+  EXPECT_EQ(openDescriptors(), before);
   close(master);
 }
 
