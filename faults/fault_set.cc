@@ -226,6 +226,10 @@ PacketDecision FaultSet::decidePacket(int64_t tick, size_t packet_bytes) {
   return link_.decide(linkFaults(tick), packet_bytes);
 }
 
+PacketDecision FaultSet::decidePacket(int64_t tick, size_t packet_bytes, uint64_t key) const {
+  return link_.decideKeyed(linkFaults(tick), packet_bytes, key);
+}
+
 RotorFaultEffect FaultSet::motorEffect(size_t channel, int64_t tick, double commanded) {
   QUADSIM_DEMAND(channel < last_command_.size());
   last_command_[channel] = commanded;

@@ -92,6 +92,9 @@ class FaultSet : public MotorFaultHook, public SensorFaultHook {
   LinkFaultConfig linkFaults(int64_t tick) const;
   /// The fate of one HIL packet sent at `tick`, from the stream "fault.link".
   PacketDecision decidePacket(int64_t tick, size_t packet_bytes);
+  /// The same, keyed (LinkFaultModel::decideKeyed): the draw depends on `key`, not on the
+  /// packets decided before.
+  PacketDecision decidePacket(int64_t tick, size_t packet_bytes, uint64_t key) const;
 
   RotorFaultEffect motorEffect(size_t channel, int64_t tick, double commanded) override;
   void corruptSensors(int64_t tick, SensorSamples* samples) override;

@@ -1,6 +1,7 @@
 #include "faults/link_fault.h"
 
 #include <cmath>
+#include <string>
 
 namespace quadsim {
 
@@ -8,10 +9,23 @@ LinkFaultModel::LinkFaultModel(uint64_t scenario_seed, double dt_s, std::string 
     : source_(scenario_seed, std::move(name)), dt_s_(dt_s) {}
 
 PacketDecision LinkFaultModel::decide(const LinkFaultConfig& c, size_t packet_bytes) {
-  const double u_drop = source_.uniform();
-  const double u_corrupt = source_.uniform();
-  const double u_where = source_.uniform();
-  const double u_dup = source_.uniform();
+  double u[4];
+  for (double& x : u) x = source_.uniform();  // drop, corrupt, byte and mask, duplicate
+  return fromUniforms(c, packet_bytes, u);
+}
+
+PacketDecision LinkFaultModel::decideKeyed(const LinkFaultConfig& c, size_t packet_bytes, uint64_t key) const {
+  // A stream of its own per key: a SplitMix64 generator seeded with componentSeed of the
+  // link's seed and the key; each output's top 53 bits are a uniform in [0, 1).
+  const uint64_t seed = componentSeed(source_.seed(), "packet " + std::to_string(key));
+  double u[4];
+  for (uint64_t i = 0; i < 4; ++i)
+    u[i] = static_cast<double>(splitmix64(seed + i * 0x9e3779b97f4a7c15ULL) >> 11) * 0x1.0p-53;
+  return fromUniforms(c, packet_bytes, u);
+}
+
+PacketDecision LinkFaultModel::fromUniforms(const LinkFaultConfig& c, size_t packet_bytes, const double u[4]) const {
+  const double u_drop = u[0], u_corrupt = u[1], u_where = u[2], u_dup = u[3];
   PacketDecision d;
   d.drop = u_drop * 100.0 < c.loss_pct;
   d.delay_ticks = std::llround(c.delay_s / dt_s_);

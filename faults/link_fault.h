@@ -40,10 +40,17 @@ class LinkFaultModel {
   /// uniforms (drop, corrupt, byte and mask, duplicate) so the stream position depends only
   /// on the number of packets, not on the percentages.
   PacketDecision decide(const LinkFaultConfig& config, size_t packet_bytes);
+  /// The same decision drawn from four uniforms that depend only on the stream's seed and
+  /// `key` (which packet of the run this is, e.g. the exchange it answers), not on how many
+  /// packets came before: packets that come or not with wall-clock timing do not shift
+  /// the decisions on the others. The stream itself is not advanced.
+  PacketDecision decideKeyed(const LinkFaultConfig& config, size_t packet_bytes, uint64_t key) const;
 
   const NoiseSource& source() const { return source_; }
 
  private:
+  PacketDecision fromUniforms(const LinkFaultConfig& c, size_t packet_bytes, const double u[4]) const;
+
   NoiseSource source_;
   double dt_s_;
 };

@@ -228,9 +228,33 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
   return true;
 }
 
+uint64_t ExternalController::faultKey(const std::vector<uint8_t>& b) {
+  // Which packet of the run this is, from what a lockstep run does not leave to the wall
+  // clock: framed and ASCII, the seq it carries (the state it answers), wherever it
+  // arrives; raw, the exchange it arrives in. Copies of one id count up in arrival order.
+  uint32_t id = seq_;
+  if (config_.protocol == LinkProtocol::kFramed && b.size() >= 12) {
+    const uint8_t* p = b.data() + 8;
+    id = qshl_get_u32(&p);
+  } else if (config_.protocol == LinkProtocol::kAscii) {
+    uint32_t seq = 0;
+    double f[QSHL_MAX_MOTORS];
+    if (qshl_ascii_parse_seq(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", &seq, f,
+                             static_cast<unsigned>(n_motors_)) == QSHL_OK)
+      id = seq;
+  }
+  if (fault_key_copies_ > 0 && id == fault_key_id_) {
+    ++fault_key_copies_;
+  } else {
+    fault_key_id_ = id;
+    fault_key_copies_ = 1;
+  }
+  return (static_cast<uint64_t>(id) << 16) | std::min<uint64_t>(fault_key_copies_ - 1, 0xFFFF);
+}
+
 bool ExternalController::handle(std::vector<uint8_t> bytes, bool injected) {
   if (faults_ != nullptr && !injected) {
-    const PacketDecision d = faults_->decidePacket(tick_, bytes.size());
+    const PacketDecision d = faults_->decidePacket(tick_, bytes.size(), faultKey(bytes));
     if (d.drop) {
       ++counters_.injected_loss;
       if (answersCurrent(bytes)) waiting_ = false;  // this exchange's answer is gone

@@ -42,7 +42,8 @@ class ExternalController : public Controller {
   ExternalController(const LinkConfig& config, const VehicleConfig& vehicle, double physics_rate_hz,
                      std::unique_ptr<Transport> transport);
 
-  /// Link faults (loss, delay, corrupt, duplicate) of this set apply to received messages.
+  /// Link faults (loss, delay, corrupt, duplicate) of this set apply to received messages,
+  /// each decided by the answer's seq (raw: the exchange), not by its arrival order.
   void attachFaults(FaultSet* faults) { faults_ = faults; }
 
   /// Every physics tick, with the samples the flight software sees (after sensor faults):
@@ -75,6 +76,8 @@ class ExternalController : public Controller {
   bool accept(const std::vector<uint8_t>& bytes);
   // Whether an unaltered message answers the current state (for faults that remove it).
   bool answersCurrent(const std::vector<uint8_t>& bytes) const;
+  // The key of a received message's link-fault decision (FaultSet::decidePacket).
+  uint64_t faultKey(const std::vector<uint8_t>& bytes);
   void drainStale();
   void applyFailsafe();
 
@@ -102,6 +105,8 @@ class ExternalController : public Controller {
   uint8_t fresh_ = 0;
   std::deque<std::vector<uint8_t>> injected_copies_;  // duplicates made by a link fault
   std::deque<Delayed> delayed_;                       // answers held back by a delay fault
+  uint32_t fault_key_id_ = 0;      // the id of the last message given a fault decision
+  uint64_t fault_key_copies_ = 0;  // how many in a row had that id
   std::chrono::steady_clock::time_point last_answer_wall_;
   bool silent_ = false;  // free-running: the failsafe is on
 };

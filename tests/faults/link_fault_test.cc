@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "faults/fault_set.h"
 #include "tests/faults/test_vehicle.h"
 
@@ -75,6 +77,26 @@ TEST(LinkFault, ReproducibleBySeedAndCorruptionFlipsOneByte) {
     }
   }
   EXPECT_TRUE(differs);
+}
+
+TEST(LinkFault, AKeyedDecisionDependsOnTheKeyNotOnThePacketsBefore) {
+  LinkFaultConfig c;
+  c.loss_pct = 30;
+  c.corrupt_pct = 30;
+  LinkFaultModel a(5, 0.001), b(5, 0.001), other_seed(6, 0.001);
+  for (int i = 0; i < 100; ++i) b.decide(c, 16);  // b's stream has moved on; keyed draws do not care
+  int dropped = 0, differs = 0;
+  for (uint64_t key = 0; key < 2000; ++key) {
+    const PacketDecision da = a.decideKeyed(c, 16, key), db = b.decideKeyed(c, 16, key);
+    EXPECT_EQ(da.drop, db.drop);
+    EXPECT_EQ(da.corrupt, db.corrupt);
+    EXPECT_EQ(da.corrupt_byte, db.corrupt_byte);
+    EXPECT_EQ(da.corrupt_xor, db.corrupt_xor);
+    dropped += da.drop;
+    differs += da.drop != other_seed.decideKeyed(c, 16, key).drop;
+  }
+  EXPECT_NEAR(dropped, 600, 5 * std::sqrt(2000 * 0.3 * 0.7));
+  EXPECT_GT(differs, 400);  // another seed, other decisions
 }
 
 TEST(LinkFault, FaultSetComposesActiveLinkFaults) {

@@ -9,8 +9,10 @@
 #include <vector>
 
 #include "engine/errors.h"
+#include "faults/fault_set.h"
 #include "hil/external_controller.h"
 #include "hil/quadsim_hil.h"
+#include "tests/faults/test_vehicle.h"
 
 namespace quadsim {
 namespace {
@@ -167,6 +169,63 @@ TEST(HilController, ALockstepPeerSilentForTheStartupTimeoutEndsTheRun) {
   EXPECT_EQ(ec.counters().commands_accepted, 3u);
   EXPECT_GE(ec.counters().timeouts, 9u);
   EXPECT_LT(exchanges, 100);
+}
+
+/// Framed, each state answered with sigma = (seq % 100) / 100 on every motor; with
+/// `stale_every` > 0, every stale_every-th state is preceded by a late copy of the answer
+/// to the state before (as a slow peer or a start-up resend would make).
+std::unique_ptr<FakeTransport> framedPeer(int stale_every) {
+  auto previous = std::make_shared<std::vector<uint8_t>>();
+  return std::make_unique<FakeTransport>([previous, stale_every](const std::vector<uint8_t>& m) {
+    qshl_state s;
+    if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK) return Messages{};
+    qshl_command c{};
+    c.seq = s.seq;
+    c.n_motors = 4;
+    for (int i = 0; i < 4; ++i) c.sigma[i] = static_cast<float>(s.seq % 100) / 100.0f;
+    std::vector<uint8_t> out(qshl_command_bytes(4));
+    qshl_pack_command(&c, out.data(), out.size());
+    Messages answers;
+    if (stale_every > 0 && s.seq % static_cast<uint32_t>(stale_every) == 0 && !previous->empty())
+      answers.push_back(*previous);
+    answers.push_back(out);
+    *previous = out;
+    return answers;
+  });
+}
+
+std::vector<double> commandsWithLinkFaults(int stale_every, LinkCounters* counters) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.05;
+  const VehicleConfig v = test::quadVehicle();
+  FaultSet faults(v, 7, 0.001);
+  faults.activate(test::faultFrom("{link: true, kind: loss, pct: 20}"), 0);
+  faults.activate(test::faultFrom("{link: true, kind: corrupt, pct: 10}"), 0);
+  ExternalController ec(cfg, v, 1000, framedPeer(stale_every));
+  ec.attachFaults(&faults);
+  std::vector<double> out;
+  for (int64_t tick = 0; tick < 1000; tick += 2) {
+    ec.setTruth(tick, BodyState{}, {0, 0, 0, 0}, true);
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    out.push_back(sigma[0]);
+  }
+  *counters = ec.counters();
+  return out;
+}
+
+TEST(HilController, LinkFaultsAreDecidedPerAnswerNotPerArrival) {
+  // GIVEN the same lockstep exchanges with 20 % loss and 10 % corruption, once with and
+  // once without stale extra answers arriving now and then (which wall-clock timing
+  // decides in a real run), THEN the commands applied are the same.
+  LinkCounters plain, with_stale;
+  const std::vector<double> a = commandsWithLinkFaults(0, &plain);
+  const std::vector<double> b = commandsWithLinkFaults(7, &with_stale);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(plain.injected_loss, 50u);
+  EXPECT_GT(plain.injected_corrupt, 10u);
+  EXPECT_GT(with_stale.duplicate + with_stale.late + with_stale.injected_loss, plain.injected_loss);
 }
 
 }  // namespace

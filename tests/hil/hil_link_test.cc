@@ -271,6 +271,21 @@ TEST(HilLink, LossAndCorruptionAreCountedAsInjectedAndTheFlightCompletes) {
   EXPECT_EQ(link["commands_accepted"].get<int>(), exchanges - lost - corrupt);
 }
 
+TEST(HilLink, ALockstepFlightWithLossAndCorruptionIsByteIdenticalAcrossReruns) {
+  const std::vector<std::string> faults = {
+      "timeline=[{at_s: 0, arm: true}, {at_s: 1, takeoff: {altitude_m: 3}}, {at_s: 10, land: {}},"
+      " {at_s: 0, fault: {link: true, kind: loss, pct: 20}},"
+      " {at_s: 0, fault: {link: true, kind: corrupt, pct: 5}}]"};
+  TempDir a, b;
+  const test::Result ra = flyWithFc(a, kHover, "framed", faults);
+  const test::Result rb = flyWithFc(b, kHover, "framed", faults);
+  EXPECT_EQ(ra.exit_code, 0) << ra.err;
+  EXPECT_EQ(rb.exit_code, 0) << rb.err;
+  EXPECT_GT(summaryOf(a)["link"]["injected"]["loss"].get<int>(), 0);
+  EXPECT_EQ(readFile(a.path() / "run" / "log.csv"), readFile(b.path() / "run" / "log.csv"));
+  EXPECT_EQ(readFile(a.path() / "run" / "events.csv"), readFile(b.path() / "run" / "events.csv"));
+}
+
 TEST(HilLink, ASilentPeerEndsTheRunWithExit3WithinTheStartupTimeout) {
   uint16_t port = 0;
   const int fd = boundSocket(&port);  // bound, never answers
