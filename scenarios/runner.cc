@@ -353,8 +353,20 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       }
       commander.update(control_dt, estimate, was_in_contact);
       if (commander.armed()) {
-        if (external) external->setTruth(k, truth, rotor_speeds, true);
-        controller->update(commander.setpoint(), estimate, &commands);
+        if (external) {
+          external->setTruth(k, truth, rotor_speeds, true);
+          try {
+            external->update(commander.setpoint(), estimate, &commands);
+          } catch (const RuntimeFailure& e) {
+            // The HIL peer never answered or went silent: the run ends here (exit 3) with
+            // its outputs, the link counters in summary.json among them.
+            report.exit_code = 3;
+            report.error = e.what();
+            break;
+          }
+        } else {
+          controller->update(commander.setpoint(), estimate, &commands);
+        }
       } else {
         std::fill(commands.begin(), commands.end(), 0.0);
         controller->reset();

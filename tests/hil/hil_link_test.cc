@@ -301,7 +301,14 @@ TEST(HilLink, ASilentPeerEndsTheRunWithExit3WithinTheStartupTimeout) {
             std::string::npos)
       << r.err;
   EXPECT_LT(took_s, 0.5 + 10);  // start-up of the process included; never a hang
-  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run" / "summary.json"));
+  // The outputs are written, as for a diverged run: the error and the link's counters.
+  const nlohmann::json summary = summaryOf(dir);
+  EXPECT_EQ(summary["exit_code"], 3);
+  EXPECT_EQ(summary["status"], "error");
+  EXPECT_NE(summary["error"].get<std::string>().find("never answered within 0.5 s"), std::string::npos);
+  EXPECT_EQ(summary["link"]["exchanges"], 1);
+  EXPECT_EQ(summary["link"]["commands_accepted"], 0);
+  EXPECT_GE(summary["link"]["states_sent"].get<int>(), 2);  // the start-up resends
 }
 
 // ---- A peer that answers each state with every kind of bad packet, then the good one ----
@@ -530,6 +537,12 @@ TEST(HilLink, ALockstepPeerThatFallsSilentEndsTheRunWithExit3) {
             std::string::npos)
       << r.err;
   EXPECT_LT(took_s, 0.5 + 10);
+  const nlohmann::json summary = summaryOf(dir);
+  EXPECT_EQ(summary["exit_code"], 3);
+  EXPECT_NE(summary["error"].get<std::string>().find("went silent"), std::string::npos);
+  // The 50 answers (on a loaded machine one may come after its 50 ms and count as late).
+  EXPECT_EQ(summary["link"]["commands_accepted"].get<int>() + summary["link"]["dropped"]["late"].get<int>(), 50);
+  EXPECT_GE(summary["link"]["timeouts"].get<int>(), 1);
 }
 
 TEST(HilLink, DuplicateAndDelayFaultsAreCountedAsInjected) {
