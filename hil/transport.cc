@@ -351,7 +351,8 @@ Received SerialPort::receive(std::vector<uint8_t>* msg, double timeout_s) {
     }
     // n == 0 is "nothing there" in raw mode (VMIN = VTIME = 0) but also what a hung-up
     // line reads; EIO: the other end of a pty is closed. Neither is an error: silence.
-    if (n < 0 && errno != EAGAIN && errno != EINTR && errno != EIO)
+    const int err = n < 0 ? errno : 0;
+    if (n < 0 && err != EAGAIN && err != EINTR && err != EIO)
       throw RuntimeFailure("serial read " + name_ + ": " + errnoText());
     const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
     if (left <= 0) {
@@ -360,7 +361,7 @@ Received SerialPort::receive(std::vector<uint8_t>* msg, double timeout_s) {
     }
     // A closed peer makes poll() report POLLHUP at once, every time: sleep a little
     // instead of spinning, until the timeout or until bytes come again.
-    const bool hung_up = (n < 0 && errno == EIO) || waitReadable(fd_, left) == Readiness::kHungUp;
+    const bool hung_up = err == EIO || waitReadable(fd_, left) == Readiness::kHungUp;
     if (hung_up) {
       pollfd none{-1, 0, 0};
       poll(&none, 0, std::max(1, static_cast<int>(std::min(left, 0.01) * 1000)));
