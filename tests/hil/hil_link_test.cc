@@ -500,6 +500,8 @@ void silentAfter50(const std::string& failsafe, double expected_cmd) {
   close(fd);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json link = summaryOf(dir)["link"];
+  // (The silence, 151 x 10 ms, stays well below kHover's startup_timeout_s of 20 s, past
+  // which the run would end as "went silent" instead.)
   // GIVEN 201 exchanges (ticks 0, 2, ..., 400) of which the peer answers the first 50
   // (on a loaded machine one may come after its 10 ms and count as late),
   // THEN every other exchange ends on the failsafe, and the motors end where it puts them.
