@@ -1,4 +1,5 @@
-quadsim_add_test_suite(hil_test hil_protocol_test.cc hil_link_test.cc hil_transport_test.cc hil_controller_test.cc)
+quadsim_add_test_suite(hil_test hil_protocol_test.cc hil_link_test.cc hil_transport_test.cc hil_controller_test.cc
+  ${PROJECT_SOURCE_DIR}/fc/flight_computer.cc)
 target_link_libraries(hil_test PRIVATE quadsim_hil)
 target_compile_definitions(hil_test PRIVATE QUADSIM_FC_BINARY="$<TARGET_FILE:quadsim-fc>")
 add_dependencies(hil_test quadsim quadsim-fc)

@@ -1,4 +1,5 @@
-// The external controller's acceptance of answers, over an in-memory transport.
+// The external controller's acceptance of answers, over an in-memory transport, and
+// quadsim-fc's (fc/flight_computer.h) of ASCII states.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -9,9 +10,11 @@
 #include <vector>
 
 #include "engine/errors.h"
+#include "fc/flight_computer.h"
 #include "faults/fault_set.h"
 #include "hil/external_controller.h"
 #include "hil/quadsim_hil.h"
+#include "scenarios/scenario.h"
 #include "tests/faults/test_vehicle.h"
 
 namespace quadsim {
@@ -90,6 +93,22 @@ TEST(HilController, AsciiSequenceNumbersThatAreNotPlainU32AreMalformed) {
   EXPECT_EQ(ec.counters().commands_accepted, 3u);
   EXPECT_EQ(ec.counters().bad_count, 12u);
   EXPECT_EQ(ec.counters().timeouts, 0u);
+}
+
+TEST(HilFlightComputer, AsciiStatesWhoseSeqIsNotAPlainU32AreRejected) {
+  const ScenarioConfig sc = loadScenario(std::string(QUADSIM_SOURCE_DIR) + "/tests/hil/hover_external.yaml");
+  FlightComputer fc(sc, LinkProtocol::kAscii);
+  auto state = [](const char* seq_text) {
+    char line[QSHL_ASCII_MAX_LINE];
+    const int n = std::snprintf(line, sizeof(line), "$STA,%s,0.002,0,0,0,0,0,0.1,0,0,0", seq_text);
+    const size_t total = qshl_ascii_finish(line, static_cast<size_t>(n), sizeof(line));
+    return std::vector<uint8_t>(line, line + total);
+  };
+  for (const char* bad : {"-5", "1.5", "4294967296", "+1"}) EXPECT_TRUE(fc.answer(state(bad)).empty()) << bad;
+  EXPECT_EQ(fc.rejected(), 4u);
+  const std::vector<uint8_t> answer = fc.answer(state("1"));
+  EXPECT_EQ(std::string(answer.begin(), answer.end()).rfind("$CMD,1,", 0), 0u);
+  EXPECT_EQ(fc.answered(), 1u);
 }
 
 TEST(HilSequence, LockstepAcceptsEveryAnswerAcrossTheWrap) {
