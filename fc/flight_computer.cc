@@ -49,15 +49,15 @@ std::vector<uint8_t> FlightComputer::answer(const std::vector<uint8_t>& m) {
     qshl_raw_parse_state(m.data(), state);
     return answerRaw(state, 0, static_cast<double>(raw_messages_) * control_dt_s_);
   }
-  double f[11];
-  if (qshl_ascii_parse(reinterpret_cast<const char*>(m.data()), m.size(), "STA", f, 11) != QSHL_OK) {
+  double f[10];  // t_s and the 9 floats; the seq must be a plain unsigned 32-bit integer
+  uint32_t seq = 0;
+  if (qshl_ascii_parse_seq(reinterpret_cast<const char*>(m.data()), m.size(), "STA", &seq, f, 10) != QSHL_OK) {
     ++rejected_;
     return {};
   }
-  const auto seq = static_cast<uint32_t>(f[0]);
   if (has_last_ && seq == last_seq_) return last_answer_;
-  for (int i = 0; i < 9; ++i) state[i] = static_cast<float>(f[2 + i]);
-  return answerRaw(state, seq, f[1]);
+  for (int i = 0; i < 9; ++i) state[i] = static_cast<float>(f[1 + i]);
+  return answerRaw(state, seq, f[0]);
 }
 
 // Feeds the estimator every sample of the message, tick by tick in order, as the simulator
@@ -92,7 +92,7 @@ void FlightComputer::replaySamples(const qshl_state& s) {
       x.gps.tick = t;
       x.gps.fresh = true;
       x.gps.measured_tick = s.gps.measured_tick;
-      x.gps.fix = s.gps_fix == 3 ? GpsFix::k3d : GpsFix::kNone;
+      x.gps.fix = s.gps_fix == 3 ? GpsFix::k3d : GpsFix::kNone;  // anything else: no fix
       x.gps.position = GeodeticPoint{s.gps.lat_deg, s.gps.lon_deg, s.gps.alt_m};
       x.gps.vel_NED_mps = Eigen::Vector3f(s.gps.vel_ned_mps).cast<double>();
       x.gps.eph_m = s.gps.eph_m;

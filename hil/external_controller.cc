@@ -19,6 +19,7 @@ double secondsSince(Clock::time_point t0) {
 }
 
 constexpr double kStartupResend_s = 0.25;  // while waiting for a first answer
+constexpr int kMaxDrainedPerPeriod = 1024;  // stale messages read at the start of a period
 
 }  // namespace
 
@@ -49,6 +50,7 @@ void ExternalController::observe(int64_t tick, const SensorSamples& s) {
       m.gyro_radps[i] = f32(s.imu.gyro_B_radps[i]);
       m.accel_mps2[i] = f32(s.imu.accel_B_mps2[i]);
     }
+    // The scenario refuses a framed rate_hz this could happen at (scenarios/scenario.cc).
     if (imu_batch_.size() == QSHL_MAX_IMU) imu_batch_.erase(imu_batch_.begin());
     imu_batch_.push_back(m);
   }
@@ -72,7 +74,7 @@ void ExternalController::observe(int64_t tick, const SensorSamples& s) {
     for (int i = 0; i < 3; ++i) g.vel_ned_mps[i] = f32(s.gps.vel_NED_mps[i]);
     g.eph_m = f32(s.gps.eph_m);
     g.epv_m = f32(s.gps.epv_m);
-    state_.gps_fix = s.gps.fix == GpsFix::k3d ? 3 : (s.gps.fix == GpsFix::kNone ? 0 : 2);
+    state_.gps_fix = s.gps.fix == GpsFix::k3d ? 3 : 0;  // the only fixes the GPS model has
   }
 }
 
@@ -153,10 +155,11 @@ bool ExternalController::answersCurrent(const std::vector<uint8_t>& b) const {
       return qshl_parse_command(b.data(), b.size(), &c) == QSHL_OK && c.seq == seq_;
     }
     case LinkProtocol::kAscii: {
-      double f[1 + QSHL_MAX_MOTORS];
-      return qshl_ascii_parse(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", f,
-                              static_cast<unsigned>(1 + n_motors_)) == QSHL_OK &&
-             static_cast<uint32_t>(f[0]) == seq_;
+      double f[QSHL_MAX_MOTORS];
+      uint32_t seq = 0;
+      return qshl_ascii_parse_seq(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", &seq, f,
+                                  static_cast<unsigned>(n_motors_)) == QSHL_OK &&
+             seq == seq_;
     }
   }
   return false;
@@ -178,16 +181,16 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
     seq = c.seq;
     std::copy(c.sigma, c.sigma + QSHL_MAX_MOTORS, sigma);
   } else {
-    double f[1 + QSHL_MAX_MOTORS] = {};
-    r = qshl_ascii_parse(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", f,
-                         static_cast<unsigned>(1 + n_motors_));
+    // A sequence field that is not a plain unsigned 32-bit integer (-5, 1.5, 4294967296)
+    // is QSHL_ERR_COUNT, like any other malformed field: bad_count.
+    double f[QSHL_MAX_MOTORS] = {};
+    r = qshl_ascii_parse_seq(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", &seq, f,
+                             static_cast<unsigned>(n_motors_));
     if (r == QSHL_OK) {
-      if (!(f[0] >= 0 && f[0] < 4294967296.0)) r = QSHL_ERR_COUNT;
-      seq = static_cast<uint32_t>(f[0]);
       for (size_t i = 0; i < n_motors_; ++i) {
-        sigma[i] = static_cast<float>(f[1 + i]);
-        if (r == QSHL_OK && !std::isfinite(f[1 + i])) r = QSHL_ERR_NAN;
-        if (r == QSHL_OK && (f[1 + i] < 0 || f[1 + i] > 1)) r = QSHL_ERR_RANGE;
+        sigma[i] = static_cast<float>(f[i]);
+        if (r == QSHL_OK && !std::isfinite(f[i])) r = QSHL_ERR_NAN;
+        if (r == QSHL_OK && (f[i] < 0 || f[i] > 1)) r = QSHL_ERR_RANGE;
       }
     }
   }
@@ -210,31 +213,48 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
       ++counters_.late;
       return false;
     }
-  } else if (any_accepted_ && recent_accepted_[seq % recent_accepted_.size()] == seq &&
-             seq <= last_accepted_seq_ && seq + recent_accepted_.size() > last_accepted_seq_) {
-    ++counters_.duplicate;
-    return false;
-  } else if (seq > seq_) {
-    ++counters_.reordered;  // answers a state never sent
-    return false;
-  } else if (config_.lockstep && (!waiting_ || seq != seq_)) {
-    ++counters_.late;
-    return false;
-  } else if (any_accepted_ && seq < last_accepted_seq_) {
-    ++counters_.reordered;
-    return false;
+  } else {
+    switch (sequence_.check(seq, seq_, config_.lockstep, waiting_)) {
+      case SeqVerdict::kAccept: break;
+      case SeqVerdict::kDuplicate: ++counters_.duplicate; return false;
+      case SeqVerdict::kLate: ++counters_.late; return false;
+      case SeqVerdict::kReordered: ++counters_.reordered; return false;
+    }
+    sequence_.accept(seq);
   }
   for (size_t i = 0; i < n_motors_; ++i) command_[i] = sigma[i];
-  last_accepted_seq_ = seq;
-  recent_accepted_[seq % recent_accepted_.size()] = seq;
   any_accepted_ = true;
   ++counters_.commands_accepted;
   return true;
 }
 
+uint64_t ExternalController::faultKey(const std::vector<uint8_t>& b) {
+  // Which packet of the run this is, from what a lockstep run does not leave to the wall
+  // clock: framed and ASCII, the seq it carries (the state it answers), wherever it
+  // arrives; raw, the exchange it arrives in. Copies of one id count up in arrival order.
+  uint32_t id = seq_;
+  if (config_.protocol == LinkProtocol::kFramed && b.size() >= 12) {
+    const uint8_t* p = b.data() + 8;
+    id = qshl_get_u32(&p);
+  } else if (config_.protocol == LinkProtocol::kAscii) {
+    uint32_t seq = 0;
+    double f[QSHL_MAX_MOTORS];
+    if (qshl_ascii_parse_seq(reinterpret_cast<const char*>(b.data()), b.size(), "CMD", &seq, f,
+                             static_cast<unsigned>(n_motors_)) == QSHL_OK)
+      id = seq;
+  }
+  if (fault_key_copies_ > 0 && id == fault_key_id_) {
+    ++fault_key_copies_;
+  } else {
+    fault_key_id_ = id;
+    fault_key_copies_ = 1;
+  }
+  return (static_cast<uint64_t>(id) << 16) | std::min<uint64_t>(fault_key_copies_ - 1, 0xFFFF);
+}
+
 bool ExternalController::handle(std::vector<uint8_t> bytes, bool injected) {
   if (faults_ != nullptr && !injected) {
-    const PacketDecision d = faults_->decidePacket(tick_, bytes.size());
+    const PacketDecision d = faults_->decidePacket(tick_, bytes.size(), faultKey(bytes));
     if (d.drop) {
       ++counters_.injected_loss;
       if (answersCurrent(bytes)) waiting_ = false;  // this exchange's answer is gone
@@ -278,7 +298,9 @@ void ExternalController::drainStale() {
     delayed_.pop_front();
     handle(std::move(b), true);
   }
-  for (;;) {
+  // Bounded: a peer flooding the link cannot hold the simulation here; the rest waits
+  // for the next period.
+  for (int i = 0; i < kMaxDrainedPerPeriod; ++i) {
     const Received r = transport_->receive(&msg, 0);
     if (r == Received::kNothing) break;
     if (r == Received::kOversized) {
@@ -302,6 +324,11 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
   drainStale();
   const bool fresh_free = counters_.commands_accepted > accepted_before;
   if (fresh_free) last_answer_wall_ = Clock::now();
+  if (lost_ && counters_.late + counters_.commands_accepted > seen_alive_) {
+    // A lost peer is back (its answers to earlier states arrive): wait for it again.
+    lost_ = false;
+    last_answer_wall_ = Clock::now();
+  }
 
   ++seq_;
   ++counters_.exchanges;
@@ -310,7 +337,13 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
   sendState();
 
   const bool first = !any_accepted_;
-  if (config_.lockstep || first) {
+  if (lost_) {
+    // Given up for lost: the state goes out, the failsafe stays on, nothing is waited for
+    // (a dead controller would otherwise hold every remaining exchange for timeout_s).
+    ++counters_.lost_exchanges;
+    ++counters_.timeouts;
+    applyFailsafe();
+  } else if (config_.lockstep || first) {
     waiting_ = true;
     const double limit_s = first ? config_.startup_timeout_s : config_.timeout_s;
     std::vector<uint8_t> msg;
@@ -353,6 +386,15 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
     } else {
       ++counters_.timeouts;
       applyFailsafe();
+      if (removed_by_fault) {
+        last_answer_wall_ = Clock::now();  // the peer did answer; a link fault removed it
+      } else if (config_.lockstep && secondsSince(last_answer_wall_) >= config_.startup_timeout_s) {
+        // Answered before, silent since for startup_timeout_s: given up for lost (counted,
+        // never fatal, DESIGN.md §6) until an answer of it arrives again.
+        lost_ = true;
+        ++counters_.peer_lost;
+        seen_alive_ = counters_.late + counters_.commands_accepted;
+      }
     }
   } else if (!fresh_free && secondsSince(last_answer_wall_) > config_.timeout_s) {
     // Free-running: silence longer than timeout_s applies the failsafe until an answer.

@@ -7,7 +7,8 @@
 // answer is a function of the states sent, so a lockstep run is as deterministic as a
 // built-in one. No answer within timeout_s: the failsafe (hold the last command, or cut)
 // applies for this period, the exchange counts as a timeout, and the next period sends
-// the new state. No answer at all within startup_timeout_s: RuntimeFailure (exit 3).
+// the new state. No answer at all within startup_timeout_s, or (lockstep) no accepted
+// answer for startup_timeout_s in a row after the first: RuntimeFailure (exit 3).
 // Free-running (lockstep: false): update() sends the state and takes the newest answer
 // already received; what the vehicle gets depends on wall-clock timing, so runs differ.
 #pragma once
@@ -26,6 +27,7 @@
 #include "hil/link_config.h"
 #include "hil/link_counters.h"
 #include "hil/quadsim_hil.h"
+#include "hil/sequence_filter.h"
 #include "hil/transport.h"
 
 namespace quadsim {
@@ -40,7 +42,8 @@ class ExternalController : public Controller {
   ExternalController(const LinkConfig& config, const VehicleConfig& vehicle, double physics_rate_hz,
                      std::unique_ptr<Transport> transport);
 
-  /// Link faults (loss, delay, corrupt, duplicate) of this set apply to received messages.
+  /// Link faults (loss, delay, corrupt, duplicate) of this set apply to received messages,
+  /// each decided by the answer's seq (raw: the exchange), not by its arrival order.
   void attachFaults(FaultSet* faults) { faults_ = faults; }
 
   /// Every physics tick, with the samples the flight software sees (after sensor faults):
@@ -73,6 +76,8 @@ class ExternalController : public Controller {
   bool accept(const std::vector<uint8_t>& bytes);
   // Whether an unaltered message answers the current state (for faults that remove it).
   bool answersCurrent(const std::vector<uint8_t>& bytes) const;
+  // The key of a received message's link-fault decision (FaultSet::decidePacket).
+  uint64_t faultKey(const std::vector<uint8_t>& bytes);
   void drainStale();
   void applyFailsafe();
 
@@ -90,9 +95,8 @@ class ExternalController : public Controller {
   std::vector<double> omega_radps_;
   bool armed_ = false;
   uint32_t seq_ = 0;
-  uint32_t last_accepted_seq_ = 0;
   bool any_accepted_ = false;
-  std::array<uint32_t, 64> recent_accepted_{};  // seqs accepted lately, at seq % 64
+  SequenceFilter sequence_;  // which sequenced answers are accepted
   bool waiting_ = false;  // lockstep: the current state is not answered yet
   std::vector<double> command_;  // the last accepted command
   std::vector<uint8_t> out_;     // the state message of this exchange
@@ -101,8 +105,12 @@ class ExternalController : public Controller {
   uint8_t fresh_ = 0;
   std::deque<std::vector<uint8_t>> injected_copies_;  // duplicates made by a link fault
   std::deque<Delayed> delayed_;                       // answers held back by a delay fault
+  uint32_t fault_key_id_ = 0;      // the id of the last message given a fault decision
+  uint64_t fault_key_copies_ = 0;  // how many in a row had that id
   std::chrono::steady_clock::time_point last_answer_wall_;
   bool silent_ = false;  // free-running: the failsafe is on
+  bool lost_ = false;    // lockstep: silent for startup_timeout_s, no longer waited for
+  uint64_t seen_alive_ = 0;  // late + accepted answers when the peer was given up for lost
 };
 
 }  // namespace quadsim

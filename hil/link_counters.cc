@@ -23,6 +23,8 @@ nlohmann::json LinkCounters::toJson() const {
       {"commands_accepted", commands_accepted},
       {"timeouts", timeouts},
       {"failsafe_applied", failsafe_applied},
+      {"peer_lost", peer_lost},
+      {"lost_exchanges", lost_exchanges},
       {"dropped_total", dropped()},
       {"dropped",
        {{"wrong_size", wrong_size},

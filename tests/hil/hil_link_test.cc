@@ -271,6 +271,21 @@ TEST(HilLink, LossAndCorruptionAreCountedAsInjectedAndTheFlightCompletes) {
   EXPECT_EQ(link["commands_accepted"].get<int>(), exchanges - lost - corrupt);
 }
 
+TEST(HilLink, ALockstepFlightWithLossAndCorruptionIsByteIdenticalAcrossReruns) {
+  const std::vector<std::string> faults = {
+      "timeline=[{at_s: 0, arm: true}, {at_s: 1, takeoff: {altitude_m: 3}}, {at_s: 10, land: {}},"
+      " {at_s: 0, fault: {link: true, kind: loss, pct: 20}},"
+      " {at_s: 0, fault: {link: true, kind: corrupt, pct: 5}}]"};
+  TempDir a, b;
+  const test::Result ra = flyWithFc(a, kHover, "framed", faults);
+  const test::Result rb = flyWithFc(b, kHover, "framed", faults);
+  EXPECT_EQ(ra.exit_code, 0) << ra.err;
+  EXPECT_EQ(rb.exit_code, 0) << rb.err;
+  EXPECT_GT(summaryOf(a)["link"]["injected"]["loss"].get<int>(), 0);
+  EXPECT_EQ(readFile(a.path() / "run" / "log.csv"), readFile(b.path() / "run" / "log.csv"));
+  EXPECT_EQ(readFile(a.path() / "run" / "events.csv"), readFile(b.path() / "run" / "events.csv"));
+}
+
 TEST(HilLink, ASilentPeerEndsTheRunWithExit3WithinTheStartupTimeout) {
   uint16_t port = 0;
   const int fd = boundSocket(&port);  // bound, never answers
@@ -286,7 +301,14 @@ TEST(HilLink, ASilentPeerEndsTheRunWithExit3WithinTheStartupTimeout) {
             std::string::npos)
       << r.err;
   EXPECT_LT(took_s, 0.5 + 10);  // start-up of the process included; never a hang
-  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run" / "summary.json"));
+  // The outputs are written, as for a diverged run: the error and the link's counters.
+  const nlohmann::json summary = summaryOf(dir);
+  EXPECT_EQ(summary["exit_code"], 3);
+  EXPECT_EQ(summary["status"], "error");
+  EXPECT_NE(summary["error"].get<std::string>().find("never answered within 0.5 s"), std::string::npos);
+  EXPECT_EQ(summary["link"]["exchanges"], 1);
+  EXPECT_EQ(summary["link"]["commands_accepted"], 0);
+  EXPECT_GE(summary["link"]["states_sent"].get<int>(), 2);  // the start-up resends
 }
 
 // ---- A peer that answers each state with every kind of bad packet, then the good one ----
@@ -478,6 +500,8 @@ void silentAfter50(const std::string& failsafe, double expected_cmd) {
   close(fd);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json link = summaryOf(dir)["link"];
+  // (The silence, 151 x 10 ms, stays well below kHover's startup_timeout_s of 20 s, past
+  // which the peer would be given up for lost and no longer waited for.)
   // GIVEN 201 exchanges (ticks 0, 2, ..., 400) of which the peer answers the first 50
   // (on a loaded machine one may come after its 10 ms and count as late),
   // THEN every other exchange ends on the failsafe, and the motors end where it puts them.
@@ -492,6 +516,41 @@ void silentAfter50(const std::string& failsafe, double expected_cmd) {
 
 TEST(HilLink, FailsafeHoldKeepsTheLastCommandWhenThePeerFallsSilent) { silentAfter50("hold", 0.6); }
 TEST(HilLink, FailsafeCutStopsTheMotorsWhenThePeerFallsSilent) { silentAfter50("cut", 0.0); }
+
+TEST(HilLink, ALockstepPeerThatFallsSilentIsGivenUpForLostNotWaitedFor) {
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);
+  std::atomic<bool> stop{false};
+  std::thread peer(fallsSilentPeer, fd, 50, &stop);
+  TempDir dir;
+  const auto t0 = std::chrono::steady_clock::now();
+  // GIVEN a 20 s flight whose controller dies after 50 answers, with timeout_s 0.05:
+  // waiting out every exchange would take 9950 x 0.05 s (8 minutes).
+  const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
+                                  "controller.link.timeout_s=0.05", "--set", "controller.link.startup_timeout_s=0.5"});
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stop = true;
+  peer.join();
+  close(fd);
+  // THEN the flight is flown to its end on the failsafe (silence is never fatal: the
+  // verdict is the expectations'), the peer given up for lost after 0.5 s of silence.
+  EXPECT_NE(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.exit_code, 2) << r.err;
+  EXPECT_LT(took_s, 0.5 + 10);
+  const nlohmann::json summary = summaryOf(dir);
+  const nlohmann::json link = summary["link"];
+  EXPECT_EQ(link["peer_lost"], 1);
+  // (On the failsafe's held command the vehicle does not stay up for the 20 s: the flight
+  // ends at its crash, still thousands of exchanges after the silence began.)
+  const int exchanges = link["exchanges"];
+  EXPECT_GT(exchanges, 1000);
+  // The 50 answers (on a loaded machine one may come after its 50 ms and count as late);
+  // all the others are failsafe periods, nearly all of them not waited for.
+  EXPECT_EQ(link["commands_accepted"].get<int>() + link["dropped"]["late"].get<int>(), 50);
+  EXPECT_EQ(link["timeouts"].get<int>(), exchanges - link["commands_accepted"].get<int>());
+  EXPECT_GT(link["lost_exchanges"].get<int>(), exchanges - 50 - 20);
+}
 
 TEST(HilLink, DuplicateAndDelayFaultsAreCountedAsInjected) {
   TempDir dir;
@@ -539,6 +598,30 @@ TEST(HilLink, ALinkRateThatDoesNotDivideThePhysicsRateIsBadInput) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("controller.link.rate_hz: rate 300 Hz must divide the physics rate 1000 Hz"), std::string::npos)
       << r.err;
+}
+
+TEST(HilLink, AFramedLinkTooSlowForItsImuSamplesIsBadInput) {
+  // IMU 1 kHz, exchanges at 50 Hz: 20 samples per state, and a state carries 16.
+  TempDir dir;
+  const std::string scenario = dir.str("slow.yaml");
+  auto write = [&](const std::string& link) {
+    test::writeFile(scenario, "name: slow\nvehicle: fg_quad\nduration_s: 1\ncontroller:\n  type: external\n"
+                              "  link:\n" + link + "\n");
+  };
+  write("    protocol: framed\n    rate_hz: 50");
+  const test::Result r = quadsim({"check", scenario});
+  EXPECT_EQ(r.exit_code, 2);
+  const std::string text = r.out + r.err;
+  EXPECT_NE(text.find(scenario + ":8: controller.link.rate_hz: rate 50 Hz puts up to 20 IMU samples "
+                      "(sensors.imu.rate_hz 1000 Hz) in a framed state, which carries at most 16: use at "
+                      "least 62.5 Hz"),
+            std::string::npos)
+      << text;
+  // 100 Hz (10 samples) is fine; raw carries no samples, any rate is.
+  write("    protocol: framed\n    rate_hz: 100");
+  EXPECT_EQ(quadsim({"check", scenario}).exit_code, 0);
+  write("    protocol: raw\n    rate_hz: 50");
+  EXPECT_EQ(quadsim({"check", scenario}).exit_code, 0);
 }
 
 TEST(HilLink, ASerialDeviceThatCannotBeOpenedIsARuntimeFailure) {

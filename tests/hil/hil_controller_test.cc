@@ -1,0 +1,284 @@
+// The external controller's acceptance of answers, over an in-memory transport, and
+// quadsim-fc's (fc/flight_computer.h) of ASCII states.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/errors.h"
+#include "fc/flight_computer.h"
+#include "faults/fault_set.h"
+#include "hil/external_controller.h"
+#include "hil/quadsim_hil.h"
+#include "scenarios/scenario.h"
+#include "tests/faults/test_vehicle.h"
+
+namespace quadsim {
+namespace {
+
+using Messages = std::vector<std::vector<uint8_t>>;
+
+/// A transport that answers each message sent with what `answer` returns, at once.
+class FakeTransport : public Transport {
+ public:
+  explicit FakeTransport(std::function<Messages(const std::vector<uint8_t>&)> answer)
+      : answer_(std::move(answer)) {}
+  void send(const uint8_t* data, size_t n) override {
+    for (auto& m : answer_(std::vector<uint8_t>(data, data + n))) queue_.push_back(std::move(m));
+  }
+  Received receive(std::vector<uint8_t>* msg, double /*timeout_s*/) override {
+    if (queue_.empty()) return Received::kNothing;
+    *msg = std::move(queue_.front());
+    queue_.pop_front();
+    return Received::kMessage;
+  }
+  std::string peerName() const override { return "fake"; }
+
+ private:
+  std::function<Messages(const std::vector<uint8_t>&)> answer_;
+  std::deque<std::vector<uint8_t>> queue_;
+};
+
+VehicleConfig quad() {
+  VehicleConfig v;
+  v.name = "quad";
+  v.rotors.resize(4);
+  return v;
+}
+
+/// "$CMD,<seq_text>,s,s,s,s*CS\r\n"
+std::vector<uint8_t> asciiCommand(const std::string& seq_text, double s) {
+  char line[QSHL_ASCII_MAX_LINE];
+  int n = std::snprintf(line, sizeof(line), "$CMD,%s,%.3f,%.3f,%.3f,%.3f", seq_text.c_str(), s, s, s, s);
+  const size_t total = qshl_ascii_finish(line, static_cast<size_t>(n), sizeof(line));
+  return std::vector<uint8_t>(line, line + total);
+}
+
+uint32_t asciiStateSeq(const std::vector<uint8_t>& m) {
+  uint32_t seq = 0;
+  double f[10];
+  EXPECT_EQ(qshl_ascii_parse_seq(reinterpret_cast<const char*>(m.data()), m.size(), "STA", &seq, f, 10), QSHL_OK);
+  return seq;
+}
+
+TEST(HilController, AsciiSequenceNumbersThatAreNotPlainU32AreMalformed) {
+  LinkConfig cfg;
+  cfg.transport = LinkTransport::kSerial;
+  cfg.protocol = LinkProtocol::kAscii;
+  cfg.device = "fake";
+  cfg.startup_timeout_s = 0.2;
+  cfg.timeout_s = 0.05;
+  auto transport = std::make_unique<FakeTransport>([](const std::vector<uint8_t>& state) {
+    const uint32_t seq = asciiStateSeq(state);
+    // Before the right answer: a negative, a fractional (1.5 once read as 1) and a
+    // too-large sequence number, each with other throttles.
+    char fractional[32], plus[32], plain[32];
+    std::snprintf(fractional, sizeof(fractional), "%u.5", static_cast<unsigned>(seq));
+    std::snprintf(plus, sizeof(plus), "+%u", static_cast<unsigned>(seq));
+    std::snprintf(plain, sizeof(plain), "%u", static_cast<unsigned>(seq));
+    return Messages{asciiCommand("-5", 0.1), asciiCommand(fractional, 0.2), asciiCommand("4294967296", 0.3),
+                    asciiCommand(plus, 0.4), asciiCommand(plain, 0.5)};
+  });
+  ExternalController ec(cfg, quad(), 1000, std::move(transport));
+  for (int64_t tick = 0; tick < 6; tick += 2) {
+    ec.setTruth(tick, BodyState{}, {0, 0, 0, 0}, true);
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    EXPECT_EQ(sigma, std::vector<double>(4, 0.5));
+  }
+  EXPECT_EQ(ec.counters().commands_accepted, 3u);
+  EXPECT_EQ(ec.counters().bad_count, 12u);
+  EXPECT_EQ(ec.counters().timeouts, 0u);
+}
+
+TEST(HilFlightComputer, AsciiStatesWhoseSeqIsNotAPlainU32AreRejected) {
+  const ScenarioConfig sc = loadScenario(std::string(QUADSIM_SOURCE_DIR) + "/tests/hil/hover_external.yaml");
+  FlightComputer fc(sc, LinkProtocol::kAscii);
+  auto state = [](const char* seq_text) {
+    char line[QSHL_ASCII_MAX_LINE];
+    const int n = std::snprintf(line, sizeof(line), "$STA,%s,0.002,0,0,0,0,0,0.1,0,0,0", seq_text);
+    const size_t total = qshl_ascii_finish(line, static_cast<size_t>(n), sizeof(line));
+    return std::vector<uint8_t>(line, line + total);
+  };
+  for (const char* bad : {"-5", "1.5", "4294967296", "+1"}) EXPECT_TRUE(fc.answer(state(bad)).empty()) << bad;
+  EXPECT_EQ(fc.rejected(), 4u);
+  const std::vector<uint8_t> answer = fc.answer(state("1"));
+  EXPECT_EQ(std::string(answer.begin(), answer.end()).rfind("$CMD,1,", 0), 0u);
+  EXPECT_EQ(fc.answered(), 1u);
+}
+
+TEST(HilSequence, LockstepAcceptsEveryAnswerAcrossTheWrap) {
+  SequenceFilter f;
+  uint32_t current = 0xFFFFFFF0u;
+  for (int i = 0; i < 40; ++i, ++current) {  // ... 0xFFFFFFFF, 0, 1, ... 23
+    ASSERT_EQ(f.check(current, current, true, true), SeqVerdict::kAccept) << current;
+    f.accept(current);
+    // The same answer again, or the previous one's, is a duplicate; the next, never sent.
+    EXPECT_EQ(f.check(current, current, true, false), SeqVerdict::kDuplicate) << current;
+    if (i > 0) {
+      EXPECT_EQ(f.check(current - 1, current, true, false), SeqVerdict::kDuplicate) << current;
+    }
+    EXPECT_EQ(f.check(current + 1, current, true, true), SeqVerdict::kReordered) << current;
+  }
+  EXPECT_EQ(f.check(0xFFFFFFFFu, 24, true, false), SeqVerdict::kDuplicate);
+  EXPECT_EQ(f.check(0xFFFFFFFFu - 200, 24, true, true), SeqVerdict::kLate);  // beyond the window
+}
+
+TEST(HilSequence, FreeRunningTakesNewerAndRejectsOlderAcrossTheWrap) {
+  SequenceFilter f;
+  f.accept(0xFFFFFFFEu);
+  EXPECT_EQ(f.check(1, 3, false, true), SeqVerdict::kAccept);  // newer: 0xFFFFFFFE + 3
+  f.accept(1);
+  EXPECT_EQ(f.check(0xFFFFFFFFu, 3, false, true), SeqVerdict::kReordered);  // older than 1
+  EXPECT_EQ(f.check(0, 3, false, true), SeqVerdict::kReordered);
+  EXPECT_EQ(f.check(1, 3, false, true), SeqVerdict::kDuplicate);
+  EXPECT_EQ(f.check(3, 3, false, true), SeqVerdict::kAccept);
+  EXPECT_EQ(f.check(4, 3, false, true), SeqVerdict::kReordered);  // never sent
+}
+
+TEST(HilSequence, SeqZeroIsNoDuplicateBeforeItWasAccepted) {
+  // recent answers started zeroed: seq 0 looked accepted already.
+  SequenceFilter f;
+  f.accept(0xFFFFFFFFu);
+  EXPECT_EQ(f.check(0, 0, true, true), SeqVerdict::kAccept);
+  SequenceFilter g;
+  g.accept(5);
+  EXPECT_EQ(g.check(0, 6, false, true), SeqVerdict::kReordered);
+}
+
+/// Framed: answers the first `answers` states with 0.6 on every motor, then nothing.
+std::unique_ptr<FakeTransport> fallsSilentAfter(int answers) {
+  auto count = std::make_shared<int>(0);
+  return std::make_unique<FakeTransport>([count, answers](const std::vector<uint8_t>& m) {
+    qshl_state s;
+    if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK || (*count)++ >= answers) return Messages{};
+    qshl_command c{};
+    c.seq = s.seq;
+    c.n_motors = 4;
+    for (int i = 0; i < 4; ++i) c.sigma[i] = 0.6f;
+    std::vector<uint8_t> out(qshl_command_bytes(4));
+    qshl_pack_command(&c, out.data(), out.size());
+    return Messages{out};
+  });
+}
+
+TEST(HilController, ALockstepPeerSilentForTheStartupTimeoutIsGivenUpForLost) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.01;
+  cfg.startup_timeout_s = 0.1;
+  ExternalController ec(cfg, quad(), 1000, fallsSilentAfter(3));
+  // 1000 exchanges with a peer dead after 3: waiting out each would take 10 s.
+  for (int exchange = 0; exchange < 1000; ++exchange) {
+    ec.setTruth(2 * exchange, BodyState{}, {0, 0, 0, 0}, true);
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);  // never throws: silence is not fatal
+  }
+  const LinkCounters& c = ec.counters();
+  EXPECT_EQ(c.commands_accepted, 3u);
+  EXPECT_EQ(c.peer_lost, 1u);
+  // About 0.1 s / 0.01 s waited-out timeouts (more on a loaded machine, never many), then
+  // the rest sent without waiting.
+  EXPECT_GT(c.lost_exchanges, 900u);
+  EXPECT_EQ(c.timeouts, 997u);
+  EXPECT_EQ(c.failsafe_applied, 997u);
+}
+
+TEST(HilController, ALostPeerThatAnswersAgainIsWaitedForAgain) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.01;
+  cfg.startup_timeout_s = 0.1;
+  // Answers states 1-3, is silent for states 4-60 (past the 0.1 s: given up for lost), then
+  // answers every state again.
+  auto count = std::make_shared<int>(0);
+  ExternalController ec(cfg, quad(), 1000, std::make_unique<FakeTransport>([count](const std::vector<uint8_t>& m) {
+    qshl_state s;
+    if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK) return Messages{};
+    const int n = ++*count;
+    if (n > 3 && n <= 60) return Messages{};
+    qshl_command c{};
+    c.seq = s.seq;
+    c.n_motors = 4;
+    for (int i = 0; i < 4; ++i) c.sigma[i] = 0.6f;
+    std::vector<uint8_t> out(qshl_command_bytes(4));
+    qshl_pack_command(&c, out.data(), out.size());
+    return Messages{out};
+  }));
+  for (int exchange = 0; exchange < 100; ++exchange) {
+    ec.setTruth(2 * exchange, BodyState{}, {0, 0, 0, 0}, true);
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+  }
+  const LinkCounters& c = ec.counters();
+  EXPECT_EQ(c.peer_lost, 1u);
+  EXPECT_GT(c.lost_exchanges, 0u);
+  // State 61's answer was not waited for (lost) and arrives late; from state 62 on,
+  // lockstep waits again and every answer is accepted.
+  EXPECT_EQ(c.late, 1u);
+  EXPECT_EQ(c.commands_accepted, 3u + 39u);
+}
+
+/// Framed, each state answered with sigma = (seq % 100) / 100 on every motor; with
+/// `stale_every` > 0, every stale_every-th state is preceded by a late copy of the answer
+/// to the state before (as a slow peer or a start-up resend would make).
+std::unique_ptr<FakeTransport> framedPeer(int stale_every) {
+  auto previous = std::make_shared<std::vector<uint8_t>>();
+  return std::make_unique<FakeTransport>([previous, stale_every](const std::vector<uint8_t>& m) {
+    qshl_state s;
+    if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK) return Messages{};
+    qshl_command c{};
+    c.seq = s.seq;
+    c.n_motors = 4;
+    for (int i = 0; i < 4; ++i) c.sigma[i] = static_cast<float>(s.seq % 100) / 100.0f;
+    std::vector<uint8_t> out(qshl_command_bytes(4));
+    qshl_pack_command(&c, out.data(), out.size());
+    Messages answers;
+    if (stale_every > 0 && s.seq % static_cast<uint32_t>(stale_every) == 0 && !previous->empty())
+      answers.push_back(*previous);
+    answers.push_back(out);
+    *previous = out;
+    return answers;
+  });
+}
+
+std::vector<double> commandsWithLinkFaults(int stale_every, LinkCounters* counters) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.05;
+  const VehicleConfig v = test::quadVehicle();
+  FaultSet faults(v, 7, 0.001);
+  faults.activate(test::faultFrom("{link: true, kind: loss, pct: 20}"), 0);
+  faults.activate(test::faultFrom("{link: true, kind: corrupt, pct: 10}"), 0);
+  ExternalController ec(cfg, v, 1000, framedPeer(stale_every));
+  ec.attachFaults(&faults);
+  std::vector<double> out;
+  for (int64_t tick = 0; tick < 1000; tick += 2) {
+    ec.setTruth(tick, BodyState{}, {0, 0, 0, 0}, true);
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    out.push_back(sigma[0]);
+  }
+  *counters = ec.counters();
+  return out;
+}
+
+TEST(HilController, LinkFaultsAreDecidedPerAnswerNotPerArrival) {
+  // GIVEN the same lockstep exchanges with 20 % loss and 10 % corruption, once with and
+  // once without stale extra answers arriving now and then (which wall-clock timing
+  // decides in a real run), THEN the commands applied are the same.
+  LinkCounters plain, with_stale;
+  const std::vector<double> a = commandsWithLinkFaults(0, &plain);
+  const std::vector<double> b = commandsWithLinkFaults(7, &with_stale);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(plain.injected_loss, 50u);
+  EXPECT_GT(plain.injected_corrupt, 10u);
+  EXPECT_GT(with_stale.duplicate + with_stale.late + with_stale.injected_loss, plain.injected_loss);
+}
+
+}  // namespace
+}  // namespace quadsim
