@@ -150,12 +150,13 @@ TEST(HilSequence, SeqZeroIsNoDuplicateBeforeItWasAccepted) {
   EXPECT_EQ(g.check(0, 6, false, true), SeqVerdict::kReordered);
 }
 
-/// Framed: answers the first `answers` states with 0.6 on every motor, then nothing.
-std::unique_ptr<FakeTransport> fallsSilentAfter(int answers) {
+/// Framed: answers the n-th state (n = 1, 2, ...) with 0.6 on every motor when
+/// answers(n), otherwise stays silent.
+std::unique_ptr<FakeTransport> answeringWhen(std::function<bool(int)> answers) {
   auto count = std::make_shared<int>(0);
   return std::make_unique<FakeTransport>([count, answers](const std::vector<uint8_t>& m) {
     qshl_state s;
-    if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK || (*count)++ >= answers) return Messages{};
+    if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK || !answers(++*count)) return Messages{};
     qshl_command c{};
     c.seq = s.seq;
     c.n_motors = 4;
@@ -164,6 +165,11 @@ std::unique_ptr<FakeTransport> fallsSilentAfter(int answers) {
     qshl_pack_command(&c, out.data(), out.size());
     return Messages{out};
   });
+}
+
+/// Answers the first `answers` states, then nothing.
+std::unique_ptr<FakeTransport> fallsSilentAfter(int answers) {
+  return answeringWhen([answers](int n) { return n <= answers; });
 }
 
 TEST(HilController, ALockstepPeerSilentForTheStartupTimeoutIsGivenUpForLost) {
@@ -195,20 +201,7 @@ TEST(HilController, ALostPeerThatAnswersAgainIsWaitedForAgain) {
   cfg.startup_timeout_s = 0.1;
   // Answers states 1-3, is silent for states 4-60 (past the 0.1 s: given up for lost), then
   // answers every state again.
-  auto count = std::make_shared<int>(0);
-  ExternalController ec(cfg, quad(), 1000, std::make_unique<FakeTransport>([count](const std::vector<uint8_t>& m) {
-    qshl_state s;
-    if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK) return Messages{};
-    const int n = ++*count;
-    if (n > 3 && n <= 60) return Messages{};
-    qshl_command c{};
-    c.seq = s.seq;
-    c.n_motors = 4;
-    for (int i = 0; i < 4; ++i) c.sigma[i] = 0.6f;
-    std::vector<uint8_t> out(qshl_command_bytes(4));
-    qshl_pack_command(&c, out.data(), out.size());
-    return Messages{out};
-  }));
+  ExternalController ec(cfg, quad(), 1000, answeringWhen([](int n) { return n <= 3 || n > 60; }));
   for (int exchange = 0; exchange < 100; ++exchange) {
     ec.setTruth(2 * exchange, BodyState{}, {0, 0, 0, 0}, true);
     std::vector<double> sigma;
