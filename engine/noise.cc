@@ -29,31 +29,29 @@ uint64_t componentSeed(uint64_t scenario_seed, std::string_view name) {
 }
 
 NoiseSource::NoiseSource(uint64_t scenario_seed, std::string name)
-    : name_(std::move(name)), seed_(componentSeed(scenario_seed, name_)), engine_(seed_) {}
+    : name_(std::move(name)),
+      seed_(componentSeed(scenario_seed, name_)),
+      engine_(seed_),
+      zig_(&zigguratTables()) {}
 
 double NoiseSource::uniform() {
   // Top 53 bits -> [0, 1) with every value a multiple of 2^-53.
   return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
 }
 
-namespace {
-
 // Ziggurat for the standard normal (Marsaglia and Tsang, "The Ziggurat Method for Generating
 // Random Variables", J. Stat. Softw. 5(8), 2000), 128 layers of equal area V under
 // f(x) = exp(-x^2 / 2); R is where the base layer's tail begins. The base layer's uniform
 // and its index come from disjoint bits of one draw, and the wedge and tail tests use fresh
 // uniforms, as in Doornik, "An Improved Ziggurat Method to Generate Normal Random Samples"
-// (2005), which removes the correlation of the original's shared bits.
-constexpr int kZigLayers = 128;
+// (2005), which removes the correlation of the original's shared bits. The first test of
+// each draw (inside the rectangle) is NoiseSource::normal() in noise.h.
+namespace {
 constexpr double kZigR = 3.442619855899;
 constexpr double kZigV = 9.91256303526217e-3;
+}  // namespace
 
-struct ZigguratTables {
-  double x[kZigLayers + 1];  // x[0] = V / f(R) (base width), x[1] = R, ..., x[128] = 0
-  double f[kZigLayers + 1];  // f(x[i])
-};
-
-const ZigguratTables& zigguratTables() {
+const NoiseSource::ZigguratTables& NoiseSource::zigguratTables() {
   static const ZigguratTables t = [] {
     ZigguratTables z{};
     const auto f = [](double x) { return std::exp(-0.5 * x * x); };
@@ -68,17 +66,9 @@ const ZigguratTables& zigguratTables() {
   return t;
 }
 
-}  // namespace
-
-double NoiseSource::normal() {
-  const ZigguratTables& z = zigguratTables();
+double NoiseSource::normalSlow(int i, double u, double x) {
+  const ZigguratTables& z = *zig_;
   for (;;) {
-    const uint64_t bits = engine_();
-    const int i = static_cast<int>(bits & (kZigLayers - 1));                // bits 0..6
-    const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;     // bits 11..63
-    const double x = u * z.x[i];
-    // Inside the rectangle that lies wholly under the curve: most draws end here.
-    if (std::abs(x) < z.x[i + 1]) return x;
     if (i == 0) {
       // The tail beyond R, by Marsaglia's exponential rejection.
       double a, b;
@@ -90,6 +80,12 @@ double NoiseSource::normal() {
     }
     // The wedge between this layer's rectangle and the curve.
     if (z.f[i] + uniform() * (z.f[i + 1] - z.f[i]) < std::exp(-0.5 * x * x)) return x;
+    // Rejected: a fresh draw, its rectangle test first.
+    const uint64_t bits = engine_();
+    i = static_cast<int>(bits & (kZigLayers - 1));
+    u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;
+    x = u * z.x[i];
+    if (std::abs(x) < z.x[i + 1]) return x;
   }
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -31,8 +32,16 @@ class NoiseSource {
 
   /// Uniform in [0, 1).
   double uniform();
-  /// Standard normal N(0, 1).
-  double normal();
+  /// Standard normal N(0, 1). The ziggurat's common case (a draw inside its layer's
+  /// rectangle, about 98.8 % of draws) is inline here; the rest is normalSlow() in noise.cc.
+  double normal() {
+    const uint64_t bits = engine_();
+    const int i = static_cast<int>(bits & (kZigLayers - 1));             // bits 0..6
+    const double u = static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0;  // bits 11..63
+    const double x = u * zig_->x[i];
+    if (std::abs(x) < zig_->x[i + 1]) return x;
+    return normalSlow(i, u, x);
+  }
   /// N(0, sigma^2); 0 when sigma is 0 (a draw is still consumed, so a stream's position
   /// does not depend on which figures are zero).
   double gaussian(double sigma) { return sigma * normal(); }
@@ -43,9 +52,20 @@ class NoiseSource {
   uint64_t seed() const { return seed_; }
 
  private:
+  static constexpr int kZigLayers = 128;
+  struct ZigguratTables {
+    double x[kZigLayers + 1];  // x[0] = V / f(R) (base width), x[1] = R, ..., x[128] = 0
+    double f[kZigLayers + 1];  // f(x[i])
+  };
+  static const ZigguratTables& zigguratTables();
+  /// The draw (layer i, u, x = u x[i]) fell outside its rectangle: the tail or the wedge,
+  /// then further draws until one is accepted.
+  double normalSlow(int i, double u, double x);
+
   std::string name_;
   uint64_t seed_;
   std::mt19937_64 engine_;
+  const ZigguratTables* zig_;  // built once per process, read on every draw
 };
 
 /// Error figures of one sensor axis, in the unit u of the signal (rad/s for a gyro, m/s^2
