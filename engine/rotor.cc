@@ -66,8 +66,14 @@ void Rotor::advance() {
   // Mean speed over the step turns the rotor; ccw turns positively about the axis.
   constexpr double kTwoPi = 2 * std::numbers::pi;
   const double turn = spinSign(config_.spin) * 0.5 * (before + state_.omega_radps) * dt_s_;
-  state_.angle_rad = std::fmod(state_.angle_rad + turn, kTwoPi);
-  if (state_.angle_rad < 0) state_.angle_rad += kTwoPi;
+  // Wrapped to [0, 2 pi). fmod only when the angle left that range (fmod of an angle in it
+  // is the angle itself, so the result is the same; the call was a measurable cost).
+  double angle = state_.angle_rad + turn;
+  if (angle < 0 || angle >= kTwoPi) {
+    angle = std::fmod(angle, kTwoPi);
+    if (angle < 0) angle += kTwoPi;
+  }
+  state_.angle_rad = angle;
 }
 
 double Rotor::propellerLoad(double quadratic_coef, double linear_slope,
