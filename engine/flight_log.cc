@@ -27,7 +27,7 @@ FlightLog::FlightLog(const std::string& path, const Vehicle& vehicle,
 
 void FlightLog::append(double t_s, const Vehicle& vehicle, const std::vector<double>& extra) {
   QUADSIM_DEMAND(extra.size() == extra_decimals_.size());
-  const BodyState s = vehicle.state();
+  const BodyState& s = vehicle.state();
   const Eigen::Vector3d rpy = eulerFromQuat(s.q_WB);
   row_.clear();
   row_.add(t_s);

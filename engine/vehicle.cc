@@ -28,7 +28,7 @@ void Vehicle::setRotorSpeeds(std::span<const double> omega_radps) {
   for (size_t i = 0; i < rotors_.size(); ++i) rotors_[i].setSpeed(omega_radps[i]);
 }
 
-BodyState Vehicle::state() const {
+const BodyState& Vehicle::state() const {
   if (state_valid_) return state_;
   const btRigidBody& b = *parts_.body;
   const btTransform& X_WP = b.getWorldTransform();
@@ -56,7 +56,7 @@ void Vehicle::setState(const BodyState& s) {
 }
 
 void Vehicle::applyForces(int64_t tick) {
-  const BodyState s = state();
+  const BodyState& s = state();
   const Eigen::Matrix3d R_WB = s.q_WB.toRotationMatrix();
   Wrench w;
   for (size_t i = 0; i < rotors_.size(); ++i) {

@@ -40,8 +40,9 @@ class Vehicle {
   void setRotorSpeeds(std::span<const double> omega_radps);
 
   /// The state after the last step, computed from the Bullet body once and then reused
-  /// until the body changes (a step, setState or a mutable body() access).
-  BodyState state() const;
+  /// until the body changes (a step, setState or a mutable body() access). The reference is
+  /// to that cache: copy the state to keep it across a change.
+  const BodyState& state() const;
   void setState(const BodyState& state);
   /// Called by World after each step: the body has moved.
   void invalidateState() { state_valid_ = false; }
