@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "engine/errors.h"
@@ -44,13 +45,14 @@ void OutputFile::commit() {
 
 namespace {
 
-// Writes v in decimal ending just before `end`, at least min_digits long (zero-padded), two
-// digits per step; returns the first character.
-char* writeDigits(unsigned long long v, int min_digits, char* end) {
-  static constexpr char kPairs[] =
-      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-      "8081828384858687888990919293949596979899";
+constexpr char kPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// Writes the decimal digits of v ending just before `end`, two per step, at least one;
+// returns the first character.
+char* writeDigits(unsigned long long v, char* end) {
   char* p = end;
   while (v >= 100) {
     const unsigned pair = static_cast<unsigned>(v % 100);
@@ -64,8 +66,47 @@ char* writeDigits(unsigned long long v, int min_digits, char* end) {
   } else {
     *--p = static_cast<char>('0' + v);
   }
-  while (end - p < min_digits) *--p = '0';
   return p;
+}
+
+// v split at 10^D: the integer part, and the fraction as exactly D digits in 32 bits.
+template <unsigned D>
+char* writeSplit(unsigned long long v, char* end) {
+  constexpr unsigned long long kScale = [] {
+    unsigned long long x = 1;
+    for (unsigned i = 0; i < D; ++i) x *= 10;
+    return x;
+  }();
+  const unsigned long long whole = v / kScale;  // a division by a constant: a multiply
+  auto frac = static_cast<uint32_t>(v - whole * kScale);
+  char* p = end;
+  for (unsigned d = 0; d + 2 <= D; d += 2) {
+    const uint32_t q = frac / 100;
+    const uint32_t pair = frac - q * 100;
+    frac = q;
+    *--p = kPairs[2 * pair + 1];
+    *--p = kPairs[2 * pair];
+  }
+  if constexpr (D % 2 == 1) *--p = static_cast<char>('0' + frac);
+  *--p = '.';
+  return writeDigits(whole, p);
+}
+
+// Writes v / 10^decimals with `decimals` (0..9) digits after the point, ending just before
+// `end`: no division by a variable power of ten and no moving of digits.
+char* writeFixed(unsigned long long v, int decimals, char* end) {
+  switch (decimals) {
+    case 1: return writeSplit<1>(v, end);
+    case 2: return writeSplit<2>(v, end);
+    case 3: return writeSplit<3>(v, end);
+    case 4: return writeSplit<4>(v, end);
+    case 5: return writeSplit<5>(v, end);
+    case 6: return writeSplit<6>(v, end);
+    case 7: return writeSplit<7>(v, end);
+    case 8: return writeSplit<8>(v, end);
+    case 9: return writeSplit<9>(v, end);
+    default: return writeDigits(v, end);
+  }
 }
 
 }  // namespace
@@ -84,9 +125,9 @@ CsvRow& CsvRow::add(double value, int decimals) {
   const double scaled = decimals >= 0 && decimals <= 9 ? value * kPow10[decimals] : 1e300;
   char buf[64];
   if (std::abs(scaled) < 9e15) {
-    // Fast path: the value rounded to an integer count of 10^-decimals, printed with the
-    // decimal point put back, in one local buffer (several times cheaper than to_chars with
-    // a precision). Zero, and values rounding to it, print unsigned.
+    // Fast path: the value rounded to an integer count of 10^-decimals, printed as its
+    // integer and fraction digits in one local buffer (several times cheaper than to_chars
+    // with a precision). Zero, and values rounding to it, print unsigned.
     // Rounded half away from zero, as llround, inline (scaled - trunc(scaled) is exact).
     long long units = static_cast<long long>(scaled);
     const double frac = scaled - static_cast<double>(units);
@@ -98,15 +139,7 @@ CsvRow& CsvRow::add(double value, int decimals) {
     const unsigned long long mag = units < 0 ? 0ULL - static_cast<unsigned long long>(units)
                                              : static_cast<unsigned long long>(units);
     char* end = buf + sizeof buf;
-    // Every digit at once (at least one before the point), then the integer part moved one
-    // place left to open the point: no division by a variable power of ten.
-    char* p = writeDigits(mag, decimals + 1, end);
-    if (decimals > 0) {
-      const auto int_len = static_cast<size_t>((end - p) - decimals);
-      std::memmove(p - 1, p, int_len);
-      --p;
-      p[int_len] = '.';
-    }
+    char* p = writeFixed(mag, decimals, end);
     if (units < 0) *--p = '-';
     if (!text_.empty()) *--p = ',';  // the separator goes in with the number: one append
     text_.append(p, static_cast<size_t>(end - p));
