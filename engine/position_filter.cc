@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -41,6 +40,7 @@ PositionFilter::PositionFilter(const PositionFilterConfig& config,
       history_ticks_(static_cast<int64_t>(std::ceil(config.history_s / physics_dt_s))) {
   config_.validate();
   for (int i = 0; i < 2; ++i) held_[i].reset(initial_p_xy_m(i), 0, 0, 0, 0, 0);
+  history_.resize(static_cast<size_t>(history_ticks_) + 2);
 }
 
 void PositionFilter::step(const Entry& previous, Entry* e) const {
@@ -58,29 +58,39 @@ void PositionFilter::predict(int64_t tick, const Eigen::Vector2d& a_xy_W, double
   e.a_xy = a_xy_W;
   e.shift = bias_shift;
   e.dt_s = dt_s;
-  if (!has_fix_ || history_.empty()) {
+  if (!has_fix_ || count_ == 0) {
     e.kf[0] = held_[0];
     e.kf[1] = held_[1];
   } else {
-    step(history_.back(), &e);
+    step(newest(), &e);
   }
-  history_.push_back(e);
-  while (!history_.empty() && history_.front().tick < tick - history_ticks_)
-    history_.pop_front();
+  if (count_ == history_.size()) {
+    // Full (ticks closer than the physics dt): unroll the ring into one twice its size.
+    std::vector<Entry> grown(2 * history_.size());
+    for (size_t k = 0; k < count_; ++k) grown[k] = entry(k);
+    history_ = std::move(grown);
+    head_ = 0;
+  }
+  entry(count_) = e;
+  ++count_;
+  while (count_ > 0 && entry(0).tick < tick - history_ticks_) {
+    head_ = head_ + 1 < history_.size() ? head_ + 1 : 0;
+    --count_;
+  }
 }
 
 void PositionFilter::updateGps(int64_t measured_tick, const Eigen::Vector2d& p_xy_W,
                                const Eigen::Vector2d& v_xy_W) {
   // The last stored tick at or before the measurement.
-  auto it = history_.end();
-  while (it != history_.begin() && std::prev(it)->tick > measured_tick) --it;
-  if (it == history_.begin()) {
+  size_t k = count_;
+  while (k > 0 && entry(k - 1).tick > measured_tick) --k;
+  if (k == 0) {
     ++dropped_;
     return;
   }
-  --it;
+  --k;
   for (int i = 0; i < 2; ++i) {
-    AxisKalmanFilter& kf = it->kf[i];
+    AxisKalmanFilter& kf = entry(k).kf[i];
     if (!has_fix_) {
       kf.reset(p_xy_W(i), v_xy_W(i), 0, config_.gps_pos_sigma_m, config_.gps_vel_sigma_mps,
                config_.initial_sigma_b_mps2);
@@ -91,22 +101,22 @@ void PositionFilter::updateGps(int64_t measured_tick, const Eigen::Vector2d& p_x
   }
   has_fix_ = true;
   // Replay the later ticks with their stored inputs.
-  for (auto next = std::next(it); next != history_.end(); ++next) step(*std::prev(next), &*next);
+  for (size_t next = k + 1; next < count_; ++next) step(entry(next - 1), &entry(next));
 }
 
 Eigen::Vector2d PositionFilter::p_xy() const {
-  if (history_.empty()) return {held_[0].p(), held_[1].p()};
-  return {history_.back().kf[0].p(), history_.back().kf[1].p()};
+  if (count_ == 0) return {held_[0].p(), held_[1].p()};
+  return {newest().kf[0].p(), newest().kf[1].p()};
 }
 
 Eigen::Vector2d PositionFilter::v_xy() const {
-  if (history_.empty()) return {held_[0].v(), held_[1].v()};
-  return {history_.back().kf[0].v(), history_.back().kf[1].v()};
+  if (count_ == 0) return {held_[0].v(), held_[1].v()};
+  return {newest().kf[0].v(), newest().kf[1].v()};
 }
 
 Eigen::Vector2d PositionFilter::accelError_xy() const {
-  if (!has_fix_ || history_.empty()) return Eigen::Vector2d::Zero();
-  return {history_.back().kf[0].b(), history_.back().kf[1].b()};
+  if (!has_fix_ || count_ == 0) return Eigen::Vector2d::Zero();
+  return {newest().kf[0].b(), newest().kf[1].b()};
 }
 
 }  // namespace quadsim

@@ -14,7 +14,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <deque>
+#include <vector>
 
 #include "engine/axis_kalman_filter.h"
 #include "engine/gps.h"
@@ -76,6 +76,15 @@ class PositionFilter {
     AxisKalmanFilter kf[2];  // after this tick's prediction
   };
   void step(const Entry& previous, Entry* e) const;
+  // history_ as a ring: entry k (0 = oldest) of count_ entries.
+  Entry& entry(size_t k) {
+    const size_t i = head_ + k;
+    return history_[i < history_.size() ? i : i - history_.size()];
+  }
+  const Entry& newest() const {
+    const size_t i = head_ + count_ - 1;
+    return history_[i < history_.size() ? i : i - history_.size()];
+  }
 
   PositionFilterConfig config_;
   Eigen::Vector2d initial_p_xy_m_;
@@ -83,7 +92,11 @@ class PositionFilter {
   bool has_fix_ = false;
   int dropped_ = 0;
   AxisKalmanFilter held_[2];  // state before the first fix
-  std::deque<Entry> history_;
+  // The stored ticks, oldest first, in a ring sized for the history (no allocation per tick;
+  // it grows only if ticks come closer than the physics dt said).
+  std::vector<Entry> history_;
+  size_t head_ = 0;
+  size_t count_ = 0;
 };
 
 }  // namespace quadsim
