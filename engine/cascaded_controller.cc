@@ -87,6 +87,7 @@ CascadedController::CascadedController(const VehicleConfig& vehicle,
   }
   thrust_min_N_ = config_.thrust_min_fraction * mixer_.maxCollectiveThrust_N();
   thrust_max_N_ = config_.thrust_max_fraction * mixer_.maxCollectiveThrust_N();
+  tan_tilt_max_ = std::tan(config_.tilt_max_rad);
 }
 
 void CascadedController::reset() {
@@ -214,7 +215,7 @@ Eigen::Vector3d CascadedController::thrustVector_W(const Eigen::Vector3d& v_sp_W
                                c.vel_d_xy * dv_filt_W_.head<2>() + a_drag_W.head<2>() +
                                a_ff_W.head<2>();
   Eigen::Vector2d T_xy = mass_kg_ * a_xy;
-  const double T_xy_max = std::min(T_z * std::tan(c.tilt_max_rad),
+  const double T_xy_max = std::min(T_z * tan_tilt_max_,
                                    std::sqrt(std::max(0.0, thrust_max_N_ * thrust_max_N_ - T_z * T_z)));
   sat_xy_ = T_xy.norm() > T_xy_max;
   if (sat_xy_) T_xy *= T_xy_max / T_xy.norm();

@@ -136,6 +136,7 @@ class CascadedController : public Controller {
   double dt_s_;
   double thrust_min_N_;
   double thrust_max_N_;
+  double tan_tilt_max_ = 0;  // tan(config_.tilt_max_rad), once
 
   // Per-update state.
   Eigen::Vector3d vel_i_mps2_ = Eigen::Vector3d::Zero();      // velocity integrator, world

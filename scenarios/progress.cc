@@ -14,7 +14,7 @@ ProgressLine::ProgressLine(std::string label, bool enabled)
 
 ProgressLine::~ProgressLine() { finish(); }
 
-void ProgressLine::update(double done, double total, const std::string& unit) {
+void ProgressLine::update(double done, double total, const char* unit) {
   if (!enabled_ || (calls_++ & 4095u) != 0) return;
   const auto now = std::chrono::steady_clock::now();
   if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(200))
@@ -23,7 +23,7 @@ void ProgressLine::update(double done, double total, const std::string& unit) {
   shown_ = true;
   const double pct = total > 0 ? 100.0 * done / total : 0.0;
   std::fprintf(stderr, "\r%s %5.1f%%  %.1f / %.1f %s ", label_.c_str(), pct, done, total,
-               unit.c_str());
+               unit);
   std::fflush(stderr);
 }
 

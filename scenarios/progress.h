@@ -12,7 +12,7 @@ class ProgressLine {
   ProgressLine(std::string label, bool enabled);
   ~ProgressLine();
   /// Cheap to call often: looks at the clock only every 4096 calls.
-  void update(double done, double total, const std::string& unit);
+  void update(double done, double total, const char* unit);
   /// Clears the line.
   void finish();
 
