@@ -10,7 +10,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
-#include <random>
+
+#include "engine/mersenne_twister.h"
 
 namespace quadsim {
 
@@ -89,15 +90,16 @@ inline Eigen::RowVector2d secondOrderOutput() {
   return Eigen::RowVector2d(0.5, 0.5 * 1.7320508075688772);
 }
 
-/// Unit normal deviates from a std::mt19937_64 by Box-Muller, written out so the sequence
-/// does not depend on the standard library's normal_distribution.
+/// Unit normal deviates from std::mt19937_64's sequence (MersenneTwister64) by Box-Muller,
+/// written out so the sequence does not depend on the standard library's
+/// normal_distribution.
 class UnitNormalSource {
  public:
   explicit UnitNormalSource(uint64_t seed) : engine_(seed) {}
   double next();
 
  private:
-  std::mt19937_64 engine_;
+  MersenneTwister64 engine_;
   double spare_ = 0;
   bool has_spare_ = false;
 };

@@ -7,9 +7,10 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
-#include <random>
 #include <string>
 #include <string_view>
+
+#include "engine/mersenne_twister.h"
 
 namespace quadsim {
 
@@ -23,9 +24,9 @@ uint64_t splitmix64(uint64_t x);
 uint64_t componentSeed(uint64_t scenario_seed, std::string_view name);
 
 /// A component's own random stream. Normal deviates come from a ziggurat (noise.cc) over
-/// std::mt19937_64 (whose output the standard fixes), not from std::normal_distribution
-/// (whose algorithm is left to the library), so a stream is the same with any standard
-/// library.
+/// the 64-bit Mersenne Twister (MersenneTwister64: std::mt19937_64's output, which the
+/// standard fixes, with a faster refill), not from std::normal_distribution (whose algorithm
+/// is left to the library), so a stream is the same with any standard library.
 class NoiseSource {
  public:
   NoiseSource(uint64_t scenario_seed, std::string name);
@@ -64,7 +65,7 @@ class NoiseSource {
 
   std::string name_;
   uint64_t seed_;
-  std::mt19937_64 engine_;
+  MersenneTwister64 engine_;
   const ZigguratTables* zig_;  // built once per process, read on every draw
 };
 

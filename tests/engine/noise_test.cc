@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,22 @@ TEST(NoiseSeed, HashesAreStable) {
   // SplitMix64 of 0: first output of the reference generator seeded with 0.
   EXPECT_EQ(splitmix64(0), 0xe220a8397b1dcdafULL);
   EXPECT_EQ(componentSeed(7, "imu.gyro"), splitmix64(7 ^ fnv1a64("imu.gyro")));
+}
+
+TEST(MersenneTwister64, IsStdMt19937_64OutputForOutput) {
+  // The standard's own check of the engine ([rand.predef]): the 10000th output of a
+  // default-constructed mt19937_64 is 9981545732273789042.
+  MersenneTwister64 d;
+  for (int i = 1; i < 10000; ++i) d();
+  EXPECT_EQ(d(), 9981545732273789042ULL);
+  // And the library's engine, draw for draw, over several refills, for seeds of the kind
+  // componentSeed gives (full 64-bit) and small ones.
+  for (const uint64_t seed : {uint64_t{0}, uint64_t{1}, uint64_t{5489}, componentSeed(42, "imu.gyro"),
+                              ~uint64_t{0}}) {
+    MersenneTwister64 ours(seed);
+    std::mt19937_64 reference(seed);
+    for (int i = 0; i < 3000; ++i) ASSERT_EQ(ours(), reference()) << "seed " << seed << ", draw " << i;
+  }
 }
 
 TEST(NoiseSource, SameSeedAndNameGiveTheSameStream) {
