@@ -1,5 +1,6 @@
 #include "engine/output_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -69,65 +70,87 @@ char* writeDigits(unsigned long long v, char* end) {
   return p;
 }
 
-// v split at 10^D: the integer part, and the fraction as exactly D digits in 32 bits.
+// Number of decimal digits of v (at least one).
+int digitCount(unsigned long long v) {
+  int n = 1;
+  for (; v >= 100; v /= 100) n += 2;
+  return n + (v >= 10 ? 1 : 0);
+}
+
+// v / 10^D with D digits after the point, after an optional separator and sign, written
+// forward at `out` (its length is known first, so the digits go straight to their place
+// from the end); returns the length. The fraction is split off by a division by the
+// constant 10^D (a multiply) and printed in 32 bits: no division by a variable power of
+// ten and no moving of digits.
 template <unsigned D>
-char* writeSplit(unsigned long long v, char* end) {
+size_t writeNumber(unsigned long long v, bool negative, bool comma, char* out) {
   constexpr unsigned long long kScale = [] {
     unsigned long long x = 1;
     for (unsigned i = 0; i < D; ++i) x *= 10;
     return x;
   }();
-  const unsigned long long whole = v / kScale;  // a division by a constant: a multiply
+  const unsigned long long whole = v / kScale;
   auto frac = static_cast<uint32_t>(v - whole * kScale);
-  char* p = end;
-  for (unsigned d = 0; d + 2 <= D; d += 2) {
-    const uint32_t q = frac / 100;
-    const uint32_t pair = frac - q * 100;
-    frac = q;
-    *--p = kPairs[2 * pair + 1];
-    *--p = kPairs[2 * pair];
+  const size_t n = (comma ? 1 : 0) + (negative ? 1 : 0) + static_cast<size_t>(digitCount(whole)) +
+                   (D > 0 ? D + 1 : 0);
+  char* p = out + n;
+  if constexpr (D > 0) {
+    for (unsigned d = 0; d + 2 <= D; d += 2) {
+      const uint32_t q = frac / 100;
+      const uint32_t pair = frac - q * 100;
+      frac = q;
+      *--p = kPairs[2 * pair + 1];
+      *--p = kPairs[2 * pair];
+    }
+    if constexpr (D % 2 == 1) *--p = static_cast<char>('0' + frac);
+    *--p = '.';
   }
-  if constexpr (D % 2 == 1) *--p = static_cast<char>('0' + frac);
-  *--p = '.';
-  return writeDigits(whole, p);
+  p = writeDigits(whole, p);
+  if (negative) *--p = '-';
+  if (comma) *--p = ',';
+  return n;
 }
 
-// Writes v / 10^decimals with `decimals` (0..9) digits after the point, ending just before
-// `end`: no division by a variable power of ten and no moving of digits.
-char* writeFixed(unsigned long long v, int decimals, char* end) {
+size_t writeFixed(unsigned long long v, int decimals, bool negative, bool comma, char* out) {
   switch (decimals) {
-    case 1: return writeSplit<1>(v, end);
-    case 2: return writeSplit<2>(v, end);
-    case 3: return writeSplit<3>(v, end);
-    case 4: return writeSplit<4>(v, end);
-    case 5: return writeSplit<5>(v, end);
-    case 6: return writeSplit<6>(v, end);
-    case 7: return writeSplit<7>(v, end);
-    case 8: return writeSplit<8>(v, end);
-    case 9: return writeSplit<9>(v, end);
-    default: return writeDigits(v, end);
+    case 1: return writeNumber<1>(v, negative, comma, out);
+    case 2: return writeNumber<2>(v, negative, comma, out);
+    case 3: return writeNumber<3>(v, negative, comma, out);
+    case 4: return writeNumber<4>(v, negative, comma, out);
+    case 5: return writeNumber<5>(v, negative, comma, out);
+    case 6: return writeNumber<6>(v, negative, comma, out);
+    case 7: return writeNumber<7>(v, negative, comma, out);
+    case 8: return writeNumber<8>(v, negative, comma, out);
+    case 9: return writeNumber<9>(v, negative, comma, out);
+    default: return writeNumber<0>(v, negative, comma, out);
   }
 }
 
 }  // namespace
 
+void CsvRow::grow(size_t n) { text_.resize(std::max(2 * text_.size(), len_ + n + 512)); }
+
+void CsvRow::append(std::string_view s) {
+  std::memcpy(room(s.size()), s.data(), s.size());
+  len_ += s.size();
+}
+
 void CsvRow::separator() {
-  if (!text_.empty()) text_ += ',';
+  if (len_ > 0) append(",");
 }
 
 CsvRow& CsvRow::add(double value, int decimals) {
   if (!std::isfinite(value)) {
     separator();
-    text_ += std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf");
+    append(std::isnan(value) ? "nan" : (value > 0 ? "inf" : "-inf"));
     return *this;
   }
   static constexpr double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
   const double scaled = decimals >= 0 && decimals <= 9 ? value * kPow10[decimals] : 1e300;
-  char buf[64];
   if (std::abs(scaled) < 9e15) {
     // Fast path: the value rounded to an integer count of 10^-decimals, printed as its
-    // integer and fraction digits in one local buffer (several times cheaper than to_chars
-    // with a precision). Zero, and values rounding to it, print unsigned.
+    // integer and fraction digits straight into the row (several times cheaper than
+    // to_chars with a precision). Zero, and values rounding to it, print unsigned.
     // Rounded half away from zero, as llround, inline (scaled - trunc(scaled) is exact).
     long long units = static_cast<long long>(scaled);
     const double frac = scaled - static_cast<double>(units);
@@ -138,40 +161,38 @@ CsvRow& CsvRow::add(double value, int decimals) {
     }
     const unsigned long long mag = units < 0 ? 0ULL - static_cast<unsigned long long>(units)
                                              : static_cast<unsigned long long>(units);
-    char* end = buf + sizeof buf;
-    char* p = writeFixed(mag, decimals, end);
-    if (units < 0) *--p = '-';
-    if (!text_.empty()) *--p = ',';  // the separator goes in with the number: one append
-    text_.append(p, static_cast<size_t>(end - p));
+    // At most a separator, a sign, 16 digits and a point.
+    len_ += writeFixed(mag, decimals, units < 0, len_ > 0, room(24));
     return *this;
   }
   separator();
+  char buf[64];
   auto res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::fixed, decimals);
   if (res.ec != std::errc()) {
     res = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::scientific, decimals);
   }
-  text_.append(buf, res.ptr - buf);
+  append(std::string_view(buf, static_cast<size_t>(res.ptr - buf)));
   return *this;
 }
 
 CsvRow& CsvRow::add(std::string_view field) {
   separator();
   if (field.find_first_of(",\"\n") == std::string_view::npos) {
-    text_ += field;
+    append(field);
     return *this;
   }
-  text_ += '"';
+  append("\"");
   for (char c : field) {
-    if (c == '"') text_ += '"';
-    text_ += c;
+    if (c == '"') append("\"");
+    append(std::string_view(&c, 1));
   }
-  text_ += '"';
+  append("\"");
   return *this;
 }
 
-const std::string& CsvRow::finish() {
-  text_ += '\n';
-  return text_;
+std::string_view CsvRow::finish() {
+  append("\n");
+  return {text_.data(), len_};
 }
 
 }  // namespace quadsim

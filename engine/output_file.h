@@ -31,15 +31,23 @@ class OutputFile {
 /// Builds CSV rows with a fixed number of decimals (locale-free, deterministic).
 class CsvRow {
  public:
-  void clear() { text_.clear(); }
+  void clear() { len_ = 0; }
   CsvRow& add(double value, int decimals = 6);
   CsvRow& add(std::string_view field);  // quoted when it holds a comma, quote or newline
-  /// The row with its newline.
-  const std::string& finish();
+  /// The row with its newline; valid until the row changes.
+  std::string_view finish();
 
  private:
+  // Where the next n characters go (grows the storage when they would not fit).
+  char* room(size_t n) {
+    if (len_ + n > text_.size()) grow(n);
+    return text_.data() + len_;
+  }
+  void grow(size_t n);
+  void append(std::string_view s);
   void separator();
-  std::string text_;
+  std::string text_;  // storage: the row is its first len_ characters
+  size_t len_ = 0;
 };
 
 }  // namespace quadsim

@@ -22,7 +22,7 @@ std::string reference(double v, int decimals) {
 
 std::string printed(double v, int decimals) {
   CsvRow row;
-  std::string s = row.add(v, decimals).finish();
+  std::string s(row.add(v, decimals).finish());
   s.pop_back();  // the newline
   return s;
 }
@@ -66,6 +66,22 @@ TEST(CsvRow, EdgeValues) {
   EXPECT_EQ(printed(-INFINITY, 3), "-inf");
   CsvRow row;
   EXPECT_EQ(row.add(1.5, 1).add("a,b").add(2.0, 0).finish(), "1.5,\"a,b\",2\n");
+  row.clear();
+  EXPECT_EQ(row.add("say \"hi\"").add(-3.25, 2).finish(), "\"say \"\"hi\"\"\",-3.25\n");
+}
+
+TEST(CsvRow, LongRowsGrowAndClearStartsAfresh) {
+  // Far past the first storage: every field arrives, in order, and clear() empties the row.
+  CsvRow row;
+  std::string expected;
+  for (int i = 0; i < 2000; ++i) {
+    row.add(i * 0.5 - 300, 3).add(std::string(i % 7, 'x'));
+    if (i > 0) expected += ',';
+    expected.append(reference(i * 0.5 - 300, 3)).append(",").append(std::string(i % 7, 'x'));
+  }
+  EXPECT_EQ(row.finish(), expected + "\n");
+  row.clear();
+  EXPECT_EQ(row.add(1.0, 1).finish(), "1.0\n");
 }
 
 }  // namespace
