@@ -90,7 +90,9 @@ void Estimator::updateImu(const ImuSample& imu) {
   }
 
   // Attitude, aided by the position filter's acceleration error once it has a fix.
-  const Eigen::Vector3d v_B = attitude_.q_WB().conjugate() * estimate().v_WB_W;
+  const Eigen::Vector2d v_xy = position_.v_xy();
+  const Eigen::Vector3d v_B =
+      attitude_.q_WB().conjugate() * Eigen::Vector3d(v_xy.x(), v_xy.y(), altitude_.vz_mps());
   Eigen::Vector3d phi_W = Eigen::Vector3d::Zero();
   if (dt > 0) {
     Eigen::Vector3d a_err_W(0, 0, 0);
