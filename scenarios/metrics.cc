@@ -168,13 +168,17 @@ double computeMetric(const std::string& name, const FlightRecord& r, const Windo
     const auto c = static_cast<size_t>(ch);
     double sum = 0, sum2 = 0;
     size_t n = 0;
-    forSamples(r, w, prefix == "mean_cmd", [&](const MetricSample& s) {
-      if (c >= s.cmd.size()) return;
-      const double v = prefix == "mean_cmd" ? s.cmd[c] : s.omega_radps[c];
+    const std::vector<double>& values = prefix == "mean_cmd" ? r.cmd : r.omega_radps;
+    for (size_t i = 0; i < r.samples.size() && c < r.channels; ++i) {
+      const MetricSample& s = r.samples[i];
+      if (!inWindow(s.t_s, w) || (prefix == "mean_cmd" && !s.flying)) continue;
+      const size_t k = i * r.channels + c;
+      if (k >= values.size()) break;
+      const double v = values[k];
       sum += v;
       sum2 += v * v;
       ++n;
-    });
+    }
     if (n == 0) return kNaN;
     const double mean = sum / static_cast<double>(n);
     if (prefix != "std_omega") return mean;

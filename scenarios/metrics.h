@@ -19,7 +19,6 @@ struct MetricSample {
   Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
   double tilt_rad = 0;     // angle between body z and world z
-  bool flying = false;     // armed with a position or attitude set point
   Eigen::Vector3d sp_p_W = Eigen::Vector3d::Zero();
   double sp_yaw_rad = 0;
   // The roll and pitch the controller's inner loops were asked for (its attitude target, or
@@ -27,12 +26,13 @@ struct MetricSample {
   double target_roll_rad = 0, target_pitch_rad = 0;
   double yaw_rate_radps = 0;                           // true body rate r
   Eigen::Vector3d accel_B_mps2 = Eigen::Vector3d::Zero();  // IMU sample as the estimator saw it
-  bool has_estimate = false;
   Eigen::Vector3d est_p_WB = Eigen::Vector3d::Zero();
   double est_attitude_error_rad = 0;                   // angle between estimate and truth
   int gps_fixes_dropped = 0;  // GPS fixes the estimator has dropped so far (too old to replay)
-  std::vector<double> cmd;                             // throttle commanded per channel
-  std::vector<double> omega_radps;                     // rotor speed per channel
+  bool flying = false;        // armed with a position or attitude set point
+  bool has_estimate = false;
+  // (The small fields last, together: no padding between the doubles. Per-channel throttle
+  // and rotor speed are in FlightRecord, flat, with no allocation per sample.)
 };
 
 struct Touchdown {
@@ -58,6 +58,11 @@ struct CrashRecord {
 /// Everything recorded during a run that metrics are computed from.
 struct FlightRecord {
   std::vector<MetricSample> samples;
+  // Per channel of each sample, in sample order: channels values per sample (sample i,
+  // channel c at i * channels + c).
+  size_t channels = 0;
+  std::vector<double> cmd;          // throttle commanded
+  std::vector<double> omega_radps;  // rotor speed
   std::vector<Touchdown> touchdowns;
   std::vector<AltitudeStep> steps;
   std::optional<CrashRecord> crash;

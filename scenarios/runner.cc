@@ -237,6 +237,9 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   Commander commander(event);
   FlightRecord record;
   record.samples.reserve(static_cast<size_t>(sc.totalTicks() / per_metric + 2));
+  record.channels = vehicle.rotorCount();
+  record.cmd.reserve(record.samples.capacity() * record.channels);
+  record.omega_radps.reserve(record.samples.capacity() * record.channels);
   RunReport report;
 
   const int64_t total = sc.totalTicks();
@@ -437,9 +440,10 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       m.est_p_WB = estimate.p_WB;
       m.est_attitude_error_rad = estimate.q_WB.angularDistance(truth.q_WB);
       if (estimator) m.gps_fixes_dropped = estimator->position().droppedSamples();
-      m.cmd = commands;
-      m.omega_radps.resize(vehicle.rotorCount());
-      for (size_t i = 0; i < vehicle.rotorCount(); ++i) m.omega_radps[i] = vehicle.rotor(i).state().omega_radps;
+      for (size_t i = 0; i < record.channels; ++i) {
+        record.cmd.push_back(i < commands.size() ? commands[i] : std::numeric_limits<double>::quiet_NaN());
+        record.omega_radps.push_back(vehicle.rotor(i).state().omega_radps);
+      }
       if (const auto q = controller ? controller->attitudeTarget() : std::nullopt) {
         const Eigen::Vector3d target = eulerFromQuat(*q);
         m.target_roll_rad = target[0];

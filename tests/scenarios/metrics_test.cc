@@ -355,6 +355,24 @@ TEST(ExpectMessage, EqualsOnABoolean) {
   EXPECT_EQ(out[0].message, "crashed over [0.6, 1] s = false, equals false");
 }
 
+TEST(Metrics, PerRotorMeansAndSpreadReadTheirChannel) {
+  // GIVEN three samples of a two-rotor record, the first one on the ground (not flying),
+  // with throttle and speed per channel stored flat in sample order
+  FlightRecord r;
+  r.channels = 2;
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  r.samples = {sampleAt(0, o, o, false), sampleAt(1, o, o), sampleAt(2, o, o)};
+  r.cmd = {0.0, 0.0, 0.4, 0.5, 0.6, 0.7};
+  r.omega_radps = {100, 200, 300, 400, 500, 600};
+  // THEN mean_cmd counts flying samples only, the speeds count every sample
+  EXPECT_DOUBLE_EQ(computeMetric("mean_cmd1", r, std::nullopt), 0.6);
+  EXPECT_DOUBLE_EQ(computeMetric("mean_omega0_radps", r, std::nullopt), 300);
+  EXPECT_NEAR(computeMetric("std_omega1_radps", r, std::nullopt), std::sqrt(80000.0 / 3), 1e-9);
+  EXPECT_DOUBLE_EQ(computeMetric("mean_omega1_radps", r, Window{{1.5, 2.5}}), 600);
+  // AND a channel the vehicle does not have has no value
+  EXPECT_TRUE(std::isnan(computeMetric("mean_cmd2", r, std::nullopt)));
+}
+
 TEST(ExpectMessage, Within) {
   const FlightRecord r = twoAltitudes();
   Expectation below_lo = expectation("final_altitude_m", Expectation::Op::kWithin, 0, "within [0.5, 1]");
