@@ -37,11 +37,13 @@ Barometer::Barometer(const BarometerConfig& config, const SensorContext& context
       home_alt_m_(context.home.alt_m),
       noise_(processConfig(config, static_cast<double>(period_ticks_) * physics_dt_s_),
              static_cast<double>(period_ticks_) * physics_dt_s_, context.scenario_seed,
-             std::string(context.name_prefix).append("baro")) {}
+             std::string(context.name_prefix).append("baro"))  {
+  sample_due_ = TickPeriod(period_ticks_);
+}
 
 void Barometer::update(int64_t tick, const BodyState& truth, BaroSample* sample) {
   sample->fresh = false;
-  if (tick % period_ticks_ != 0) return;
+  if (!sample_due_.due(tick)) return;
   const double h_m = home_alt_m_ + truth.p_WB.z();
   const double t_s = static_cast<double>(tick) * physics_dt_s_;  // STYLE.md 8: from the tick
   sample->tick = tick;

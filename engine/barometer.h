@@ -7,6 +7,7 @@
 #include "engine/body_state.h"
 #include "engine/noise.h"
 #include "engine/sensor_context.h"
+#include "engine/tick_period.h"
 
 namespace quadsim {
 
@@ -58,6 +59,7 @@ class Barometer {
  private:
   BarometerConfig config_;
   int64_t period_ticks_;
+  TickPeriod sample_due_{1};  // period_ticks_, set in the constructor
   double physics_dt_s_;
   double home_alt_m_;
   NoiseProcess1 noise_;

@@ -43,7 +43,9 @@ Gps::Gps(const GpsConfig& config, const SensorContext& context)
       vel_noise_({config.vel_xy, config.vel_xy, config.vel_z},
                  static_cast<double>(period_ticks_) * context.dt_s(), context.scenario_seed,
                  std::string(context.name_prefix).append("gps.vel")),
-      history_(static_cast<size_t>(latency_ticks_ + 1)) {}
+      history_(static_cast<size_t>(latency_ticks_ + 1))  {
+  sample_due_ = TickPeriod(period_ticks_);
+}
 
 void Gps::update(int64_t tick, const BodyState& truth, GpsSample* sample) {
   QUADSIM_DEMAND(tick > last_tick_);
@@ -54,7 +56,7 @@ void Gps::update(int64_t tick, const BodyState& truth, GpsSample* sample) {
   slot(tick) = {tick, truth.p_WB, truth.v_WB_W};
 
   sample->fresh = false;
-  if (tick % period_ticks_ != 0) return;
+  if (!sample_due_.due(tick)) return;
   const int64_t measured = tick - latency_ticks_;
   if (measured < 0) return;
   const GpsHistoryEntry& past = slot(measured);

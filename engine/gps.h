@@ -12,6 +12,7 @@
 #include "engine/geodetic.h"
 #include "engine/noise.h"
 #include "engine/sensor_context.h"
+#include "engine/tick_period.h"
 
 namespace quadsim {
 
@@ -80,6 +81,7 @@ class Gps {
  private:
   GpsConfig config_;
   int64_t period_ticks_;
+  TickPeriod sample_due_{1};  // period_ticks_, set in the constructor
   int64_t latency_ticks_;
   LocalEnuFrame frame_;
   NoiseProcess3 pos_noise_;

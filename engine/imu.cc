@@ -25,7 +25,9 @@ Imu::Imu(const ImuConfig& config, const SensorContext& context)
       gyro_noise_(config.gyro, static_cast<double>(period_ticks_) * physics_dt_s_,
                   context.scenario_seed, std::string(context.name_prefix).append("imu.gyro")),
       accel_noise_(config.accel, static_cast<double>(period_ticks_) * physics_dt_s_,
-                   context.scenario_seed, std::string(context.name_prefix).append("imu.accel")) {}
+                   context.scenario_seed, std::string(context.name_prefix).append("imu.accel"))  {
+  sample_due_ = TickPeriod(period_ticks_);
+}
 
 void Imu::update(int64_t tick, const BodyState& truth, ImuSample* sample) {
   QUADSIM_DEMAND(tick > state_.previous_tick);
@@ -38,7 +40,7 @@ void Imu::update(int64_t tick, const BodyState& truth, ImuSample* sample) {
   state_.v_prev_W = truth.v_WB_W;
 
   sample->fresh = false;
-  if (tick % period_ticks_ != 0) return;
+  if (!sample_due_.due(tick)) return;
   sample->tick = tick;
   sample->fresh = true;
   sample->gyro_B_radps = gyro_noise_.corrupt(truth.w_WB_B);

@@ -11,6 +11,7 @@
 #include "engine/body_state.h"
 #include "engine/noise.h"
 #include "engine/sensor_context.h"
+#include "engine/tick_period.h"
 
 namespace quadsim {
 
@@ -62,6 +63,7 @@ class Imu {
  private:
   ImuConfig config_;
   int64_t period_ticks_;
+  TickPeriod sample_due_{1};  // period_ticks_, set in the constructor
   double physics_dt_s_;
   Eigen::Vector3d g_W_;
   NoiseProcess3 gyro_noise_;

@@ -29,11 +29,13 @@ Magnetometer::Magnetometer(const MagnetometerConfig& config, const SensorContext
       period_ticks_(samplePeriodTicks(context, config.rate_hz, "sensors.mag.rate_hz")),
       field_W_gauss_(earthField_W_gauss(config.field)),
       noise_(config.noise, static_cast<double>(period_ticks_) * context.dt_s(),
-             context.scenario_seed, std::string(context.name_prefix).append("mag")) {}
+             context.scenario_seed, std::string(context.name_prefix).append("mag"))  {
+  sample_due_ = TickPeriod(period_ticks_);
+}
 
 void Magnetometer::update(int64_t tick, const BodyState& truth, MagSample* sample) {
   sample->fresh = false;
-  if (tick % period_ticks_ != 0) return;
+  if (!sample_due_.due(tick)) return;
   sample->tick = tick;
   sample->fresh = true;
   sample->mag_B_gauss = noise_.corrupt(truth.q_WB.normalized().conjugate() * field_W_gauss_);

@@ -18,6 +18,7 @@
 #include "engine/body_state.h"
 #include "engine/noise.h"
 #include "engine/sensor_context.h"
+#include "engine/tick_period.h"
 
 namespace quadsim {
 
@@ -62,6 +63,7 @@ class Magnetometer {
  private:
   MagnetometerConfig config_;
   int64_t period_ticks_;
+  TickPeriod sample_due_{1};  // period_ticks_, set in the constructor
   Eigen::Vector3d field_W_gauss_;
   NoiseProcess3 noise_;
 };

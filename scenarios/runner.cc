@@ -16,6 +16,7 @@
 #include "engine/output_file.h"
 #include "engine/pd_controller.h"
 #include "engine/sensors.h"
+#include "engine/tick_period.h"
 #include "engine/wind.h"
 #include "faults/fault_set.h"
 #include "hil/external_controller.h"
@@ -244,6 +245,8 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
 
   const int64_t total = sc.totalTicks();
   const int64_t per_row = sc.ticksPerLogRow();
+  // What runs every so many ticks, asked each tick without a division (tick_period.h).
+  TickPeriod control_due(per_control), row_due(per_row), metric_due(per_metric), wind_due(per_wind);
   const double dt = world.dt_s();
   size_t next_timed = 0;
   std::vector<bool> fired(sc.timeline.size(), false);
@@ -353,7 +356,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     }
 
     // 4. Controller at its rate, on the estimate.
-    if (controller && k % per_control == 0) {
+    if (controller && control_due.due(k)) {
       // The flight software's motor-failure detection, on ESC speed telemetry.
       for (size_t i = 0; i < vehicle.rotorCount(); ++i) rotor_speeds[i] = vehicle.rotor(i).state().omega_radps;
       if (commander.armed()) {
@@ -391,7 +394,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     // 7. Log and metrics read the state of this tick.
     const Setpoint& sp = commander.setpoint();
     const bool flying = controller && commander.armed() && sp.mode != Setpoint::Mode::kIdle;
-    if (k % per_row == 0) {
+    if (row_due.due(k)) {
       if (diverged(truth)) {
         report.exit_code = 3;
         report.error = "state diverged at t = " + fmt(now_s) + " s";
@@ -424,7 +427,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       log.append(now_s, vehicle, row);
       if (snapshots) snapshots->addTrailPoint(truth.p_WB);
     }
-    if (k % per_metric == 0) {
+    if (metric_due.due(k)) {
       MetricSample m;
       m.t_s = now_s;
       m.p_WB = truth.p_WB;
@@ -460,7 +463,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
 
     // 5.-6. Motors, forces, one Bullet step.
     v_before = truth.v_WB_W;
-    if (has_wind && k % per_wind == 0)
+    if (has_wind && wind_due.due(k))
       vehicle.setAirVelocity(wind.velocity(k / per_wind, truth.p_WB, truth.v_WB_W));
     clock.lap(&phases.wind_s);
     world.step();

@@ -7,6 +7,7 @@ quadsim_add_test_suite(engine_tests
   world_test.cc
   rk4_crosscheck_test.cc
   noise_test.cc
+  tick_period_test.cc
   geodetic_test.cc
   sensors_test.cc
   wind_test.cc
