@@ -420,13 +420,14 @@ int renderVerb(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: quadsim render LOG.csv --vehicle NAME [options]\n\n"
       "Draws the flight in LOG.csv (a run's log) off-screen, one PNG frame per --every\n"
-      "seconds of simulated time: OUT/frame_00000.png, ... Rotor angles are integrated from\n"
-      "the logged rotor speeds. With --video FILE the frames are joined by ffmpeg, when it\n"
+      "seconds of simulated time: OUT/frame_00000.png, ... (frame_*.png files an earlier\n"
+      "render left in OUT are removed first). Rotor angles are integrated from the logged\n"
+      "rotor speeds. With --video FILE the frames are joined by ffmpeg, when it\n"
       "is installed (Debian package ffmpeg).\n"
       "\noptions");
   opts.add_options()("help,h", "show this help")(
       "vehicle", po::value<std::string>(), "the vehicle flown: a name from vehicles/ or a file (required)")(
-      "every", po::value<double>()->default_value(0.05), "seconds of flight between frames")(
+      "every", po::value<double>()->default_value(0.05, "0.05"), "seconds of flight between frames")(
       "camera", po::value<std::string>()->default_value("chase"), "chase, fixed, top or fpv")(
       "fov", po::value<double>(), "vertical field of view in degrees (default 60)")(
       "size", po::value<std::string>()->default_value("640x480"), "frame size WIDTHxHEIGHT")(
