@@ -264,16 +264,25 @@ int main() {
   quadsim::RunReport demo_report;
   // Interleaved with bare steps, so both see the same machine conditions.
   double demo_s = 1e300, bare_again = 1e300;
+  std::vector<double> pair_ratios;  // each run against the bare step measured just before it
   for (int i = 0; i < 5; ++i) {
-    bare_again = std::min(bare_again, bareBulletStep_s(false, 20000));
-    demo_s = std::min(demo_s, medianSeconds(1, [&] {
+    const double bare_i = bareBulletStep_s(false, 20000);
+    const double demo_i = medianSeconds(1, [&] {
       demo_report = quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, nullptr});
-    }));
+    });
+    bare_again = std::min(bare_again, bare_i);
+    demo_s = std::min(demo_s, demo_i);
+    pair_ratios.push_back(demo_i / static_cast<double>(demo_report.ticks) / bare_i);
   }
   const double bare_ref = std::min(bare_flight, bare_again);
   const double demo_tick = demo_s / static_cast<double>(demo_report.ticks);
   std::printf("closed-loop takeoff_hover_land, %.0f s  %7.3f us/tick  (%.2fx bare %.3f us, interleaved)  %.0fx real time\n",
               demo.duration_s, demo_tick * 1e6, demo_tick / bare_ref, bare_ref * 1e6, demo.duration_s / demo_s);
+  // The best-of figures above can pair a lucky bare window with an unlucky run; the
+  // pairs, each run with the bare step just before it, show how steady the ratio is.
+  std::sort(pair_ratios.begin(), pair_ratios.end());
+  std::printf("  run by run against the bare step before it: median %.2fx (%.2f to %.2f)\n",
+              pair_ratios[pair_ratios.size() / 2], pair_ratios.front(), pair_ratios.back());
   quadsim::PhaseTimes ph;
   quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, &ph});
   const double n = static_cast<double>(demo_report.ticks);
