@@ -187,9 +187,10 @@ int checkVerb(const std::vector<std::string>& args) {
 
 int listVerb(const std::vector<std::string>& args) {
   po::options_description opts(
-      "usage: quadsim list vehicles|scenarios\n\n"
-      "Lists the vehicles (by the name a scenario uses) or the scenario files shipped in\n"
-      "the data folder ($QUADSIM_DATA_DIR, default: the source tree).\n\noptions");
+      "usage: quadsim list vehicles|scenarios|campaigns\n\n"
+      "Lists the vehicles (by the name a scenario uses), the scenario files or the campaign\n"
+      "plans (scenarios/campaigns/, for quadsim campaign) shipped in the data folder\n"
+      "($QUADSIM_DATA_DIR, default: the source tree).\n\noptions");
   opts.add_options()("help,h", "show this help");
   const Parsed p = parseVerb(args, opts, "what", 1);
   if (p.help) return kExitOk;
@@ -207,17 +208,22 @@ int listVerb(const std::vector<std::string>& args) {
     }
     return kExitOk;
   }
-  if (what == "scenarios") {
+  if (what == "scenarios" || what == "campaigns") {
+    // Plans live in scenarios/campaigns/ and are not scenarios (as in the ctest suite).
     const fs::path root = fs::path(dataDir()) / "scenarios";
+    const fs::path plans = root / "campaigns";
     std::vector<std::string> files;
     std::error_code ec;
-    for (const auto& e : fs::recursive_directory_iterator(root, ec))
-      if (e.path().extension() == ".yaml") files.push_back(fs::relative(e.path(), dataDir()).string());
+    for (const auto& e : fs::recursive_directory_iterator(root, ec)) {
+      if (e.path().extension() != ".yaml") continue;
+      const bool is_plan = e.path().parent_path() == plans;
+      if (is_plan == (what == "campaigns")) files.push_back(fs::relative(e.path(), dataDir()).string());
+    }
     std::sort(files.begin(), files.end());
     for (const auto& f : files) std::printf("%s\n", f.c_str());
     return kExitOk;
   }
-  std::cerr << "quadsim list: expected vehicles or scenarios" << (what.empty() ? "" : ", got " + what)
+  std::cerr << "quadsim list: expected vehicles, scenarios or campaigns" << (what.empty() ? "" : ", got " + what)
             << "\n";
   return kExitBadInput;
 }

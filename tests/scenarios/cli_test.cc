@@ -275,16 +275,24 @@ TEST(CliList, VehiclesListsTheShippedFour) {
   EXPECT_FALSE(contains(r.out, "invalid")) << r.out;
 }
 
-TEST(CliList, ScenariosListsTheHop) {
+TEST(CliList, ScenariosListsTheHopAndNoCampaignPlan) {
   const Result r = quadsim({"list", "scenarios"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "scenarios/open_loop_hop.yaml\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "scenarios/faults/motor_off_crash.yaml\n")) << r.out;
+  EXPECT_FALSE(contains(r.out, "campaigns/")) << r.out;
+}
+
+TEST(CliList, CampaignsListsThePlansOnly) {
+  const Result r = quadsim({"list", "campaigns"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "scenarios/campaigns/motor_loss_sweep.yaml\n");
 }
 
 TEST(CliList, UnknownWhatExitsTwo) {
   const Result r = quadsim({"list", "planes"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(firstLine(r.err), "quadsim list: expected vehicles or scenarios, got planes");
+  EXPECT_EQ(firstLine(r.err), "quadsim list: expected vehicles, scenarios or campaigns, got planes");
   EXPECT_EQ(quadsim({"list"}).exit_code, 2);
 }
 
