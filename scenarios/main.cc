@@ -468,6 +468,9 @@ int renderVerb(const std::vector<std::string>& args) {
   if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
       lo.height < 16 || lo.width > 4096 || lo.height > 4096)
     throw InputError("--size", 0, "", "expected WIDTHxHEIGHT within 16..4096, got \"" + size + "\"");
+  // The video is yuv420p (what players take), whose chroma is sampled on 2x2 pixels.
+  if (p.vm.count("video") && (lo.width % 2 != 0 || lo.height % 2 != 0))
+    throw InputError("--size", 0, "", "--video needs an even width and height (yuv420p), got \"" + size + "\"");
   lo.msaa_samples = p.vm["msaa"].as<int>();
   if (lo.msaa_samples < 0 || lo.msaa_samples > 16)
     throw InputError("--msaa", 0, "", "expected 0..16 samples");

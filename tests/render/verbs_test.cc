@@ -60,6 +60,11 @@ TEST(RenderVerb, BadArgumentsAreExitTwo) {
   const test::Result camera = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--camera", "orbit"});
   EXPECT_EQ(camera.exit_code, 2);
   EXPECT_EQ(camera.err, "--camera: unknown camera \"orbit\" (available: chase, fixed, top, fpv)\n");
+  const test::Result odd = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--size", "641x480",
+                                    "--video", dir.str("f.mp4")});
+  EXPECT_EQ(odd.exit_code, 2);
+  EXPECT_EQ(odd.err, "--size: --video needs an even width and height (yuv420p), got \"641x480\"\n");
+  EXPECT_FALSE(fs::exists(dir.path() / "run" / "frames"));  // refused before any frame is drawn
   const test::Result hexa = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "hexa"});
   EXPECT_EQ(hexa.exit_code, 2);
   EXPECT_EQ(hexa.err, dir.str("run/log.csv") + ":1: omega4_radps: column missing (is this a quadsim log.csv?)\n");
