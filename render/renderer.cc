@@ -237,8 +237,7 @@ Eigen::Vector3d Renderer::sunDirection() { return Eigen::Vector3d(0.30, 0.20, -1
 Renderer::Renderer(const Model& model, int width, int height, int msaa_samples)
     : model_(model),
       context_(std::make_unique<OsMesaContext>(width, height)),
-      gl_(std::make_unique<Gl>()),
-      text_(std::make_unique<TextOverlay>()) {
+      gl_(std::make_unique<Gl>()) {
   Gl& g = *gl_;
   g.sky = program(kSkyVs, kSkyFs, "sky");
   g.ground = program(kGroundVs, kGroundFs, "ground");
@@ -434,6 +433,8 @@ Image Renderer::render(const FrameState& state, const CameraConfig& camera, int 
                   radToDeg(rpy[1]), radToDeg(rpy[2]));
     std::vector<TextOverlay::Line> lines = {{l1}, {l2}};
     for (const std::string& f : state.active_faults) lines.push_back({"FAULT " + f, {255, 90, 70}});
+    // The font is loaded at the first overlay: frames without text need no font installed.
+    if (!text_) text_ = std::make_unique<TextOverlay>();
     text_->draw(lines, std::max(10, height / 32), &image);
   }
   return image;
