@@ -237,14 +237,12 @@ int main() {
   const quadsim::VehicleConfig iris = quadsim::loadVehicleFile(src + "/vehicles/iris.yaml");
 
   std::printf("quadsim bench (physics 1 kHz, double precision; best of 5)\n\n");
-  const double bare_flight = bareBulletStep_s(false, 60000);
+  // Measured first, printed after: every ratio is taken against the best bare step of the
+  // run, which includes the ones interleaved with the closed-loop runs below (the first
+  // measurement alone can catch a busy moment of the machine).
+  const double bare_first = bareBulletStep_s(false, 60000);
   const double bare_contact = bareBulletStep_s(true, 60000);
-  std::printf("bare Bullet step, box in flight        %7.3f us\n", bare_flight * 1e6);
-  std::printf("bare Bullet step, box resting on plane %7.3f us\n\n", bare_contact * 1e6);
-
   const double world1 = worldStep_s(iris, 1, 60000);
-  std::printf("quadsim World::step, 1 iris, no log    %7.3f us  (%.2fx bare)\n", world1 * 1e6,
-              world1 / bare_flight);
 
   const quadsim::ScenarioConfig sc = quadsim::loadScenario(scenario_file);
   quadsim::RunReport report;
@@ -252,8 +250,6 @@ int main() {
     report = quadsim::runScenario(sc, quadsim::RunOptions{out.string(), false, nullptr});
   });
   const double per_tick = run_s / static_cast<double>(report.ticks);
-  std::printf("open-loop iris run, 60 s, 100 Hz log   %7.3f us/tick  (%.2fx bare)  %.0fx real time\n",
-              per_tick * 1e6, per_tick / bare_flight, sc.duration_s / run_s);
 
   // The demo: closed loop on the estimator, sensors, light turbulence, logging.
   quadsim::ScenarioConfig demo = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml");
@@ -274,10 +270,17 @@ int main() {
     demo_s = std::min(demo_s, demo_i);
     pair_ratios.push_back(demo_i / static_cast<double>(demo_report.ticks) / bare_i);
   }
-  const double bare_ref = std::min(bare_flight, bare_again);
+  const double bare_ref = std::min(bare_first, bare_again);
   const double demo_tick = demo_s / static_cast<double>(demo_report.ticks);
-  std::printf("closed-loop takeoff_hover_land, %.0f s  %7.3f us/tick  (%.2fx bare %.3f us, interleaved)  %.0fx real time\n",
-              demo.duration_s, demo_tick * 1e6, demo_tick / bare_ref, bare_ref * 1e6, demo.duration_s / demo_s);
+
+  std::printf("bare Bullet step, box in flight        %7.3f us  (best of 6 measurements)\n", bare_ref * 1e6);
+  std::printf("bare Bullet step, box resting on plane %7.3f us\n\n", bare_contact * 1e6);
+  std::printf("quadsim World::step, 1 iris, no log    %7.3f us  (%.2fx bare)\n", world1 * 1e6,
+              world1 / bare_ref);
+  std::printf("open-loop iris run, 60 s, 100 Hz log   %7.3f us/tick  (%.2fx bare)  %.0fx real time\n",
+              per_tick * 1e6, per_tick / bare_ref, sc.duration_s / run_s);
+  std::printf("closed-loop takeoff_hover_land, %.0f s  %7.3f us/tick  (%.2fx bare, runs interleaved with it)  %.0fx real time\n",
+              demo.duration_s, demo_tick * 1e6, demo_tick / bare_ref, demo.duration_s / demo_s);
   // The best-of figures above can pair a lucky bare window with an unlucky run; the
   // pairs, each run with the bare step just before it, show how steady the ratio is.
   std::sort(pair_ratios.begin(), pair_ratios.end());
