@@ -33,13 +33,12 @@ AxisNoiseConfig processConfig(const BarometerConfig& c, double period_s) {
 Barometer::Barometer(const BarometerConfig& config, const SensorContext& context)
     : config_(validated(config, context)),
       period_ticks_(samplePeriodTicks(context, config.rate_hz, "sensors.baro.rate_hz")),
+      sample_due_(period_ticks_),
       physics_dt_s_(context.dt_s()),
       home_alt_m_(context.home.alt_m),
       noise_(processConfig(config, static_cast<double>(period_ticks_) * physics_dt_s_),
              static_cast<double>(period_ticks_) * physics_dt_s_, context.scenario_seed,
-             std::string(context.name_prefix).append("baro"))  {
-  sample_due_ = TickPeriod(period_ticks_);
-}
+             std::string(context.name_prefix).append("baro")) {}
 
 void Barometer::update(int64_t tick, const BodyState& truth, BaroSample* sample) {
   sample->fresh = false;

@@ -59,7 +59,7 @@ class Barometer {
  private:
   BarometerConfig config_;
   int64_t period_ticks_;
-  TickPeriod sample_due_{1};  // period_ticks_, set in the constructor
+  TickPeriod sample_due_;  // every period_ticks_
   double physics_dt_s_;
   double home_alt_m_;
   NoiseProcess1 noise_;

@@ -35,6 +35,7 @@ const GpsConfig& validated(const GpsConfig& c, const SensorContext& ctx) {
 Gps::Gps(const GpsConfig& config, const SensorContext& context)
     : config_(validated(config, context)),
       period_ticks_(samplePeriodTicks(context, config.rate_hz, "sensors.gps.rate_hz")),
+      sample_due_(period_ticks_),
       latency_ticks_(static_cast<int64_t>(std::llround(config.latency_s * context.physics_rate_hz))),
       frame_(context.home),
       pos_noise_({config.pos_xy, config.pos_xy, config.pos_z},
@@ -43,9 +44,7 @@ Gps::Gps(const GpsConfig& config, const SensorContext& context)
       vel_noise_({config.vel_xy, config.vel_xy, config.vel_z},
                  static_cast<double>(period_ticks_) * context.dt_s(), context.scenario_seed,
                  std::string(context.name_prefix).append("gps.vel")),
-      history_(static_cast<size_t>(latency_ticks_ + 1))  {
-  sample_due_ = TickPeriod(period_ticks_);
-}
+      history_(static_cast<size_t>(latency_ticks_ + 1)) {}
 
 void Gps::update(int64_t tick, const BodyState& truth, GpsSample* sample) {
   QUADSIM_DEMAND(tick > last_tick_);

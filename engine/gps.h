@@ -81,7 +81,7 @@ class Gps {
  private:
   GpsConfig config_;
   int64_t period_ticks_;
-  TickPeriod sample_due_{1};  // period_ticks_, set in the constructor
+  TickPeriod sample_due_;  // every period_ticks_
   int64_t latency_ticks_;
   LocalEnuFrame frame_;
   NoiseProcess3 pos_noise_;

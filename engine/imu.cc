@@ -20,14 +20,13 @@ Eigen::Vector3d specificForce_B(const Eigen::Quaterniond& q_WB, const Eigen::Vec
 Imu::Imu(const ImuConfig& config, const SensorContext& context)
     : config_(validated(config, context)),
       period_ticks_(samplePeriodTicks(context, config.rate_hz, "sensors.imu.rate_hz")),
+      sample_due_(period_ticks_),
       physics_dt_s_(context.dt_s()),
       g_W_(0, 0, -context.gravity_mps2),
       gyro_noise_(config.gyro, static_cast<double>(period_ticks_) * physics_dt_s_,
                   context.scenario_seed, std::string(context.name_prefix).append("imu.gyro")),
       accel_noise_(config.accel, static_cast<double>(period_ticks_) * physics_dt_s_,
-                   context.scenario_seed, std::string(context.name_prefix).append("imu.accel"))  {
-  sample_due_ = TickPeriod(period_ticks_);
-}
+                   context.scenario_seed, std::string(context.name_prefix).append("imu.accel")) {}
 
 void Imu::update(int64_t tick, const BodyState& truth, ImuSample* sample) {
   QUADSIM_DEMAND(tick > state_.previous_tick);

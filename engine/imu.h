@@ -63,7 +63,7 @@ class Imu {
  private:
   ImuConfig config_;
   int64_t period_ticks_;
-  TickPeriod sample_due_{1};  // period_ticks_, set in the constructor
+  TickPeriod sample_due_;  // every period_ticks_
   double physics_dt_s_;
   Eigen::Vector3d g_W_;
   NoiseProcess3 gyro_noise_;

@@ -27,11 +27,10 @@ Eigen::Vector3d earthField_W_gauss(const MagneticFieldConfig& field) {
 Magnetometer::Magnetometer(const MagnetometerConfig& config, const SensorContext& context)
     : config_(validated(config, context)),
       period_ticks_(samplePeriodTicks(context, config.rate_hz, "sensors.mag.rate_hz")),
+      sample_due_(period_ticks_),
       field_W_gauss_(earthField_W_gauss(config.field)),
       noise_(config.noise, static_cast<double>(period_ticks_) * context.dt_s(),
-             context.scenario_seed, std::string(context.name_prefix).append("mag"))  {
-  sample_due_ = TickPeriod(period_ticks_);
-}
+             context.scenario_seed, std::string(context.name_prefix).append("mag")) {}
 
 void Magnetometer::update(int64_t tick, const BodyState& truth, MagSample* sample) {
   sample->fresh = false;

@@ -63,7 +63,7 @@ class Magnetometer {
  private:
   MagnetometerConfig config_;
   int64_t period_ticks_;
-  TickPeriod sample_due_{1};  // period_ticks_, set in the constructor
+  TickPeriod sample_due_;  // every period_ticks_
   Eigen::Vector3d field_W_gauss_;
   NoiseProcess3 noise_;
 };

@@ -13,7 +13,8 @@ class TickPeriod {
   /// period >= 1 (the callers' sample periods, already validated).
   explicit TickPeriod(int64_t period) : period_(period), next_(0) {}
 
-  /// tick % period == 0, for any sequence of ticks.
+  /// tick % period == 0, for any sequence of ticks below INT64_MAX - period (a tick count:
+  /// 2.9 million years at 100 kHz).
   bool due(int64_t tick) {
     if (tick == next_) {
       next_ += period_;

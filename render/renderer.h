@@ -37,7 +37,8 @@ struct RenderOptions {
 /// OSMesa context; nothing else in quadsim touches GL.
 class Renderer {
  public:
-  /// Throws RuntimeFailure when no GL 3.3 context can be made or a shader fails.
+  /// Throws RuntimeFailure when no GL 3.3 context can be made or a shader fails. The overlay
+  /// font is loaded at the first frame with an overlay (render() throws then if it is missing).
   /// `msaa_samples` antialiasing samples per pixel (0 = none, at most what Mesa offers).
   Renderer(const Model& model, int width = 640, int height = 480, int msaa_samples = 4);
   ~Renderer();

@@ -38,7 +38,7 @@ const char* kUsage =
     "verbs:\n"
     "  run SCENARIO      fly a scenario headless; writes log.csv, events.csv, summary.json\n"
     "  check FILE...     validate scenario and vehicle files\n"
-    "  list WHAT         list shipped vehicles or scenarios\n"
+    "  list WHAT         list shipped vehicles, scenarios or campaign plans\n"
     "  campaign PLAN     run a matrix of scenarios x fault values x seeds in parallel\n"
     "  campaign merge DIR...  join the outputs of sharded campaign runs\n"
     "  replay LOG        play a recorded log.csv to FlightGear in real time\n"
@@ -211,12 +211,11 @@ int listVerb(const std::vector<std::string>& args) {
   if (what == "scenarios" || what == "campaigns") {
     // Plans live in scenarios/campaigns/ and are not scenarios (as in the ctest suite).
     const fs::path root = fs::path(dataDir()) / "scenarios";
-    const fs::path plans = root / "campaigns";
     std::vector<std::string> files;
     std::error_code ec;
     for (const auto& e : fs::recursive_directory_iterator(root, ec)) {
       if (e.path().extension() != ".yaml") continue;
-      const bool is_plan = e.path().parent_path() == plans;
+      const bool is_plan = *fs::relative(e.path(), root).begin() == "campaigns";  // as ctest
       if (is_plan == (what == "campaigns")) files.push_back(fs::relative(e.path(), dataDir()).string());
     }
     std::sort(files.begin(), files.end());

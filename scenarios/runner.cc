@@ -443,8 +443,9 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       m.est_p_WB = estimate.p_WB;
       m.est_attitude_error_rad = estimate.q_WB.angularDistance(truth.q_WB);
       if (estimator) m.gps_fixes_dropped = estimator->position().droppedSamples();
+      QUADSIM_DEMAND(commands.size() == record.channels);  // setMotorCommands demands it too
       for (size_t i = 0; i < record.channels; ++i) {
-        record.cmd.push_back(i < commands.size() ? commands[i] : std::numeric_limits<double>::quiet_NaN());
+        record.cmd.push_back(commands[i]);
         record.omega_radps.push_back(vehicle.rotor(i).state().omega_radps);
       }
       if (const auto q = controller ? controller->attitudeTarget() : std::nullopt) {
