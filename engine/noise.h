@@ -34,7 +34,8 @@ class NoiseSource {
   /// Uniform in [0, 1).
   double uniform();
   /// Standard normal N(0, 1). The ziggurat's common case (a draw inside its layer's
-  /// rectangle, about 98.8 % of draws) is inline here; the rest is normalSlow() in noise.cc.
+  /// rectangle: 97 % of the demo's draws) is inline here; the rest is normalSlow() in
+  /// noise.cc.
   double normal() {
     const uint64_t bits = engine_();
     const int i = static_cast<int>(bits & (kZigLayers - 1));             // bits 0..6
