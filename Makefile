@@ -20,7 +20,7 @@ build: configure
 
 # The main job: a scripted flight, outputs in runs/<scenario name>/.
 demo: build
-	$(BUILD)/scenarios/quadsim run $(DEMO)
+	$(BUILD)/app/quadsim run $(DEMO)
 
 # Every test: unit tests and every scenario file (release build), then the
 # unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer.

@@ -14,8 +14,8 @@
 #include <thread>
 #include <vector>
 
-#include "scenarios/runner.h"
-#include "scenarios/scenario.h"
+#include "app/runner.h"
+#include "app/scenario/scenario.h"
 
 extern char** environ;
 

@@ -20,13 +20,13 @@
 #include <string>
 #include <vector>
 
+#include "app/runner.h"
+#include "app/scenario/scenario.h"
 #include "bench/hil_bench.h"
-#include "engine/world.h"
+#include "engine/physics/world.h"
 #include "render/model.h"
 #include "render/png_writer.h"
 #include "render/renderer.h"
-#include "scenarios/runner.h"
-#include "scenarios/scenario.h"
 #include "vehicles/airframe_builder.h"
 #include "vehicles/vehicle_file.h"
 
@@ -152,7 +152,7 @@ void realtimeSection(const std::string& src, const fs::path& out) {
   // Without the demo's snapshots: the first one makes the GL context inside a tick
   // (~0.1-0.2 s, a hundred missed ticks), which would hide what the pacing does.
   std::erase_if(sc.timeline, [](const quadsim::TimelineEntry& e) {
-    return e.command.kind == quadsim::Command::Kind::kSnapshot;
+    return e.kind == quadsim::TimelineEntry::Kind::kSnapshot;
   });
   quadsim::RunOptions o{(out / "realtime").string(), false, nullptr};
   o.realtime.realtime = true;
@@ -255,7 +255,7 @@ int main() {
   quadsim::ScenarioConfig demo = quadsim::loadScenario(src + "/scenarios/takeoff_hover_land.yaml");
   // The tick cost without the demo's snapshots (rendering has its own section below).
   std::erase_if(demo.timeline, [](const quadsim::TimelineEntry& e) {
-    return e.command.kind == quadsim::Command::Kind::kSnapshot;
+    return e.kind == quadsim::TimelineEntry::Kind::kSnapshot;
   });
   quadsim::RunReport demo_report;
   // Interleaved with bare steps, so both see the same machine conditions.

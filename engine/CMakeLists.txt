@@ -1,36 +1,33 @@
-add_library(quadsim_engine
-  altitude_filter.cc
-  attitude_filter.cc
-  axis_kalman_filter.cc
-  barometer.cc
-  cascaded_controller.cc
-  config_node.cc
-  dryden.cc
-  errors.cc
-  estimator.cc
-  flight_log.cc
-  geodetic.cc
-  gps.cc
-  imu.cc
-  magnetometer.cc
-  mixer.cc
-  motor_failure_detector.cc
-  noise.cc
-  output_file.cc
-  pd_controller.cc
-  position_filter.cc
-  rotor.cc
-  sensor_context.cc
-  sensors.cc
-  vehicle.cc
-  wind.cc
-  world.cc
-)
-target_include_directories(quadsim_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(quadsim_engine
-  PUBLIC PkgConfig::BULLET Eigen3::Eigen yaml-cpp
-  PRIVATE quadsim_warnings)
-# Position-independent so the rendering plugin (render/CMakeLists.txt) can link the parts it
-# uses; no semantic interposition keeps the calls inside the engine as direct as without.
-set_target_properties(quadsim_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(quadsim_engine PRIVATE -fno-semantic-interposition)
+# The simulation core, one library per concern, dependencies pointing down (DESIGN.md §1):
+#   core <- physics <- sensors <- estimation <- control <- sim,  and  core <- config.
+# Each folder states what it links in its own CMakeLists.txt; tests/architecture checks that
+# no file includes a header of a layer above its own.
+
+# Every engine library is position-independent so the rendering plugin (render/CMakeLists.txt)
+# can link the parts it uses; no semantic interposition keeps calls inside the engine direct.
+function(quadsim_engine_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  if(ARG_SOURCES)
+    add_library(${name} ${ARG_SOURCES})
+    target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE} quadsim_warnings)
+    set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${name} PRIVATE -fno-semantic-interposition)
+  else()
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARG_PUBLIC})
+  endif()
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(config)
+add_subdirectory(physics)
+add_subdirectory(sensors)
+add_subdirectory(estimation)
+add_subdirectory(control)
+add_subdirectory(sim)
+
+# All of the engine, for programs and tests that use every layer.
+add_library(quadsim_engine INTERFACE)
+target_link_libraries(quadsim_engine INTERFACE quadsim_sim quadsim_config)

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "engine/barometer.h"
-#include "engine/errors.h"
+#include "engine/core/errors.h"
+#include "engine/sensors/barometer.h"
 
 namespace quadsim {
 namespace {
@@ -37,8 +37,9 @@ int64_t ticksOf(double s, double dt_s, int64_t at_least) {
 }  // namespace
 
 FaultSet::FaultSet(const VehicleConfig& vehicle, uint64_t seed, double dt_s,
-                   std::optional<GeodeticPoint> home)
+                   std::optional<GeodeticPoint> home, SensorsConfig sensors)
     : vehicle_(vehicle),
+      sensors_(std::move(sensors)),
       seed_(seed),
       dt_s_(dt_s),
       last_command_(vehicle.rotors.size(), 0.0),
@@ -307,7 +308,7 @@ void FaultSet::process(int64_t tick, const SensorFaults& f, SampleDelayLine<Samp
 }
 
 void FaultSet::corruptSensors(int64_t tick, SensorSamples* s) {
-  const SensorsConfig& cfg = vehicle_.sensors;
+  const SensorsConfig& cfg = sensors_;
 
   const SensorFaults imu = activeOn(SensorId::kImu, tick);
   process(tick, imu, &imu_line_, &delivered_.imu, &s->imu, [&](ImuSample* x) {

@@ -1,6 +1,6 @@
 // The runtime set of a scenario's faults (DESIGN.md §4): it holds every fault entry of the
 // timeline, switches them on and off by tick, and implements the engine's two hooks
-// (engine/fault_hooks.h), so faults act where the signal is produced (STYLE.md 6).
+// (engine/physics/motor_fault_hook.h, engine/sensors/sensor_fault_hook.h), so faults act where the signal is produced (STYLE.md 6).
 //
 // Use: declare() every fault of the scenario before the run (so flagNames() is complete
 // for the log header and delay buffers record from tick 0); per tick, activate()/clear()
@@ -15,10 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/fault_hooks.h"
-#include "engine/geodetic.h"
-#include "engine/noise.h"
-#include "engine/vehicle_config.h"
+#include "engine/core/geodetic.h"
+#include "engine/core/noise.h"
+#include "engine/physics/motor_fault_hook.h"
+#include "engine/physics/vehicle_config.h"
+#include "engine/sensors/sensor_fault_hook.h"
 #include "faults/fault_spec.h"
 #include "faults/link_fault.h"
 #include "faults/motor_fault.h"
@@ -54,9 +55,10 @@ class FaultSet : public MotorFaultHook, public SensorFaultHook {
   /// `seed` is the scenario seed; each fault's noise stream is "fault.<name>" with name its
   /// id or its automatic name (see flagNames). `home`: origin of the local ENU frame GPS
   /// faults work in; by default the first GPS fix seen (the same to 1e-4 rad of axis
-  /// direction within kilometres of home).
+  /// direction within kilometres of home). `sensors`: the figures of the simulated sensors,
+  /// whose own noise sets the size of a noise fault given as a multiple of it.
   FaultSet(const VehicleConfig& vehicle, uint64_t seed, double dt_s,
-           std::optional<GeodeticPoint> home = std::nullopt);
+           std::optional<GeodeticPoint> home = std::nullopt, SensorsConfig sensors = {});
 
   /// Adds a fault entry (one per timeline fault); returns its index. Flag columns and
   /// noise streams are assigned in declaration order.
@@ -148,6 +150,7 @@ class FaultSet : public MotorFaultHook, public SensorFaultHook {
                               const Eigen::Vector3d& v, const Eigen::Vector3d& own_sigma);
 
   VehicleConfig vehicle_;
+  SensorsConfig sensors_;
   uint64_t seed_;
   double dt_s_;
   std::optional<LocalEnuFrame> gps_frame_;

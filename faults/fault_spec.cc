@@ -3,7 +3,7 @@
 #include <sstream>
 #include <vector>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 namespace quadsim {
 namespace {

@@ -26,8 +26,8 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/config_node.h"
-#include "engine/vehicle_config.h"
+#include "engine/config/config_node.h"
+#include "engine/physics/vehicle_config.h"
 
 namespace quadsim {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/noise.h"
+#include "engine/core/noise.h"
 
 namespace quadsim {
 

@@ -5,8 +5,8 @@
 
 #include <cstdint>
 
-#include "engine/fault_hooks.h"
-#include "engine/vehicle_config.h"
+#include "engine/physics/motor_fault_hook.h"
+#include "engine/physics/vehicle_config.h"
 #include "faults/fault_spec.h"
 
 namespace quadsim {

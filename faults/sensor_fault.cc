@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/barometer.h"
-#include "engine/noise.h"
+#include "engine/core/noise.h"
+#include "engine/sensors/barometer.h"
 
 namespace quadsim {
 

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/sensors.h"
+#include "engine/sensors/sensors.h"
 #include "faults/fault_spec.h"
 
 namespace quadsim {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "engine/euler.h"
+#include "engine/core/euler.h"
 
 namespace quadsim {
 namespace {
@@ -172,8 +172,10 @@ std::vector<uint8_t> FlightComputer::answerRaw(const float state[9], uint32_t se
 
   // The scenario's timeline, on this side: entries due by now, in file order.
   const auto tick = static_cast<int64_t>(std::llround(t_s * scenario_.world.rate_hz));
-  while (next_entry_ < scenario_.timeline.size() && scenario_.timeline[next_entry_].tick <= tick)
-    commander_.apply(scenario_.timeline[next_entry_++].command, est);
+  while (next_entry_ < scenario_.timeline.size() && scenario_.timeline[next_entry_].tick <= tick) {
+    const TimelineEntry& e = scenario_.timeline[next_entry_++];
+    if (e.kind == TimelineEntry::Kind::kCommand) commander_.apply(e.command, est);
+  }
   const double rest_z = scenario_.vehicle.collision.bottom_m();
   commander_.update(control_dt_s_, est, est.p_WB.z() < rest_z + 0.01);
 

@@ -15,12 +15,12 @@
 #include <string>
 #include <vector>
 
-#include "engine/cascaded_controller.h"
-#include "engine/estimator.h"
+#include "app/scenario/scenario.h"
+#include "engine/control/cascaded_controller.h"
+#include "engine/control/commander.h"
+#include "engine/estimation/estimator.h"
 #include "hil/link_config.h"
 #include "hil/quadsim_hil.h"
-#include "scenarios/commander.h"
-#include "scenarios/scenario.h"
 
 namespace quadsim {
 

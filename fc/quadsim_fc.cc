@@ -18,7 +18,7 @@
 #include <iostream>
 #include <memory>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 #include "fc/flight_computer.h"
 #include "hil/transport.h"
 

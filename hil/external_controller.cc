@@ -5,8 +5,8 @@
 #include <cstring>
 #include <sstream>
 
-#include "engine/errors.h"
-#include "engine/euler.h"
+#include "engine/core/errors.h"
+#include "engine/core/euler.h"
 #include "faults/fault_set.h"
 
 namespace quadsim {

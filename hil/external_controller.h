@@ -20,10 +20,10 @@
 #include <memory>
 #include <vector>
 
-#include "engine/body_state.h"
-#include "engine/controller.h"
-#include "engine/sensors.h"
-#include "engine/vehicle_config.h"
+#include "engine/control/controller.h"
+#include "engine/core/body_state.h"
+#include "engine/physics/vehicle_config.h"
+#include "engine/sensors/sensors.h"
 #include "hil/link_config.h"
 #include "hil/link_counters.h"
 #include "hil/quadsim_hil.h"

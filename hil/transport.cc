@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 #include "hil/quadsim_hil.h"
 
 namespace quadsim {

@@ -3,7 +3,7 @@
 #include <bit>
 #include <cstring>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 namespace quadsim {
 namespace {

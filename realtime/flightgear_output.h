@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "engine/geodetic.h"
+#include "engine/core/geodetic.h"
 #include "realtime/flightgear_state.h"
 #include "realtime/udp_sender.h"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/euler.h"
+#include "engine/core/euler.h"
 
 namespace quadsim {
 

@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-#include "engine/geodetic.h"
+#include "engine/core/geodetic.h"
 #include "realtime/fg_net_fdm.h"
 
 namespace quadsim {

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 namespace quadsim {
 namespace {

@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cmath>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 namespace quadsim {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 namespace quadsim {
 

@@ -3,7 +3,7 @@
 
 #include <optional>
 
-#include "engine/config_node.h"
+#include "engine/config/config_node.h"
 #include "realtime/flightgear_output.h"
 #include "realtime/joystick.h"
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "engine/euler.h"
+#include "engine/core/euler.h"
 
 namespace quadsim {
 extern const int kRenderSanitizerHooks;  // render/sanitizer_hooks.cc: linked along with this file

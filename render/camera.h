@@ -5,7 +5,7 @@
 #include <optional>
 #include <string>
 
-#include "engine/config_node.h"
+#include "engine/config/config_node.h"
 
 namespace quadsim {
 

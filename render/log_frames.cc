@@ -7,8 +7,8 @@
 #include <map>
 #include <sstream>
 
-#include "engine/errors.h"
-#include "engine/euler.h"
+#include "engine/core/errors.h"
+#include "engine/core/euler.h"
 #include "render/png_writer.h"
 
 namespace quadsim {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <regex>
 
-#include "engine/errors.h"
-#include "engine/euler.h"
+#include "engine/core/errors.h"
+#include "engine/core/euler.h"
 
 namespace quadsim {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <cstdlib>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 
 namespace quadsim {

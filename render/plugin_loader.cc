@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 #include "render/render_plugin.h"
 
 namespace quadsim {

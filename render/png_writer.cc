@@ -7,8 +7,8 @@
 #include <cstring>
 #include <memory>
 
-#include "engine/errors.h"
-#include "engine/output_file.h"
+#include "engine/core/errors.h"
+#include "engine/core/output_file.h"
 
 namespace quadsim {
 namespace {

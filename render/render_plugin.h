@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/vehicle_config.h"
+#include "engine/physics/vehicle_config.h"
 #include "render/log_frames.h"
 #include "render/renderer.h"
 #include "render/snapshot.h"

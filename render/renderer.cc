@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "engine/errors.h"
-#include "engine/euler.h"
+#include "engine/core/errors.h"
+#include "engine/core/euler.h"
 #include "render/osmesa_context.h"
 #include "render/text_overlay.h"
 

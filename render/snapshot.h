@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "engine/config_node.h"
+#include "engine/config/config_node.h"
 #include "render/camera.h"
 
 namespace quadsim {

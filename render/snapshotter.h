@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/vehicle_config.h"
+#include "engine/physics/vehicle_config.h"
 #include "render/model.h"
 #include "render/render_plugin.h"
 #include "render/renderer.h"

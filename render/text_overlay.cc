@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 namespace quadsim {
 

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 function(quadsim_add_test_suite name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE quadsim_scenarios quadsim_vehicles quadsim_engine
+  target_link_libraries(${name} PRIVATE quadsim_app quadsim_vehicles quadsim_engine
     GTest::gtest_main nlohmann_json::nlohmann_json quadsim_warnings)
   target_compile_definitions(${name} PRIVATE
     QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -14,7 +14,26 @@ endfunction()
 add_subdirectory(engine)
 add_subdirectory(vehicles)
 add_subdirectory(faults)
-add_subdirectory(scenarios)
+add_subdirectory(app)
 add_subdirectory(realtime)
 add_subdirectory(hil)
 add_subdirectory(render)
+
+# Every scenario file is a test case: its run must exit 0 (its expectations hold).
+# Campaign plans (campaigns/) are not scenarios: each gets a test that validates every case.
+set(QUADSIM_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/scenarios")
+file(GLOB_RECURSE QUADSIM_SCENARIO_FILES CONFIGURE_DEPENDS "${QUADSIM_SCENARIO_DIR}/*.yaml")
+list(FILTER QUADSIM_SCENARIO_FILES EXCLUDE REGEX "/campaigns/")
+file(GLOB QUADSIM_CAMPAIGN_FILES CONFIGURE_DEPENDS "${QUADSIM_SCENARIO_DIR}/campaigns/*.yaml")
+foreach(plan ${QUADSIM_CAMPAIGN_FILES})
+  get_filename_component(name "${plan}" NAME_WE)
+  add_test(NAME "campaign/${name}" COMMAND quadsim campaign "${plan}" --list)
+  set_tests_properties("campaign/${name}" PROPERTIES LABELS scenario)
+endforeach()
+foreach(scenario ${QUADSIM_SCENARIO_FILES})
+  file(RELATIVE_PATH rel "${QUADSIM_SCENARIO_DIR}" "${scenario}")
+  string(REGEX REPLACE "\\.yaml$" "" name "${rel}")
+  add_test(NAME "scenario/${name}"
+    COMMAND quadsim run "${scenario}" --quiet --out "${CMAKE_BINARY_DIR}/scenario-runs/${name}")
+  set_tests_properties("scenario/${name}" PROPERTIES LABELS scenario)
+endforeach()

@@ -7,7 +7,7 @@ FlightGear's position and attitude properties during and after the flight, and c
 them with log.csv. Needs the Debian packages flightgear, xvfb and xauth (not in the
 project's install list: about 3 GB). Exit 0 when every value agrees, 1 otherwise.
 
-usage: tools/fg_check.py [--quadsim build/scenarios/quadsim] [--keep DIR]
+usage: tools/fg_check.py [--quadsim build/app/quadsim] [--keep DIR]
 """
 import argparse
 import csv
@@ -117,7 +117,7 @@ def start_flightgear(work, env, procs):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--quadsim", default=os.path.join(ROOT, "build/scenarios/quadsim"))
+    ap.add_argument("--quadsim", default=os.path.join(ROOT, "build/app/quadsim"))
     ap.add_argument("--keep", help="keep the run folder here")
     ap.add_argument("--running", metavar="FDM_PORT,HTTP_PORT",
                     help="use a FlightGear already started with these ports instead of starting one")

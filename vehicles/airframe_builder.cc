@@ -5,7 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 
-#include "engine/bullet_convert.h"
+#include "engine/physics/bullet_convert.h"
 
 namespace quadsim {
 namespace {

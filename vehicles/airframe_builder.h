@@ -3,8 +3,8 @@
 
 #include <memory>
 
-#include "engine/vehicle.h"
-#include "engine/vehicle_config.h"
+#include "engine/physics/vehicle.h"
+#include "engine/physics/vehicle_config.h"
 
 namespace quadsim {
 

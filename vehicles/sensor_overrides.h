@@ -2,8 +2,8 @@
 // (shared/reference/sensors.md). A scenario's block applies on top of the vehicle's.
 #pragma once
 
-#include "engine/config_node.h"
-#include "engine/sensors.h"
+#include "engine/config/config_node.h"
+#include "engine/sensors/sensors.h"
 
 namespace quadsim {
 

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 #include "vehicles/sensor_overrides.h"
 
 namespace quadsim {
@@ -126,10 +126,11 @@ CollisionConfig readCollision(const ConfigNode& n) {
 
 }  // namespace
 
-VehicleConfig parseVehicle(const ConfigNode& root) {
+VehicleFile parseVehicleFile(const ConfigNode& root) {
   root.expectMap({"name", "source", "mass_kg", "inertia_kgm2", "collision", "drag_linear_Nspm",
                   "drag_quadratic_Nspm2", "crash", "motor", "rotors", "model", "sensors"});
-  VehicleConfig v;
+  VehicleFile out;
+  VehicleConfig& v = out.vehicle;
   v.file = root.file();
   v.name = root.require("name").asString();
   if (v.name.empty()) root.require("name").fail("must not be empty");
@@ -168,7 +169,7 @@ VehicleConfig parseVehicle(const ConfigNode& root) {
     v.model.path = p.string();
   }
 
-  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &v.sensors);
+  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &out.sensors);
 
   MotorConfig defaults;
   MotorKeysSet defaults_set;
@@ -211,12 +212,14 @@ VehicleConfig parseVehicle(const ConfigNode& root) {
     checkMotor(r, &rc.motor, set);
     v.rotors.push_back(rc);
   }
-  return v;
+  return out;
 }
 
-VehicleConfig loadVehicleFile(const std::string& path) {
-  return parseVehicle(ConfigNode::loadFile(path));
-}
+VehicleConfig parseVehicle(const ConfigNode& root) { return parseVehicleFile(root).vehicle; }
+
+VehicleFile readVehicleFile(const std::string& path) { return parseVehicleFile(ConfigNode::loadFile(path)); }
+
+VehicleConfig loadVehicleFile(const std::string& path) { return readVehicleFile(path).vehicle; }
 
 std::string dataDir() {
   if (const char* env = std::getenv("QUADSIM_DATA_DIR"); env != nullptr && *env != '\0')

@@ -5,14 +5,25 @@
 #include <string>
 #include <vector>
 
-#include "engine/config_node.h"
-#include "engine/vehicle_config.h"
+#include "engine/config/config_node.h"
+#include "engine/physics/vehicle_config.h"
+#include "engine/sensors/sensors.h"
 
 namespace quadsim {
 
+/// A vehicle file: the airframe the physics and the controllers use, and the sensor figures
+/// of the vehicle (shared/reference/sensors.md defaults with the file's `sensors:` on top).
+struct VehicleFile {
+  VehicleConfig vehicle;
+  SensorsConfig sensors;
+};
+
 /// Parses and validates a vehicle file.
-VehicleConfig loadVehicleFile(const std::string& path);
+VehicleFile readVehicleFile(const std::string& path);
 /// Parses and validates an already-read vehicle document.
+VehicleFile parseVehicleFile(const ConfigNode& root);
+/// The airframe of a vehicle file (its sensors dropped).
+VehicleConfig loadVehicleFile(const std::string& path);
 VehicleConfig parseVehicle(const ConfigNode& root);
 
 /// Finds a vehicle named in a scenario: a name from `<data>/vehicles/` (`iris`), or a path

@@ -12,4 +12,6 @@ quadsim_add_test_suite(engine_tests
   sensors_test.cc
   wind_test.cc
   output_file_test.cc
+  commander_test.cc
+  metrics_test.cc
 )

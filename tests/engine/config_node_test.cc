@@ -1,13 +1,13 @@
 // ConfigNode (engine/config_node.h): typed access to YAML with errors that read
 // `file:line: key: problem`, and applyOverride for `quadsim run --set key=value`.
-#include "engine/config_node.h"
+#include "engine/config/config_node.h"
 
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <string>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 namespace quadsim {
 namespace {

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/cascaded_controller.h"
-#include "engine/euler.h"
-#include "engine/pd_controller.h"
-#include "engine/world.h"
+#include "engine/control/cascaded_controller.h"
+#include "engine/control/pd_controller.h"
+#include "engine/core/euler.h"
+#include "engine/physics/world.h"
 #include "vehicles/airframe_builder.h"
 #include "vehicles/vehicle_file.h"
 

@@ -2,7 +2,7 @@
 // altitude_filter.h, position_filter.h, axis_kalman_filter.h): unit checks of each filter
 // against closed forms and an independent computation, then real flights of the iris in a
 // World with the default Sensors and the CascadedController flying ON THE ESTIMATE.
-#include "engine/estimator.h"
+#include "engine/estimation/estimator.h"
 
 #include <gtest/gtest.h>
 
@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/cascaded_controller.h"
-#include "engine/euler.h"
-#include "engine/sensors.h"
-#include "engine/world.h"
+#include "engine/control/cascaded_controller.h"
+#include "engine/core/euler.h"
+#include "engine/physics/world.h"
+#include "engine/sensors/sensors.h"
 #include "vehicles/airframe_builder.h"
 #include "vehicles/vehicle_file.h"
 

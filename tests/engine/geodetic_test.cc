@@ -1,6 +1,6 @@
 // WGS-84 geodetic <-> ECEF <-> local ENU (engine/geodetic.h) against known points and
 // round trips, and the ENU/NED, FLU/FRD swaps.
-#include "engine/geodetic.h"
+#include "engine/core/geodetic.h"
 
 #include <gtest/gtest.h>
 

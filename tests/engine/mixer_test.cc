@@ -1,4 +1,4 @@
-#include "engine/mixer.h"
+#include "engine/control/mixer.h"
 
 #include <gtest/gtest.h>
 

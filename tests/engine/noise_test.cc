@@ -1,7 +1,7 @@
 // Seeded noise (engine/noise.h): stable seeds, reproducible and independent streams, and
 // the white-noise, random-walk, Gauss-Markov and turn-on-bias statistics against their
 // closed forms (shared/reference/sensors.md, first paragraph).
-#include "engine/noise.h"
+#include "engine/core/noise.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // CsvRow prints numbers through its own fast path; std::to_chars is the reference.
-#include "engine/output_file.h"
+#include "engine/core/output_file.h"
 
 #include <gtest/gtest.h>
 

@@ -27,11 +27,11 @@
 #include <utility>
 #include <vector>
 
-#include "engine/body_state.h"
-#include "engine/euler.h"
-#include "engine/vehicle.h"
-#include "engine/vehicle_config.h"
-#include "engine/world.h"
+#include "engine/core/body_state.h"
+#include "engine/core/euler.h"
+#include "engine/physics/vehicle.h"
+#include "engine/physics/vehicle_config.h"
+#include "engine/physics/world.h"
 #include "vehicles/airframe_builder.h"
 
 namespace quadsim {

@@ -1,6 +1,6 @@
 // Rotor on its own: command map, first-order motor, thrust/torque models and the wrench
 // it puts on the body (DESIGN.md §3-§4), each against its closed form.
-#include "engine/rotor.h"
+#include "engine/physics/rotor.h"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // closed forms: specific force at rest and in free fall, bias and noise statistics, ISA,
 // the magnetic field geometry, GPS geodesy, rate and latency, validation messages, and
 // determinism of the per-sensor streams.
-#include "engine/sensors.h"
+#include "engine/sensors/sensors.h"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/errors.h"
-#include "engine/euler.h"
-#include "engine/world.h"
+#include "engine/core/errors.h"
+#include "engine/core/euler.h"
+#include "engine/physics/world.h"
 #include "vehicles/airframe_builder.h"
 #include "vehicles/vehicle_file.h"
 

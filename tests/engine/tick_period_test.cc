@@ -1,5 +1,5 @@
 // TickPeriod (engine/tick_period.h) answers tick % period == 0 for any sequence of ticks.
-#include "engine/tick_period.h"
+#include "engine/core/tick_period.h"
 
 #include <gtest/gtest.h>
 

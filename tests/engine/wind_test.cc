@@ -1,7 +1,7 @@
 // Wind on its own (DESIGN.md §4): gust shapes and the mean exactly, the MIL-F-8785C
 // low-altitude intensities against their closed forms, the exact discretisation of the
 // Dryden filters, and the statistics of long seeded runs (std, autocorrelation, axes).
-#include "engine/wind.h"
+#include "engine/physics/wind.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/dryden.h"
+#include "engine/physics/dryden.h"
 
 namespace quadsim {
 namespace {

@@ -1,7 +1,7 @@
 // The whole World (rotors, wrench, one Bullet step per tick) against closed forms of rigid
 // body motion: hover, free fall, drag, torque-free rotation, rotor torques, contacts
 // (DESIGN.md §2-§4, §8).
-#include "engine/world.h"
+#include "engine/physics/world.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include "engine/body_state.h"
-#include "engine/euler.h"
+#include "engine/core/body_state.h"
+#include "engine/core/euler.h"
 #include "vehicles/airframe_builder.h"
 #include "vehicles/vehicle_file.h"
 

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "engine/barometer.h"
-#include "engine/geodetic.h"
+#include "engine/core/geodetic.h"
+#include "engine/sensors/barometer.h"
 #include "faults/fault_set.h"
 #include "tests/faults/test_vehicle.h"
 
@@ -242,7 +242,7 @@ double stddev(const std::vector<double>& v) {
 TEST(SensorFault, NoiseScaleIsTimesTheSensorsOwnSigma) {
   // Own gyro sigma: 3.3948e-4 rad/s/sqrt(Hz) / sqrt(1 ms) = 1.0735e-2 rad/s per sample.
   const double own = 3.3948e-4 / std::sqrt(0.001);
-  EXPECT_DOUBLE_EQ(ownWhiteSigma(SensorSignal::kGyro, quadVehicle().sensors, 0).x(), own);
+  EXPECT_DOUBLE_EQ(ownWhiteSigma(SensorSignal::kGyro, SensorsConfig{}, 0).x(), own);
   const std::vector<double> a = gyroNoise(3, "{sensor: imu.gyro, kind: noise, scale: 2}", 40000);
   EXPECT_NEAR(stddev(a), 2 * own, 2 * own * 0.02);
   EXPECT_EQ(a, gyroNoise(3, "{sensor: imu.gyro, kind: noise, scale: 2}", 40000));

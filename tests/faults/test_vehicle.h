@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/config_node.h"
-#include "engine/errors.h"
-#include "engine/vehicle_config.h"
+#include "engine/config/config_node.h"
+#include "engine/core/errors.h"
+#include "engine/physics/vehicle_config.h"
 #include "faults/fault_spec.h"
 
 namespace quadsim::test {

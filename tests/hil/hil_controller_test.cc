@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "engine/errors.h"
-#include "fc/flight_computer.h"
+#include "app/scenario/scenario.h"
+#include "engine/core/errors.h"
 #include "faults/fault_set.h"
+#include "fc/flight_computer.h"
 #include "hil/external_controller.h"
 #include "hil/quadsim_hil.h"
-#include "scenarios/scenario.h"
 #include "tests/faults/test_vehicle.h"
 
 namespace quadsim {

@@ -7,8 +7,8 @@
 #include <limits>
 #include <vector>
 
-#include "engine/config_node.h"
-#include "engine/errors.h"
+#include "engine/config/config_node.h"
+#include "engine/core/errors.h"
 #include "hil/link_config.h"
 #include "hil/quadsim_hil.h"
 

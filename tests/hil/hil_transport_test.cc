@@ -9,7 +9,7 @@
 #include <ctime>
 #include <vector>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 #include "hil/quadsim_hil.h"
 #include "hil/transport.h"
 

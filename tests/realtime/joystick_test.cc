@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 #include "realtime/joystick.h"
 #include "tests/realtime/realtime_test_support.h"
 #include "tests/test_support.h"

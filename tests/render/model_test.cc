@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 #include "tests/test_support.h"
 #include "vehicles/vehicle_file.h"
 

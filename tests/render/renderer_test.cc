@@ -8,8 +8,8 @@
 
 #include <filesystem>
 
+#include "engine/core/errors.h"
 #include "render/png_writer.h"
-#include "engine/errors.h"
 #include "tests/render/render_env.h"
 #include "tests/test_support.h"
 #include "vehicles/vehicle_file.h"

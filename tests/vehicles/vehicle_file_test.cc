@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/errors.h"
+#include "engine/core/errors.h"
 
 namespace quadsim {
 namespace {

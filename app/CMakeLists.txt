@@ -1,0 +1,20 @@
+# The `quadsim` CLI: runs, campaigns, replays, on top of the scenario reader (app/scenario).
+add_subdirectory(scenario)
+
+add_library(quadsim_app
+  campaign.cc
+  campaign_plan.cc
+  progress.cc
+  progress_bar.cc
+  replay.cc
+  runner.cc
+  tick_hooks.cc
+)
+target_include_directories(quadsim_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(quadsim_app
+  PUBLIC quadsim_scenario quadsim_hil quadsim_faults quadsim_vehicles quadsim_render_loader quadsim_engine
+         quadsim_realtime nlohmann_json::nlohmann_json
+  PRIVATE quadsim_warnings)
+
+add_executable(quadsim main.cc)
+target_link_libraries(quadsim PRIVATE quadsim_app Boost::program_options quadsim_warnings)

@@ -1,0 +1,383 @@
+// Campaign plan files. The format (every key but `scenarios` is optional):
+//
+//   name: motor_loss_sweep                 # default: the plan file's stem
+//   description: "free text"
+//   scenarios: [hover_fault_base.yaml]     # paths relative to the plan file's folder
+//   matrix:                                # every combination; the first axis varies slowest
+//     - {key: "timeline[2].fault.motor", values: [0, 1, 2, 3], label: channel}
+//     - {key: "timeline[2].fault.effectiveness", range: {from: 1.0, to: 0.0, step: -0.1},
+//        label: effectiveness}
+//   seeds: [1, 2]                          # default: each scenario's own seed
+//   metrics: [crashed, max_position_error_m, final_altitude_m]   # default: none
+//
+// - `key` is a `quadsim run --set` key path into the scenario; `values` are YAML values
+//   (scalars, or lists/maps written in flow style), `range` is inclusive and computed as
+//   from + i*step (printed with up to 6 significant digits, so 0.3 is "0.3" and the end
+//   of 1.0 -> 0.0 is "0"). `label` names the campaign.csv column and the case-id part
+//   (letters, digits, _; default: the key's last name, e.g. "effectiveness").
+// - Cases are numbered in the order scenario, then the matrix axes, then the seed; case k
+//   is `<k, zero-padded to 4>[_<scenario stem, when there are several>]_<label>-<value>...
+//   [_seed-<n>]`, e.g. 0034_channel-1_effectiveness-0.4_seed-1.
+// - `metrics` are names from summary.json's "metrics" (the scenario metrics list).
+#include "app/campaign_plan.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <set>
+
+#include "app/scenario/scenario.h"
+#include "engine/core/errors.h"
+#include "engine/sim/metrics.h"
+
+namespace quadsim {
+namespace fs = std::filesystem;
+namespace {
+
+// Columns of campaign.csv that a matrix label must not take.
+const std::vector<std::string> kFixedColumns = {"case", "id", "scenario", "seed", "exit_code",
+                                                "verdict"};
+
+bool validLabel(const std::string& s) {
+  if (s.empty()) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+// The last name in a key path: "timeline[2].fault.effectiveness" -> "effectiveness",
+// "timeline[1].motors[0]" -> "motors".
+std::string defaultLabel(const std::string& key) {
+  std::string names;  // the key without its [index] parts
+  bool in_index = false;
+  for (char c : key) {
+    if (c == '[' || c == ']') {
+      in_index = c == '[';
+    } else if (!in_index) {
+      names += c;
+    }
+  }
+  const size_t dot = names.rfind('.');
+  std::string out;
+  for (char c : names.substr(dot == std::string::npos ? 0 : dot + 1))
+    out += validLabel(std::string(1, c)) ? c : '_';
+  return out;
+}
+
+// A value made safe for a folder name: [A-Za-z0-9.+-] kept, runs of others become one _.
+std::string idPart(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '.' || c == '+' || c == '-';
+    if (keep) {
+      out += c;
+    } else if (!out.empty() && out.back() != '_') {
+      out += '_';
+    }
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  return out.empty() ? "_" : out;
+}
+
+// YAML text of a value in flow style, as --set reads it.
+std::string flowYaml(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return e.c_str();
+}
+
+void readAxisValues(const ConfigNode& entry, PlanAxis* axis) {
+  if (entry.has("values") == entry.has("range")) entry.fail("needs exactly one of values or range");
+  if (entry.has("values")) {
+    const ConfigNode values = entry.get("values");
+    if (values.size() == 0) values.fail("needs at least one value");
+    std::set<std::string> seen;
+    for (size_t i = 0; i < values.size(); ++i) {
+      const ConfigNode v = values[i];
+      if (v.isNull()) v.fail("expected a value, got nothing");
+      const std::string shown = v.yaml().IsScalar() ? v.yaml().Scalar() : flowYaml(v.yaml());
+      if (!seen.insert(shown).second) v.fail("value " + shown + " is listed twice");
+      axis->values.push_back(shown);
+      axis->overrides.push_back(flowYaml(v.yaml()));
+      axis->value_lines.push_back(v.line());
+    }
+    return;
+  }
+  const ConfigNode range = entry.get("range");
+  range.expectMap({"from", "to", "step"});
+  const double from = range.require("from").asDouble();
+  const double to = range.require("to").asDouble();
+  const ConfigNode step_node = range.require("step");
+  const double step = step_node.asDouble();
+  if (step == 0) step_node.fail("must not be 0");
+  const double span = (to - from) / step;
+  if (span < -1e-9)
+    step_node.fail("goes away from `to` (from " + formatPlanNumber(from) + " to " +
+                   formatPlanNumber(to) + " needs a step of the other sign)");
+  if (span > static_cast<double>(kMaxCampaignCases))
+    range.fail("gives more than " + std::to_string(kMaxCampaignCases) + " values");
+  // Inclusive of `to` within rounding: 1.0 -> 0.0 by -0.1 is 11 values.
+  const auto n = static_cast<size_t>(std::floor(std::max(0.0, span) + 1e-9)) + 1;
+  const double scale = std::max({std::abs(from), std::abs(to), std::abs(step)});
+  axis->is_range = true;
+  for (size_t i = 0; i < n; ++i) {
+    double v = from + static_cast<double>(i) * step;
+    if (std::abs(v) < 1e-12 * scale) v = 0;  // 1.0 - 10 * 0.1 is 0, not 1e-17
+    const std::string text = formatPlanNumber(v);
+    axis->values.push_back(text);
+    axis->overrides.push_back(text);
+    axis->value_lines.push_back(range.line());
+  }
+}
+
+// The plan line and key to blame for a case's scenario error, and whether it was found.
+struct Culprit {
+  int line = 0;
+  std::string key;
+};
+
+bool keyWithin(const std::string& key, const std::string& prefix) {
+  if (key == prefix) return true;
+  if (key.size() <= prefix.size() || key.compare(0, prefix.size(), prefix) != 0) return false;
+  const char next = key[prefix.size()];
+  return next == '.' || next == '[';
+}
+
+Culprit culpritOf(const InputError& e, const CampaignPlan& plan, const CampaignCase& c) {
+  for (size_t a = 0; a < plan.axes.size(); ++a) {
+    const PlanAxis& axis = plan.axes[a];
+    if (!keyWithin(e.key(), axis.key)) continue;
+    // A path --set cannot follow is the key's fault; anything else is the value's.
+    if (e.file() == "--set") return {axis.key_line, axis.plan_key + ".key"};
+    const size_t v = c.value_index[a];
+    if (axis.is_range) return {axis.value_lines[v], axis.plan_key + ".range"};
+    return {axis.value_lines[v], axis.plan_key + ".values[" + std::to_string(v) + "]"};
+  }
+  if (c.seed && e.key() == "seed") return {plan.seeds_line, "seeds"};
+  return {plan.scenario_lines[c.scenario], "scenarios[" + std::to_string(c.scenario) + "]"};
+}
+
+}  // namespace
+
+std::string formatPlanNumber(double v) {
+  if (v == 0) v = 0;  // no "-0"
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 6);
+  return std::string(buf, res.ptr);
+}
+
+CampaignPlan parseCampaignPlan(const ConfigNode& root) {
+  root.expectMap({"name", "description", "scenarios", "matrix", "seeds", "metrics"});
+  CampaignPlan plan;
+  plan.file = root.file();
+  plan.name = root.getString("name", fs::path(root.file()).stem().string());
+  if (plan.name.empty()) root.get("name").fail("must not be empty");
+  root.getString("description", "");
+
+  // Scenarios, resolved against the plan's folder.
+  const fs::path base = fs::path(root.file()).parent_path();
+  const ConfigNode scenarios = root.require("scenarios");
+  if (scenarios.size() == 0) scenarios.fail("needs at least one scenario file");
+  for (size_t i = 0; i < scenarios.size(); ++i) {
+    const ConfigNode s = scenarios[i];
+    const std::string written = s.asString();
+    if (written.empty()) s.fail("expected a scenario file, got \"\"");
+    const fs::path p(written);
+    const std::string resolved = p.is_absolute() || base.empty() ? p.string() : (base / p).string();
+    std::error_code ec;
+    if (!fs::is_regular_file(resolved, ec)) s.fail("no such file: " + resolved);
+    if (std::find(plan.scenarios.begin(), plan.scenarios.end(), written) != plan.scenarios.end())
+      s.fail("scenario " + written + " is listed twice");
+    plan.scenarios.push_back(written);
+    plan.scenario_paths.push_back(resolved);
+    plan.scenario_lines.push_back(s.line());
+  }
+
+  // Metric columns.
+  if (root.has("metrics")) {
+    const ConfigNode metrics = root.get("metrics");
+    const auto& known = knownMetrics();
+    for (size_t i = 0; i < metrics.size(); ++i) {
+      const ConfigNode m = metrics[i];
+      const std::string name = m.asString();
+      // Per-rotor names (mean_cmd2) are checked against each vehicle in validateCases.
+      if (!isKnownMetric(name, std::numeric_limits<size_t>::max())) {
+        std::string names;
+        for (const auto& k : known) names.append(names.empty() ? "" : ", ").append(k);
+        m.fail("unknown metric \"" + name + "\" (known: " + names + ")");
+      }
+      if (std::find(plan.metrics.begin(), plan.metrics.end(), name) != plan.metrics.end())
+        m.fail("metric " + name + " is listed twice");
+      plan.metrics.push_back(name);
+      plan.metric_lines.push_back(m.line());
+    }
+  }
+
+  // Matrix axes.
+  size_t total = plan.scenarios.size();
+  if (root.has("matrix")) {
+    const ConfigNode matrix = root.get("matrix");
+    for (size_t i = 0; i < matrix.size(); ++i) {
+      const ConfigNode entry = matrix[i];
+      entry.expectMap({"key", "values", "range", "label"});
+      PlanAxis axis;
+      axis.plan_key = entry.keyPath();
+      const ConfigNode key = entry.require("key");
+      axis.key = key.asString();
+      axis.key_line = key.line();
+      if (axis.key.empty() || axis.key.find_first_of("= ") != std::string::npos)
+        key.fail("expected a key path like timeline[2].fault.motor, got \"" + axis.key + "\"");
+      for (const PlanAxis& other : plan.axes)
+        if (other.key == axis.key) key.fail("key " + axis.key + " is already swept by " + other.plan_key);
+      if (entry.has("label")) {
+        const ConfigNode label = entry.get("label");
+        axis.label = label.asString();
+        if (!validLabel(axis.label))
+          label.fail("expected letters, digits and _, got \"" + axis.label + "\"");
+      } else {
+        axis.label = defaultLabel(axis.key);
+        if (!validLabel(axis.label)) entry.fail("needs a label (letters, digits and _)");
+      }
+      const ConfigNode label_at = entry.has("label") ? entry.get("label") : entry;
+      auto taken = [&](const std::vector<std::string>& names) {
+        return std::find(names.begin(), names.end(), axis.label) != names.end();
+      };
+      if (taken(kFixedColumns)) label_at.fail("label \"" + axis.label + "\" is a fixed column of campaign.csv");
+      if (taken(plan.metrics)) label_at.fail("label \"" + axis.label + "\" is also a metric column");
+      for (const PlanAxis& other : plan.axes)
+        if (other.label == axis.label)
+          label_at.fail("label \"" + axis.label + "\" is already used by " + other.plan_key);
+      readAxisValues(entry, &axis);
+      total *= axis.values.size();
+      if (total > kMaxCampaignCases)
+        entry.fail("the matrix gives more than " + std::to_string(kMaxCampaignCases) + " cases");
+      plan.axes.push_back(std::move(axis));
+    }
+  }
+
+  // Seeds.
+  if (root.has("seeds")) {
+    const ConfigNode seeds = root.get("seeds");
+    plan.seeds_line = seeds.line();
+    if (seeds.size() == 0) seeds.fail("needs at least one seed (or leave seeds out)");
+    for (size_t i = 0; i < seeds.size(); ++i) {
+      const ConfigNode s = seeds[i];
+      const long long v = s.asInt();
+      if (v < 0) s.fail("must not be negative, got " + std::to_string(v));
+      const auto seed = static_cast<uint64_t>(v);
+      if (std::find(plan.seeds.begin(), plan.seeds.end(), seed) != plan.seeds.end())
+        s.fail("seed " + std::to_string(v) + " is listed twice");
+      plan.seeds.push_back(seed);
+    }
+    total *= plan.seeds.size();
+    if (total > kMaxCampaignCases)
+      seeds.fail("the plan gives more than " + std::to_string(kMaxCampaignCases) + " cases");
+  }
+  return plan;
+}
+
+CampaignPlan loadCampaignPlan(const std::string& path) {
+  return parseCampaignPlan(ConfigNode::loadFile(path));
+}
+
+std::vector<CampaignCase> enumerateCases(const CampaignPlan& plan) {
+  // Mixed-radix counting: the seed is the fastest digit, the scenario the slowest.
+  std::vector<size_t> radix;
+  radix.push_back(plan.scenarios.size());
+  for (const PlanAxis& a : plan.axes) radix.push_back(a.values.size());
+  radix.push_back(plan.seeds.empty() ? 1 : plan.seeds.size());
+  size_t total = 1;
+  for (size_t r : radix) total *= r;
+  const size_t width = std::max<size_t>(4, std::to_string(total > 0 ? total - 1 : 0).size());
+
+  std::vector<CampaignCase> cases;
+  cases.reserve(total);
+  std::vector<size_t> digit(radix.size(), 0);
+  for (size_t k = 0; k < total; ++k) {
+    size_t rest = k;
+    for (size_t d = radix.size(); d-- > 0;) {
+      digit[d] = rest % radix[d];
+      rest /= radix[d];
+    }
+    CampaignCase c;
+    c.index = k;
+    c.scenario = digit[0];
+    std::string index = std::to_string(k);
+    c.id.assign(width - std::min(width, index.size()), '0').append(index);
+    if (plan.scenarios.size() > 1)
+      c.id.append("_").append(idPart(fs::path(plan.scenarios[c.scenario]).stem().string()));
+    for (size_t a = 0; a < plan.axes.size(); ++a) {
+      const PlanAxis& axis = plan.axes[a];
+      const size_t v = digit[a + 1];
+      c.value_index.push_back(v);
+      c.id.append("_").append(axis.label).append("-").append(idPart(axis.values[v]));
+      c.overrides.push_back(axis.key + "=" + axis.overrides[v]);
+    }
+    if (!plan.seeds.empty()) {
+      c.seed = plan.seeds[digit.back()];
+      c.id.append("_seed-").append(std::to_string(*c.seed));
+      c.overrides.push_back("seed=" + std::to_string(*c.seed));
+    }
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+std::vector<uint64_t> validateCases(const CampaignPlan& plan, const std::vector<CampaignCase>& cases) {
+  std::vector<uint64_t> seeds;
+  seeds.reserve(cases.size());
+  for (const CampaignCase& c : cases) {
+    size_t rotors = 0;
+    std::string vehicle;
+    try {
+      const ScenarioConfig sc = loadScenario(plan.scenario_paths[c.scenario], c.overrides);
+      seeds.push_back(sc.seed);
+      rotors = sc.vehicle.rotors.size();
+      vehicle = sc.vehicle.name;
+    } catch (const InputError& e) {
+      const Culprit at = culpritOf(e, plan, c);
+      std::string problem = "case ";
+      problem.append(c.id).append(": ").append(e.what());
+      throw InputError(plan.file, at.line, at.key, problem);
+    }
+    for (size_t m = 0; m < plan.metrics.size(); ++m) {
+      if (isKnownMetric(plan.metrics[m], rotors)) continue;
+      std::string problem = "case ";
+      problem.append(c.id).append(": ").append(vehicle).append(" has no rotor for ")
+          .append(plan.metrics[m]).append(" (channels 0..").append(std::to_string(rotors - 1)).append(")");
+      throw InputError(plan.file, plan.metric_lines[m], "metrics[" + std::to_string(m) + "]", problem);
+    }
+  }
+  return seeds;
+}
+
+std::string planFingerprint(const CampaignPlan& plan, const std::vector<CampaignCase>& cases) {
+  uint64_t h = 1469598103934665603ULL;  // FNV-1a 64 offset basis
+  auto mix = [&h](const std::string& s) {
+    for (unsigned char ch : s) {
+      h ^= ch;
+      h *= 1099511628211ULL;
+    }
+    h ^= 0xff;  // field separator
+    h *= 1099511628211ULL;
+  };
+  mix(plan.name);
+  for (const PlanAxis& a : plan.axes) mix(a.label);
+  for (const std::string& m : plan.metrics) mix(m);
+  for (const CampaignCase& c : cases) {
+    mix(c.id);
+    mix(plan.scenarios[c.scenario]);
+    for (const std::string& o : c.overrides) mix(o);
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace quadsim

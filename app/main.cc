@@ -1,0 +1,558 @@
+// quadsim: the command-line front end. Exit codes (DESIGN.md §5): 0 ok, 1 an expectation
+// failed, 2 bad input, 3 runtime failure.
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/campaign.h"
+#include "app/progress_bar.h"
+#include "app/replay.h"
+#include "app/runner.h"
+#include "app/scenario/scenario.h"
+#include "engine/config/config_node.h"
+#include "engine/core/errors.h"
+#include "render/render_plugin.h"
+#include "vehicles/vehicle_file.h"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+
+namespace quadsim {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitExpectation = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitRuntime = 3;
+
+const char* kUsage =
+    "usage: quadsim <verb> [options]\n"
+    "\n"
+    "verbs:\n"
+    "  run SCENARIO      fly a scenario headless; writes log.csv, events.csv, summary.json\n"
+    "  check FILE...     validate scenario and vehicle files\n"
+    "  list WHAT         list shipped vehicles, scenarios or campaign plans\n"
+    "  campaign PLAN     run a matrix of scenarios x fault values x seeds in parallel\n"
+    "  campaign merge DIR...  join the outputs of sharded campaign runs\n"
+    "  replay LOG        play a recorded log.csv to FlightGear in real time\n"
+    "  replay-sticks LOG turn a log's recorded stick input into a scenario that re-flies it\n"
+    "  render LOG.csv    numbered PNG frames of a flight log (and a video with ffmpeg)\n"
+    "\n"
+    "`quadsim VERB --help` describes a verb. Exit codes: 0 ok, 1 an expectation failed,\n"
+    "2 bad input (the message names file, line and key), 3 runtime failure.\n";
+
+struct Parsed {
+  po::variables_map vm;
+  bool help = false;
+};
+
+// Parses a verb's arguments: `opts` (what --help shows, printed here when asked) and the
+// positional `positional`, one value (max_positional 1) or a list (-1).
+Parsed parseVerb(const std::vector<std::string>& args, const po::options_description& opts,
+                 const char* positional, int max_positional) {
+  po::options_description hidden;
+  if (max_positional == 1)
+    hidden.add_options()(positional, po::value<std::string>());
+  else
+    hidden.add_options()(positional, po::value<std::vector<std::string>>());
+  po::options_description all;
+  all.add(opts).add(hidden);
+  po::positional_options_description pos;
+  pos.add(positional, max_positional);
+  Parsed p;
+  po::store(po::command_line_parser(args).options(all).positional(pos).run(), p.vm);
+  po::notify(p.vm);
+  p.help = p.vm.count("help") > 0;
+  if (p.help) std::cout << opts << "\n";
+  return p;
+}
+
+// The real-time figures of a paced run, as the xPC rig's target screen showed them.
+void printPacing(const PacingStats& p, double real_time_factor) {
+  std::printf("real time x%g: %lld of %lld ticks missed their deadline, TET mean %.1f us, p99 %.1f us, "
+              "max %.1f us, CPU use %.1f %% of the %.0f us period, real-time factor %.3f\n",
+              p.speed, static_cast<long long>(p.missed_ticks), static_cast<long long>(p.ticks),
+              p.tet_mean_s * 1e6, p.tet_p99_s * 1e6, p.tet_max_s * 1e6, p.cpu_use_pct, p.period_s * 1e6,
+              real_time_factor);
+}
+
+int runVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim run SCENARIO [options]\n\n"
+      "Flies SCENARIO headless as fast as the CPU allows and writes log.csv (100 Hz by\n"
+      "default), events.csv and summary.json into the output folder; each file appears\n"
+      "complete or not at all. Exits 1 when an expectation of the scenario fails (each\n"
+      "failure is printed with its actual value), 2 on bad input, 3 on a runtime failure.\n"
+      "\noptions");
+  opts.add_options()("help,h", "show this help")(
+      "out,o", po::value<std::string>(), "output folder (default: runs/<scenario name>)")(
+      "seed", po::value<std::string>(), "override the scenario's seed")(
+      "set", po::value<std::vector<std::string>>()->composing(),
+      "override a scenario value: --set duration_s=5 --set initial.position_m=[0,0,10]; "
+      "repeatable")("quiet,q", "no progress line, no result line")(
+      "realtime", "pace the ticks to the wall clock; summary.json reports missed ticks and TET")(
+      "speed", po::value<double>(), "with --realtime: wall clock runs at sim time / X (default 1)")(
+      "flightgear", po::value<std::string>(),
+      "stream FlightGear native-fdm packets to host:port (30 Hz unless the scenario's outputs say)")(
+      "joystick", po::value<std::string>(),
+      "with --realtime: a pilot's joystick (/dev/input/jsN) drives the sticks; axes in `pilot:`");
+  const Parsed p = parseVerb(args, opts, "scenario", 1);
+  if (p.help) return kExitOk;
+  if (!p.vm.count("scenario")) {
+    std::cerr << "quadsim run: missing SCENARIO (see quadsim run --help)\n";
+    return kExitBadInput;
+  }
+  const std::string file = p.vm["scenario"].as<std::string>();
+  std::vector<std::string> overrides;
+  if (p.vm.count("set")) overrides = p.vm["set"].as<std::vector<std::string>>();
+  if (p.vm.count("seed")) {
+    const std::string seed = p.vm["seed"].as<std::string>();
+    if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("--seed", 0, "", "expected a non-negative integer, got \"" + seed + "\"");
+    overrides.push_back("seed=" + seed);
+  }
+  const ScenarioConfig sc = loadScenario(file, overrides);
+
+  RunOptions ro;
+  ro.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>() : "runs/" + sc.name;
+  const bool quiet = p.vm.count("quiet") > 0;
+  ro.progress = !quiet;
+  ro.realtime.realtime = p.vm.count("realtime") > 0;
+  if (p.vm.count("speed")) {
+    if (!ro.realtime.realtime) throw InputError("--speed", 0, "", "needs --realtime");
+    ro.realtime.speed = p.vm["speed"].as<double>();
+    if (!(ro.realtime.speed > 0)) throw InputError("--speed", 0, "", "must be positive");
+  }
+  if (p.vm.count("flightgear")) ro.realtime.flightgear = p.vm["flightgear"].as<std::string>();
+  if (p.vm.count("joystick")) ro.realtime.joystick = p.vm["joystick"].as<std::string>();
+  const RunReport r = runScenario(sc, ro);
+  if (r.pacing && !quiet) printPacing(*r.pacing, r.real_time_factor);
+  if (r.exit_code == kExitExpectation) {
+    for (const std::string& m : r.failed_expectations) std::cerr << m << "\n";
+    std::cerr << "quadsim run: " << file << ": " << r.failed_expectations.size()
+              << " expectation(s) failed (outputs in " << ro.out_dir << ")\n";
+    return r.exit_code;
+  }
+  if (r.exit_code != kExitOk) {
+    std::cerr << "quadsim run: " << file << ": " << r.error << " (outputs in " << ro.out_dir
+              << ")\n";
+    return r.exit_code;
+  }
+  if (!quiet) {
+    std::printf("%s: %.2f s simulated in %.3f s wall (%.0fx real time), %zu log rows%s%s -> %s\n",
+                sc.name.c_str(), r.sim_time_s, r.wall_time_s, r.real_time_factor, r.log_rows,
+                sc.expectations.empty() ? "" : ", every expectation holds",
+                r.crashed ? ", crashed" : "", ro.out_dir.c_str());
+  }
+  return kExitOk;
+}
+
+int checkVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim check FILE...\n\n"
+      "Validates scenario and vehicle files (a file with a rotors: list is a vehicle)\n"
+      "without flying. Prints one line per file; exits 2 if any file is bad.\n\noptions");
+  opts.add_options()("help,h", "show this help");
+  const Parsed p = parseVerb(args, opts, "files", -1);
+  if (p.help) return kExitOk;
+  if (!p.vm.count("files")) {
+    std::cerr << "quadsim check: no files given (see quadsim check --help)\n";
+    return kExitBadInput;
+  }
+  int rc = kExitOk;
+  for (const std::string& f : p.vm["files"].as<std::vector<std::string>>()) {
+    try {
+      const ConfigNode root = ConfigNode::loadFile(f);
+      if (looksLikeVehicle(root)) {
+        parseVehicle(root);
+        std::cout << "ok  " << f << " (vehicle)\n";
+      } else {
+        parseScenario(root);
+        std::cout << "ok  " << f << " (scenario)\n";
+      }
+    } catch (const InputError& e) {
+      std::cout << "bad " << e.what() << "\n";
+      rc = kExitBadInput;
+    }
+  }
+  return rc;
+}
+
+int listVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim list vehicles|scenarios|campaigns\n\n"
+      "Lists the vehicles (by the name a scenario uses), the scenario files or the campaign\n"
+      "plans (scenarios/campaigns/, for quadsim campaign) shipped in the data folder\n"
+      "($QUADSIM_DATA_DIR, default: the source tree).\n\noptions");
+  opts.add_options()("help,h", "show this help");
+  const Parsed p = parseVerb(args, opts, "what", 1);
+  if (p.help) return kExitOk;
+  const std::string what = p.vm.count("what") ? p.vm["what"].as<std::string>() : "";
+  if (what == "vehicles") {
+    for (const std::string& name : listVehicles()) {
+      const std::string path = (fs::path(dataDir()) / "vehicles" / (name + ".yaml")).string();
+      try {
+        const VehicleConfig v = loadVehicleFile(path);
+        std::printf("%-12s %zu rotors, %.3f kg  %s\n", name.c_str(), v.rotors.size(), v.mass_kg,
+                    v.source.c_str());
+      } catch (const InputError& e) {
+        std::printf("%-12s (invalid: %s)\n", name.c_str(), e.what());
+      }
+    }
+    return kExitOk;
+  }
+  if (what == "scenarios" || what == "campaigns") {
+    // Plans live in scenarios/campaigns/ and are not scenarios (as in the ctest suite).
+    const fs::path root = fs::path(dataDir()) / "scenarios";
+    std::vector<std::string> files;
+    std::error_code ec;
+    for (const auto& e : fs::recursive_directory_iterator(root, ec)) {
+      if (e.path().extension() != ".yaml") continue;
+      const bool is_plan = *fs::relative(e.path(), root).begin() == "campaigns";  // as ctest
+      if (is_plan == (what == "campaigns")) files.push_back(fs::relative(e.path(), dataDir()).string());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) std::printf("%s\n", f.c_str());
+    return kExitOk;
+  }
+  std::cerr << "quadsim list: expected vehicles, scenarios or campaigns" << (what.empty() ? "" : ", got " + what)
+            << "\n";
+  return kExitBadInput;
+}
+
+
+const char* kPlanFormat =
+    "\nplan format (YAML; paths relative to the plan file):\n"
+    "  name: motor_loss_sweep            # default: the plan file's name\n"
+    "  scenarios: [hover_fault.yaml]     # one or more scenario files\n"
+    "  matrix:                           # every combination; the first axis varies slowest\n"
+    "    - {key: \"timeline[2].fault.motor\", values: [0, 1, 2, 3], label: channel}\n"
+    "    - {key: \"timeline[2].fault.effectiveness\", label: effectiveness,\n"
+    "       range: {from: 1.0, to: 0.0, step: -0.1}}   # inclusive, from + i*step\n"
+    "  seeds: [1, 2]                     # optional; default: each scenario's own seed\n"
+    "  metrics: [crashed, max_position_error_m]   # summary.json metrics shown as columns\n"
+    "`key` is a --set key path of the scenario; `label` (default: the key's last name)\n"
+    "names the column and the case-id part. Cases are numbered scenario, then matrix axes,\n"
+    "then seed: 0034_channel-1_effectiveness-0.4_seed-1.\n";
+
+// Reads a positive count (`--jobs`).
+unsigned positiveCount(const std::string& option, const std::string& text) {
+  if (text.empty() || text.size() > 6 || text.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoul(text) == 0)
+    throw InputError(option, 0, "", "expected a positive integer, got \"" + text + "\"");
+  return static_cast<unsigned>(std::stoul(text));
+}
+
+void printCampaignResult(const std::string& name, const CampaignReport& r, const std::string& out,
+                         bool quiet) {
+  for (const std::string& p : r.problems) std::cerr << p << "\n";
+  if (quiet) return;
+  std::printf("%s: %zu cases: %zu pass, %zu fail, %zu error", name.c_str(), r.pass + r.fail + r.error,
+              r.pass, r.fail, r.error);
+  if (r.wall_time_s > 0) std::printf(" in %.1f s wall", r.wall_time_s);
+  std::printf(" -> %s\n", (fs::path(out) / "campaign.md").string().c_str());
+}
+
+int campaignMergeVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim campaign merge DIR... --out OUT [--partial]\n\n"
+      "Joins the outputs of `quadsim campaign PLAN --shard K/N` runs (one DIR per shard) into\n"
+      "OUT: campaign.csv with every row in case order (byte-identical to the campaign.csv of\n"
+      "the unsharded run), campaign.md and campaign.json. The per-case folders stay where\n"
+      "they are. Fails (exit 2) when a DIR holds no campaign outputs, when the DIRs come from\n"
+      "different plans (campaign.json's plan name and case-list fingerprint), when a case is\n"
+      "in two DIRs, or when cases are missing (unless --partial). Otherwise exits 0 when\n"
+      "every case passed, 1 when one failed an expectation, 3 when one errored.\n\noptions");
+  opts.add_options()("help,h", "show this help")("out,o", po::value<std::string>(),
+                                                 "output folder (required)")(
+      "partial", "merge even when some cases are missing (campaign.md says so)")(
+      "quiet,q", "no result line");
+  const Parsed p = parseVerb(args, opts, "dirs", -1);
+  if (p.help) return kExitOk;
+  if (!p.vm.count("dirs")) {
+    std::cerr << "quadsim campaign merge: no folders given (see quadsim campaign merge --help)\n";
+    return kExitBadInput;
+  }
+  if (!p.vm.count("out")) {
+    std::cerr << "quadsim campaign merge: missing --out OUT (see quadsim campaign merge --help)\n";
+    return kExitBadInput;
+  }
+  const std::string out = p.vm["out"].as<std::string>();
+  const CampaignReport r = mergeCampaigns(p.vm["dirs"].as<std::vector<std::string>>(), out,
+                                          p.vm.count("partial") > 0);
+  printCampaignResult("merged", r, out, p.vm.count("quiet") > 0);
+  return r.exit_code;
+}
+
+int campaignVerb(const std::vector<std::string>& args) {
+  if (!args.empty() && args[0] == "merge")
+    return campaignMergeVerb(std::vector<std::string>(args.begin() + 1, args.end()));
+  const std::string usage =
+      std::string(
+          "usage: quadsim campaign PLAN [options]\n"
+          "       quadsim campaign merge DIR... --out OUT   (see quadsim campaign merge --help)\n\n"
+          "Runs every case of PLAN (scenarios x matrix values x seeds) as a child `quadsim run`,\n"
+          "at most --jobs at a time, and writes into the output folder one folder per case\n"
+          "(<case id>/: log.csv, events.csv, summary.json, run.log with the run's messages),\n"
+          "campaign.csv (one row per case in case order: case, id, scenario, one column per\n"
+          "matrix label, seed, exit_code, verdict pass/fail/error, then the plan's metrics),\n"
+          "campaign.md (the same as a table, with a count line) and campaign.json (plan name and\n"
+          "case-list fingerprint, for merge). The plan and every case's scenario are validated\n"
+          "before anything runs. campaign.csv holds no wall-clock values and is byte-identical\n"
+          "whatever --jobs is. A progress bar shows on stderr when it is a terminal.\n"
+          "Exits 0 when every case passed, 1 when a case failed an expectation, 2 on bad input\n"
+          "(naming the plan file, line and key, and the case), 3 when a case errored.\n") +
+      kPlanFormat + "\noptions";
+  po::options_description opts(usage);
+  opts.add_options()("help,h", "show this help")(
+      "out,o", po::value<std::string>(), "output folder (default: runs/<plan name>)")(
+      "jobs,j", po::value<std::string>(), "cases run at once (default: the number of cores)")(
+      "shard", po::value<std::string>(),
+      "run only slice K of N (cases with index % N == K-1), e.g. --shard 2/4 in a job array; "
+      "join the slices with quadsim campaign merge")(
+      "list", "print the cases (id and run command) of this shard, run nothing")(
+      "quiet,q", "no progress bar, no result line");
+  const Parsed p = parseVerb(args, opts, "plan", 1);
+  if (p.help) return kExitOk;
+  if (!p.vm.count("plan")) {
+    std::cerr << "quadsim campaign: missing PLAN (see quadsim campaign --help)\n";
+    return kExitBadInput;
+  }
+  const CampaignPlan plan = loadCampaignPlan(p.vm["plan"].as<std::string>());
+  CampaignOptions co;
+  co.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>() : "runs/" + plan.name;
+  co.jobs = std::max(1u, std::thread::hardware_concurrency());
+  if (p.vm.count("jobs")) co.jobs = positiveCount("--jobs", p.vm["jobs"].as<std::string>());
+  if (p.vm.count("shard"))
+    parseShard(p.vm["shard"].as<std::string>(), &co.shard_index, &co.shard_count);
+  const bool quiet = p.vm.count("quiet") > 0;
+  co.progress = !quiet;
+  if (p.vm.count("list")) {
+    const std::vector<CampaignCase> all_cases = enumerateCases(plan);
+    validateCases(plan, all_cases);
+    for (const CampaignCase& c : shardCases(all_cases, co.shard_index, co.shard_count)) {
+      std::cout << c.id << "  quadsim run " << plan.scenario_paths[c.scenario];
+      for (const std::string& o : c.overrides) std::cout << " --set '" << o << "'";
+      std::cout << "\n";
+    }
+    return kExitOk;
+  }
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) co.binary = self.string();
+  const CampaignReport r = runCampaign(plan, co);
+  printCampaignResult(plan.name, r, co.out_dir, quiet);
+  return r.exit_code;
+}
+
+int replayVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim replay LOG.csv --flightgear HOST:PORT [options]\n\n"
+      "Plays a recorded flight (a run's log.csv) to FlightGear as native-fdm packets, paced to\n"
+      "the log's t_s / speed. The geodetic origin is the \"home\" of the summary.json beside\n"
+      "the log unless --home gives it. Exits 2 on bad input.\n\noptions");
+  opts.add_options()("help,h", "show this help")("flightgear", po::value<std::string>(),
+                                                 "where FlightGear listens (required)")(
+      "speed", po::value<double>(), "wall clock runs at log time / X (default 1)")(
+      "rate-hz", po::value<double>(), "packets per second of log time (default 30)")(
+      "home", po::value<std::string>(), "LAT,LON,ALT in degrees and metres")("quiet,q", "no result line");
+  const Parsed p = parseVerb(args, opts, "log", 1);
+  if (p.help) return kExitOk;
+  if (!p.vm.count("log") || !p.vm.count("flightgear")) {
+    std::cerr << "quadsim replay: needs LOG and --flightgear HOST:PORT (see quadsim replay --help)\n";
+    return kExitBadInput;
+  }
+  ReplayOptions o;
+  o.log_path = p.vm["log"].as<std::string>();
+  o.flightgear = p.vm["flightgear"].as<std::string>();
+  if (p.vm.count("speed")) o.speed = p.vm["speed"].as<double>();
+  if (!(o.speed > 0)) throw InputError("--speed", 0, "", "must be positive");
+  if (p.vm.count("rate-hz")) o.rate_hz = p.vm["rate-hz"].as<double>();
+  if (!(o.rate_hz > 0)) throw InputError("--rate-hz", 0, "", "must be positive");
+  if (p.vm.count("home")) {
+    const std::string h = p.vm["home"].as<std::string>();
+    GeodeticPoint g;
+    char tail = 0;
+    if (std::sscanf(h.c_str(), "%lf,%lf,%lf%c", &g.lat_deg, &g.lon_deg, &g.alt_m, &tail) != 3 ||
+        std::abs(g.lat_deg) > 90 || std::abs(g.lon_deg) > 180)
+      throw InputError("--home", 0, "", "expected LAT,LON,ALT (degrees, metres), got \"" + h + "\"");
+    o.home = g;
+  }
+  const ReplayReport r = replayLog(o);
+  if (!p.vm.count("quiet"))
+    std::printf("replayed %.2f s of %s in %.3f s wall: %lld packets to %s (%lld refused)\n", r.duration_s,
+                o.log_path.c_str(), r.pacing.wall_s, static_cast<long long>(r.packets), o.flightgear.c_str(),
+                static_cast<long long>(r.send_failures));
+  return kExitOk;
+}
+
+int replaySticksVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim replay-sticks LOG.csv --out SCENARIO.yaml [--scenario FILE]\n\n"
+      "Writes a scenario that re-flies the stick input recorded in LOG.csv (its stick_*_deg\n"
+      "columns, present when a run had sticks or a joystick): the scenario it was flown from\n"
+      "(summary.json's scenario_file and seed, or --scenario FILE) with its own sticks entries\n"
+      "replaced by one {at_s, sticks} entry per change. Run without a joystick, it reproduces\n"
+      "the flight's log.csv byte for byte (--set overrides of the original run are not known:\n"
+      "pass them again).\n\noptions");
+  opts.add_options()("help,h", "show this help")("out,o", po::value<std::string>(), "scenario file to write (required)")(
+      "scenario", po::value<std::string>(), "the scenario the log was flown from");
+  const Parsed p = parseVerb(args, opts, "log", 1);
+  if (p.help) return kExitOk;
+  if (!p.vm.count("log") || !p.vm.count("out")) {
+    std::cerr << "quadsim replay-sticks: needs LOG and --out FILE (see quadsim replay-sticks --help)\n";
+    return kExitBadInput;
+  }
+  const std::string text = sticksScenarioFromLog(p.vm["log"].as<std::string>(),
+                                                 p.vm.count("scenario") ? p.vm["scenario"].as<std::string>() : "");
+  const std::string out = p.vm["out"].as<std::string>();
+  std::ofstream f(out);
+  f << text;
+  f.close();
+  if (!f) throw RuntimeFailure("cannot write " + out);
+  return kExitOk;
+}
+
+
+int renderVerb(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "usage: quadsim render LOG.csv --vehicle NAME [options]\n\n"
+      "Draws the flight in LOG.csv (a run's log) off-screen, one PNG frame per --every\n"
+      "seconds of simulated time: OUT/frame_00000.png, ... (frame_*.png files an earlier\n"
+      "render left in OUT are removed first). Rotor angles are integrated from the logged\n"
+      "rotor speeds. With --video FILE the frames are joined by ffmpeg, when it\n"
+      "is installed (Debian package ffmpeg).\n"
+      "\noptions");
+  opts.add_options()("help,h", "show this help")(
+      "vehicle", po::value<std::string>(), "the vehicle flown: a name from vehicles/ or a file (required)")(
+      "every", po::value<double>()->default_value(0.05, "0.05"), "seconds of flight between frames")(
+      "camera", po::value<std::string>()->default_value("chase"), "chase, fixed, top or fpv")(
+      "fov", po::value<double>(), "vertical field of view in degrees (default 60)")(
+      "size", po::value<std::string>()->default_value("640x480"), "frame size WIDTHxHEIGHT")(
+      "out,o", po::value<std::string>(), "folder for the frames (default: frames/ next to LOG)")(
+      "video", po::value<std::string>(), "also write this video file with ffmpeg (e.g. flight.mp4)")(
+      "msaa", po::value<int>()->default_value(0), "antialiasing samples per pixel (4 smooths edges, ~40% slower)")(
+      "no-shadow", "draw no shadow")("no-trail", "draw no trail")("no-overlay", "draw no text")(
+      "quiet,q", "no progress bar, no result line");
+  const Parsed p = parseVerb(args, opts, "log", 1);
+  if (p.help) return kExitOk;
+  if (!p.vm.count("log")) {
+    std::cerr << "quadsim render: missing LOG.csv (see quadsim render --help)\n";
+    return kExitBadInput;
+  }
+  if (!p.vm.count("vehicle")) {
+    std::cerr << "quadsim render: missing --vehicle NAME (see quadsim render --help)\n";
+    return kExitBadInput;
+  }
+  const std::string log_path = p.vm["log"].as<std::string>();
+  LogRenderOptions lo;
+  lo.every_s = p.vm["every"].as<double>();
+  if (!(lo.every_s > 0)) throw InputError("--every", 0, "", "must be positive");
+  if (!cameraKindFromName(p.vm["camera"].as<std::string>(), &lo.camera.kind))
+    throw InputError("--camera", 0, "", "unknown camera \"" + p.vm["camera"].as<std::string>() +
+                                            "\" (available: chase, fixed, top, fpv)");
+  if (p.vm.count("fov")) {
+    lo.camera.fov_deg = p.vm["fov"].as<double>();
+    if (!(lo.camera.fov_deg >= 1 && lo.camera.fov_deg <= 170))
+      throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
+  }
+  const std::string size = p.vm["size"].as<std::string>();
+  if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
+      lo.height < 16 || lo.width > 4096 || lo.height > 4096)
+    throw InputError("--size", 0, "", "expected WIDTHxHEIGHT within 16..4096, got \"" + size + "\"");
+  // The video is yuv420p (what players take), whose chroma is sampled on 2x2 pixels.
+  if (p.vm.count("video") && (lo.width % 2 != 0 || lo.height % 2 != 0))
+    throw InputError("--size", 0, "", "--video needs an even width and height (yuv420p), got \"" + size + "\"");
+  lo.msaa_samples = p.vm["msaa"].as<int>();
+  if (lo.msaa_samples < 0 || lo.msaa_samples > 16)
+    throw InputError("--msaa", 0, "", "expected 0..16 samples");
+  lo.render.shadow = !p.vm.count("no-shadow");
+  lo.render.trail = !p.vm.count("no-trail");
+  lo.render.overlay = !p.vm.count("no-overlay");
+  lo.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>()
+                                 : (fs::path(log_path).parent_path() / "frames").string();
+  const ConfigNode where = ConfigNode::parse("vehicle", "--vehicle");
+  const VehicleConfig vehicle =
+      loadVehicleFile(resolveVehicleFile(p.vm["vehicle"].as<std::string>(), ".", where));
+  const bool quiet = p.vm.count("quiet") > 0;
+  std::unique_ptr<ProgressBar> bar;
+  const size_t frames = renderPlugin().renderLog(log_path, vehicle, lo, [&](size_t done, size_t total) {
+    if (!bar) bar = std::make_unique<ProgressBar>("render", total, !quiet);
+    bar->update(done, 0, 0);
+  });
+  if (bar) bar->finish();
+  if (!quiet) std::printf("%zu frames -> %s\n", frames, lo.out_dir.c_str());
+  if (p.vm.count("video")) {
+    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
+      std::cerr << "quadsim render: --video needs ffmpeg, which is not installed (apt-get install "
+                   "ffmpeg); the frames are in "
+                << lo.out_dir << "\n";
+      return kExitRuntime;
+    }
+    auto quote = [](const std::string& s) {
+      std::string q = "'";
+      for (char c : s) q.append(c == '\'' ? "'\\''" : std::string(1, c));
+      return q.append("'");
+    };
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g", 1.0 / lo.every_s);
+    std::string cmd = "ffmpeg -y -loglevel error -framerate ";
+    cmd.append(rate).append(" -i ").append(quote((fs::path(lo.out_dir) / "frame_%05d.png").string()));
+    cmd.append(" -pix_fmt yuv420p ").append(quote(p.vm["video"].as<std::string>()));
+    if (std::system(cmd.c_str()) != 0) {
+      std::cerr << "quadsim render: ffmpeg failed: " << cmd << "\n";
+      return kExitRuntime;
+    }
+    if (!quiet) std::printf("video -> %s\n", p.vm["video"].as<std::string>().c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace quadsim
+
+int main(int argc, char** argv) {
+  using namespace quadsim;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? kExitBadInput : kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::cout << "quadsim 0.1\n";
+    return kExitOk;
+  }
+  const std::string verb = args[0];
+  args.erase(args.begin());
+  try {
+    if (verb == "run") return runVerb(args);
+    if (verb == "check") return checkVerb(args);
+    if (verb == "list") return listVerb(args);
+    if (verb == "campaign") return campaignVerb(args);
+    if (verb == "replay") return replayVerb(args);
+    if (verb == "replay-sticks") return replaySticksVerb(args);
+    if (verb == "render") return renderVerb(args);
+    std::cerr << "quadsim: unknown verb \"" << verb << "\"\n\n" << kUsage;
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const po::error& e) {
+    std::cerr << "quadsim " << verb << ": " << e.what() << " (see quadsim " << verb
+              << " --help)\n";
+    return kExitBadInput;
+  } catch (const RuntimeFailure& e) {
+    std::cerr << "quadsim " << verb << ": " << e.what() << "\n";
+    return kExitRuntime;
+  } catch (const std::exception& e) {
+    std::cerr << "quadsim " << verb << ": " << e.what() << "\n";
+    return kExitRuntime;
+  }
+}

@@ -1,0 +1,78 @@
+// Scenario files (DESIGN.md §5): what to fly, in which world, with which commands.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/config/config_node.h"
+#include "engine/core/body_state.h"
+#include "engine/physics/vehicle_config.h"
+#include "engine/physics/wind.h"
+#include "engine/physics/world.h"
+#include "engine/sensors/sensors.h"
+#include "engine/sim/metrics.h"
+#include "engine/sim/timeline.h"
+#include "faults/fault_spec.h"
+#include "hil/link_config.h"
+#include "realtime/realtime_config.h"
+#include "render/snapshot.h"
+
+namespace quadsim {
+
+enum class ControllerType { kOpenLoop, kCascaded, kPd, kExternal };
+enum class EstimatorType { kNone, kComplementary, kTruth };
+
+/// Geodetic origin of the world frame (used by sensors and interop outputs).
+struct Home {
+  double lat_deg = 37.6189;  // KSFO
+  double lon_deg = -122.375;
+  double alt_m = 4;
+};
+
+struct ScenarioConfig {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::string vehicle_file;
+  VehicleConfig vehicle;
+  double duration_s = 0;
+  uint64_t seed = 0;
+  WorldConfig world;
+  WindConfig wind;
+  SensorsConfig sensors;  // the vehicle's, with the scenario's `sensors:` on top
+  // Whether the sensors are simulated: always with a flight controller; in open loop only
+  // when asked (a `sensors:` block or an estimator), since nothing else reads them.
+  bool simulate_sensors = true;
+  Home home;
+  double log_rate_hz = 100;
+  ControllerType controller = ControllerType::kOpenLoop;
+  // Default: complementary for the built-in controllers, none for open loop (nothing
+  // consumes an estimate; its log columns then read nan).
+  EstimatorType estimator = EstimatorType::kComplementary;
+  bool end_on_crash = true;  // a crash ends the run (the outputs say so)
+  BodyState initial;
+  std::vector<double> initial_omega_radps;  // one per rotor
+  std::vector<TimelineEntry> timeline;      // sorted by tick, file order kept for ties
+  std::vector<FaultSpec> faults;            // of the timeline's fault entries, in timeline order
+  std::vector<SnapshotSpec> snapshots;      // of the timeline's snapshot entries
+  std::vector<Expectation> expectations;
+  OutputsConfig outputs;  // `outputs:` streams (FlightGear)
+  PilotConfig pilot;      // `pilot:` joystick axis mapping, for `quadsim run --joystick`
+  LinkConfig link;  // controller type external: the HIL link (hil/link_config.h)
+
+  int64_t totalTicks() const;
+  int64_t ticksPerLogRow() const;
+};
+
+/// Reads and validates a scenario; `overrides` are `--set key=value` assignments applied
+/// before validation. Throws InputError naming file, line and key.
+ScenarioConfig loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+ScenarioConfig parseScenario(const ConfigNode& root);
+
+/// True when a parsed YAML file looks like a vehicle file rather than a scenario.
+bool looksLikeVehicle(const ConfigNode& root);
+
+}  // namespace quadsim

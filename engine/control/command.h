@@ -1,0 +1,22 @@
+// A flight command of the timeline (DESIGN.md §5): what a pilot or a ground station asks the
+// flight software to do. The Commander turns it into a set point.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+namespace quadsim {
+
+struct Command {
+  enum class Kind { kArm, kDisarm, kTakeoff, kHold, kGoto, kLand, kSticks };
+  Kind kind = Kind::kArm;
+  double altitude_m = 0;                                 // takeoff
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // goto, world ENU
+  std::optional<double> yaw_rad;                         // goto (default: keep)
+  double speed_mps = 0;                                  // goto, land (0 = default)
+  // Sticks: deflection angles of the pilot's sticks (the rig's own unit, degrees), mapped to
+  // attitude and altitude by the Commander (kStickFullScaleDeg ...).
+  double throttle_deg = 0, roll_deg = 0, pitch_deg = 0, yaw_stick_deg = 0;
+};
+
+}  // namespace quadsim

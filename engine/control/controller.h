@@ -1,0 +1,51 @@
+// The flight-controller interface (DESIGN.md §2 step 4, §4 Controllers): set point +
+// estimate -> motor throttle in [0, 1] per channel, at the controller's own rate.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+#include "engine/estimation/estimate.h"
+
+namespace quadsim {
+
+/// What the vehicle is asked to do. The runner's timeline (takeoff, goto, land, sticks)
+/// produces it; controllers read it.
+struct Setpoint {
+  enum class Mode {
+    kIdle,      // disarmed or motors stopped: every command 0
+    kPosition,  // hold / fly to p_W at yaw_rad; v_ff_W is a velocity feed-forward
+    kAttitude,  // pilot sticks: roll_rad, pitch_rad, yaw_rad and an altitude or climb rate
+  };
+  Mode mode = Mode::kIdle;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();     // position set point, world ENU [m]
+  Eigen::Vector3d v_ff_W = Eigen::Vector3d::Zero();  // velocity feed-forward [m/s]
+  double speed_limit_mps = 0;                        // horizontal speed cap, 0 = default
+  double yaw_rad = 0;
+  double roll_rad = 0;   // kAttitude
+  double pitch_rad = 0;  // kAttitude
+  bool climb_rate_mode = false;  // kAttitude: follow climb_rate_mps instead of p_W.z()
+  double climb_rate_mps = 0;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Rate at which update() runs; must divide the physics rate.
+  virtual double rate_hz() const = 0;
+  /// Called once per controller period with the latest estimate; writes one throttle per
+  /// channel (the vector already has the rotor count). Deterministic, no wall clock.
+  virtual void update(const Setpoint& setpoint, const Estimate& estimate,
+                      std::vector<double>* sigma) = 0;
+  /// Forgets integrator and filter state (on arming).
+  virtual void reset() = 0;
+  /// The flight software learnt that a motor has failed (motor-failure detection): a
+  /// controller that can, re-allocates over the rest. Returns true if it did.
+  virtual bool motorFailed(size_t /*channel*/) { return false; }
+  /// The attitude the last update() asked the inner loops for (R_WB), when the controller
+  /// has one: metrics measure attitude tracking error against it.
+  virtual std::optional<Eigen::Quaterniond> attitudeTarget() const { return std::nullopt; }
+};
+
+}  // namespace quadsim

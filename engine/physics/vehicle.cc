@@ -1,0 +1,79 @@
+#include "engine/physics/vehicle.h"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <string>
+
+#include "engine/core/errors.h"
+#include "engine/physics/bullet_convert.h"
+
+namespace quadsim {
+
+Vehicle::Vehicle(VehicleConfig config, VehicleParts parts, double dt_s)
+    : config_(std::move(config)), parts_(std::move(parts)) {
+  QUADSIM_DEMAND(parts_.body != nullptr);
+  rotors_.reserve(config_.rotors.size());
+  for (const RotorConfig& r : config_.rotors) rotors_.emplace_back(r, dt_s);
+}
+
+Vehicle::~Vehicle() = default;
+
+void Vehicle::setMotorCommands(std::span<const double> sigma) {
+  QUADSIM_DEMAND(sigma.size() == rotors_.size());
+  for (size_t i = 0; i < rotors_.size(); ++i) rotors_[i].setCommand(sigma[i]);
+}
+
+void Vehicle::setRotorSpeeds(std::span<const double> omega_radps) {
+  QUADSIM_DEMAND(omega_radps.size() == rotors_.size());
+  for (size_t i = 0; i < rotors_.size(); ++i) rotors_[i].setSpeed(omega_radps[i]);
+}
+
+const BodyState& Vehicle::state() const {
+  if (state_valid_) return state_;
+  const btRigidBody& b = *parts_.body;
+  const btTransform& X_WP = b.getWorldTransform();
+  BodyState& s = state_;
+  s.p_WB = toEigen(X_WP.getOrigin());
+  s.q_WB = (toEigen(X_WP.getRotation()) * parts_.q_BP.conjugate()).normalized();
+  s.v_WB_W = toEigen(b.getLinearVelocity());
+  s.w_WB_B = s.q_WB.conjugate() * toEigen(b.getAngularVelocity());
+  state_valid_ = true;
+  return s;
+}
+
+void Vehicle::setState(const BodyState& s) {
+  state_valid_ = false;
+  btRigidBody& b = *parts_.body;
+  const Eigen::Quaterniond q_WP = s.q_WB.normalized() * parts_.q_BP;
+  btTransform X_WP(toBt(q_WP), toBt(s.p_WB));
+  b.setWorldTransform(X_WP);
+  b.setInterpolationWorldTransform(X_WP);
+  b.setLinearVelocity(toBt(s.v_WB_W));
+  b.setAngularVelocity(toBt(Eigen::Vector3d(s.q_WB.normalized() * s.w_WB_B)));
+  b.setInterpolationLinearVelocity(b.getLinearVelocity());
+  b.setInterpolationAngularVelocity(b.getAngularVelocity());
+  b.updateInertiaTensor();
+}
+
+void Vehicle::applyForces(int64_t tick) {
+  const BodyState& s = state();
+  const Eigen::Matrix3d R_WB = s.q_WB.toRotationMatrix();
+  Wrench w;
+  for (size_t i = 0; i < rotors_.size(); ++i) {
+    Rotor& r = rotors_[i];
+    if (motor_faults_ != nullptr) r.setFault(motor_faults_->motorEffect(i, tick, r.state().sigma));
+    r.advance();
+    r.addWrench(s.w_WB_B, &w);
+  }
+  // Body drag against the air, per body axis.
+  const Eigen::Vector3d v_B = R_WB.transpose() * (s.v_WB_W - v_air_W_);
+  w.f_B -= config_.drag_linear_Nspm.cwiseProduct(v_B);
+  w.f_B -= config_.drag_quadratic_Nspm2.cwiseProduct(v_B.cwiseAbs().cwiseProduct(v_B));
+  last_wrench_ = w;
+
+  btRigidBody& b = *parts_.body;
+  b.applyCentralForce(toBt(Eigen::Vector3d(R_WB * w.f_B)));
+  b.applyTorque(toBt(Eigen::Vector3d(R_WB * w.tau_B)));
+}
+
+}  // namespace quadsim

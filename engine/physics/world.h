@@ -1,0 +1,86 @@
+// The simulated world: a Bullet dynamics world in double precision with gravity, an
+// optional ground plane and box obstacles, and any number of vehicles. The one place that
+// steps the physics (STYLE.md, Bullet traps 1, 2, 5, 6, 9).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "engine/physics/vehicle.h"
+
+class btBroadphaseInterface;
+class btCollisionDispatcher;
+class btCollisionShape;
+class btDefaultCollisionConfiguration;
+class btDiscreteDynamicsWorld;
+class btRigidBody;
+class btSequentialImpulseConstraintSolver;
+
+namespace quadsim {
+
+/// A static box; position of its centre in W, yaw about world z.
+struct BoxObstacle {
+  Eigen::Vector3d size_m = Eigen::Vector3d::Ones();
+  Eigen::Vector3d p_WO = Eigen::Vector3d::Zero();
+  double yaw_rad = 0;
+};
+
+struct WorldConfig {
+  double rate_hz = 1000;          // physics rate; dt = 1 / rate_hz
+  double gravity_mps2 = 9.80665;  // along -z (ENU)
+  bool ground = true;             // static plane z = 0
+  double friction = 0.8;          // effective coefficient of every contact pair
+  double restitution = 0.0;       // effective coefficient of every contact pair
+  std::vector<BoxObstacle> obstacles;
+};
+
+class World {
+ public:
+  explicit World(const WorldConfig& config);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Adds a vehicle (made by vehicles/airframe_builder) and returns its index.
+  size_t addVehicle(std::unique_ptr<Vehicle> vehicle);
+  size_t vehicleCount() const { return vehicles_.size(); }
+  Vehicle& vehicle(size_t i) { return *vehicles_.at(i); }
+  const Vehicle& vehicle(size_t i) const { return *vehicles_.at(i); }
+
+  /// Advances exactly one dt: every vehicle's force phase, then one Bullet step (contacts
+  /// and collisions included). Sensors, controllers and loggers read the state after it.
+  void step();
+
+  /// True when vehicle i touches the ground, an obstacle or another vehicle (a Bullet
+  /// contact point within 1 mm) after the last step.
+  bool inContact(size_t i) const;
+
+  int64_t tick() const { return tick_; }
+  double time_s() const { return static_cast<double>(tick_) * dt_s_; }
+  double dt_s() const { return dt_s_; }
+  const WorldConfig& config() const { return config_; }
+
+ private:
+  void addStatic(std::unique_ptr<btCollisionShape> shape, const Eigen::Vector3d& p_W,
+                 double yaw_rad);
+
+  WorldConfig config_;
+  double dt_s_;
+  int64_t tick_ = 0;
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<std::unique_ptr<btCollisionShape>> static_shapes_;
+  std::vector<std::unique_ptr<btRigidBody>> static_bodies_;
+  std::vector<std::unique_ptr<Vehicle>> vehicles_;
+};
+
+/// Per-body material values whose Bullet products (friction and restitution combine by
+/// multiplication) give the world's effective coefficients for every pair.
+double perBodyCoefficient(double effective);
+
+}  // namespace quadsim

@@ -1,0 +1,106 @@
+// Flight metrics over optional time windows, and the scenario's expectations on them
+// (the metric list is in knownMetrics(); definitions in metrics.cc and the README).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace quadsim {
+
+/// One `expect:` entry: a metric over an optional window compared with a bound.
+struct Expectation {
+  enum class Op { kBelow, kAbove, kEquals, kWithin };
+  std::string metric;
+  std::optional<std::pair<double, double>> window_s;
+  Op op = Op::kBelow;
+  double value = 0;   // below, above, equals (booleans as 0/1)
+  double lo = 0, hi = 0;  // within
+  std::string where;  // "file:line"
+  std::string text;   // the comparison as written, for messages ("below 0.3")
+};
+
+/// The metrics a scenario can expect on.
+const std::vector<std::string>& knownMetrics();
+
+/// What the metrics need at one instant (sampled at a fixed rate, truth vs set point).
+struct MetricSample {
+  double t_s = 0;
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_WB_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
+  double tilt_rad = 0;     // angle between body z and world z
+  Eigen::Vector3d sp_p_W = Eigen::Vector3d::Zero();
+  double sp_yaw_rad = 0;
+  // The roll and pitch the controller's inner loops were asked for (its attitude target, or
+  // the pilot's command); 0 = level when the controller reports none.
+  double target_roll_rad = 0, target_pitch_rad = 0;
+  double yaw_rate_radps = 0;                           // true body rate r
+  Eigen::Vector3d accel_B_mps2 = Eigen::Vector3d::Zero();  // IMU sample as the estimator saw it
+  Eigen::Vector3d est_p_WB = Eigen::Vector3d::Zero();
+  double est_attitude_error_rad = 0;                   // angle between estimate and truth
+  int gps_fixes_dropped = 0;  // GPS fixes the estimator has dropped so far (too old to replay)
+  bool flying = false;        // armed with a position or attitude set point
+  bool has_estimate = false;
+  // (The small fields last, together: no padding between the doubles. Per-channel throttle
+  // and rotor speed are in FlightRecord, flat, with no allocation per sample.)
+};
+
+struct Touchdown {
+  double t_s = 0;
+  double speed_mps = 0;           // |v| just before contact
+  double vertical_speed_mps = 0;  // -v_z just before contact
+};
+
+/// An altitude step asked for by takeoff or goto (for overshoot and settle time).
+struct AltitudeStep {
+  double t_s = 0;
+  double from_m = 0;
+  double to_m = 0;
+};
+
+struct CrashRecord {
+  double t_s = 0;
+  std::string reason;
+  double impact_speed_mps = 0;
+  double yaw_rate_radps = 0;
+};
+
+/// Everything recorded during a run that metrics are computed from.
+struct FlightRecord {
+  std::vector<MetricSample> samples;
+  // Per channel of each sample, in sample order: channels values per sample (sample i,
+  // channel c at i * channels + c).
+  size_t channels = 0;
+  std::vector<double> cmd;          // throttle commanded
+  std::vector<double> omega_radps;  // rotor speed
+  std::vector<Touchdown> touchdowns;
+  std::vector<AltitudeStep> steps;
+  std::optional<CrashRecord> crash;
+};
+
+using Window = std::optional<std::pair<double, double>>;
+
+/// The value of a metric over a window (NaN when it has none, e.g. no touchdown in it).
+double computeMetric(const std::string& name, const FlightRecord& record, const Window& window);
+
+struct ExpectationResult {
+  const Expectation* expectation = nullptr;
+  double actual = 0;
+  bool passed = false;
+  std::string message;  // "rms_position_error_m = 0.42, not below 0.3 (by 0.12)"
+};
+
+std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
+                                                 const FlightRecord& record);
+
+/// True for a name in knownMetrics() or a per-rotor metric (mean_cmd2, std_omega0_radps)
+/// whose channel exists.
+bool isKnownMetric(const std::string& name, size_t rotor_count);
+
+/// Metrics whose values are booleans (crashed).
+bool isBooleanMetric(const std::string& name);
+
+}  // namespace quadsim

@@ -1,0 +1,45 @@
+// The timeline of a run (DESIGN.md §5): entries that fire at a tick or when a condition
+// holds. The Simulation fires them in its timeline phase.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/control/command.h"
+
+namespace quadsim {
+
+/// A `when:` trigger: fires at the first tick on which every given condition holds
+/// (read on the true state of that tick and the events so far).
+struct WhenTrigger {
+  std::optional<double> altitude_above_m;
+  std::optional<double> altitude_below_m;
+  std::optional<double> speed_above_mps;
+  std::string after_event;  // an event kind that must have happened (crash, takeoff, ...)
+};
+
+/// A timeline entry: `at_s` resolved to the physics tick at which it fires, or a `when`.
+struct TimelineEntry {
+  enum class Kind {
+    kCommand,     // a flight command for the commander
+    kMotors,      // open loop: a throttle per channel
+    kFault,       // switch on fault number `index` of the run's fault list
+    kClearFault,  // switch off the faults with id `clear` ("all": every one)
+    kSnapshot,    // draw snapshot number `index` of the run's snapshot list
+  };
+  double at_s = 0;
+  int64_t tick = std::numeric_limits<int64_t>::max();  // max for `when` entries
+  std::optional<WhenTrigger> when;
+  std::string where;  // "file:line" for messages and events
+  std::string key;    // "timeline[3]"
+  Kind kind = Kind::kCommand;
+  Command command;             // kCommand
+  std::vector<double> motors;  // kMotors
+  size_t index = 0;            // kFault, kSnapshot
+  std::string clear;           // kClearFault
+};
+
+}  // namespace quadsim

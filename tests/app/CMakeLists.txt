@@ -1,0 +1,7 @@
+quadsim_add_test_suite(app_tests
+  scenario_test.cc
+  cli_test.cc
+  flight_test.cc
+  campaign_test.cc
+)
+add_dependencies(app_tests quadsim)
