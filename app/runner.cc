@@ -14,6 +14,7 @@
 #include "engine/control/pd_controller.h"
 #include "engine/core/errors.h"
 #include "engine/core/euler.h"
+#include "engine/core/format.h"
 #include "engine/core/output_file.h"
 #include "engine/core/tick_period.h"
 #include "engine/estimation/estimator.h"
@@ -32,18 +33,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kMetricRate_hz = 100;  // metrics sample truth and set point at this rate
-
-std::string joinNumbers(const std::vector<double>& v) {
-  std::ostringstream out;
-  for (size_t i = 0; i < v.size(); ++i) out << (i ? " " : "") << v[i];
-  return out.str();
-}
-
-std::string fmt(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
 
 // A state the physics can no longer represent: NaN, or beyond any sane flight envelope.
 bool diverged(const BodyState& s) {
@@ -65,8 +54,8 @@ int64_t ticksPer(double rate_hz, const ScenarioConfig& sc, const std::string& wh
   const auto k = static_cast<int64_t>(std::llround(ratio));
   if (k < 1 || std::abs(ratio - static_cast<double>(k)) > 1e-9 * ratio)
     throw InputError(sc.file, 0, "physics.rate_hz",
-                     "the " + what + " runs at " + fmt(rate_hz) + " Hz, which must divide the physics rate " +
-                         fmt(sc.world.rate_hz) + " Hz");
+                     "the " + what + " runs at " + formatNumber(rate_hz) + " Hz, which must divide the physics rate " +
+                         formatNumber(sc.world.rate_hz) + " Hz");
   return k;
 }
 
@@ -396,7 +385,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
     if (row_due.due(k)) {
       if (diverged(truth)) {
         report.exit_code = 3;
-        report.error = "state diverged at t = " + fmt(now_s) + " s";
+        report.error = "state diverged at t = " + formatNumber(now_s) + " s";
         event("diverged", report.error);
         break;
       }
@@ -491,14 +480,14 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
       if (!was_in_contact) {
         record.touchdowns.push_back({t_contact, v_before.norm(), -v_before.z()});
         now_s = t_contact;
-        event("touchdown", "at " + fmt(v_before.norm()) + " m/s");
+        event("touchdown", "at " + formatNumber(v_before.norm()) + " m/s");
       }
       std::string reason;
       if (!was_in_contact && v_before.norm() > sc.vehicle.crash.impact_speed_mps) {
-        reason = "impact at " + fmt(v_before.norm()) + " m/s (limit " +
-                 fmt(sc.vehicle.crash.impact_speed_mps) + ")";
+        reason = "impact at " + formatNumber(v_before.norm()) + " m/s (limit " +
+                 formatNumber(sc.vehicle.crash.impact_speed_mps) + ")";
       } else if (tilt_deg > sc.vehicle.crash.tilt_deg) {
-        reason = "tilt " + fmt(tilt_deg) + " deg on contact (limit " + fmt(sc.vehicle.crash.tilt_deg) + ")";
+        reason = "tilt " + formatNumber(tilt_deg) + " deg on contact (limit " + formatNumber(sc.vehicle.crash.tilt_deg) + ")";
       }
       if (!reason.empty()) {
         record.crash = CrashRecord{t_contact, reason, v_before.norm(), after.w_WB_B.z()};

@@ -5,16 +5,11 @@
 #include <sstream>
 
 #include "engine/core/errors.h"
+#include "engine/core/format.h"
 #include "engine/sensors/barometer.h"
 
 namespace quadsim {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 // Automatic name of a fault without id: "m2_loss", "imu_gyro_x_bias", "link_loss".
 std::string autoName(const FaultSpec& spec) {
@@ -137,8 +132,8 @@ void FaultSet::activate(const FaultSpec& spec, int64_t tick) {
   }
 
   std::string what;
-  if (spec.ramp_s > 0) what.append("ramp_s ").append(num(spec.ramp_s));
-  if (spec.duration_s > 0) what.append(what.empty() ? "" : ", ").append("duration_s ").append(num(spec.duration_s));
+  if (spec.ramp_s > 0) what.append("ramp_s ").append(formatNumber(spec.ramp_s));
+  if (spec.duration_s > 0) what.append(what.empty() ? "" : ", ").append("duration_s ").append(formatNumber(spec.duration_s));
   pending_.push_back({tick, tSeconds(tick), "fault_on", note(e, what)});
   e.fired_index = fired_.size();
   FiredFault f;

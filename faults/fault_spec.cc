@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "engine/core/errors.h"
+#include "engine/core/format.h"
 
 namespace quadsim {
 namespace {
@@ -79,15 +80,9 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 std::string vec(const std::array<double, 3>& v) {
   std::string out = "[";
-  out.append(num(v[0])).append(", ").append(num(v[1])).append(", ").append(num(v[2]));
+  out.append(formatNumber(v[0])).append(", ").append(formatNumber(v[1])).append(", ").append(formatNumber(v[2]));
   return out.append("]");
 }
 
@@ -355,18 +350,18 @@ std::string FaultSpec::describe() const {
     case FaultTarget::kMotor:
       out.append("motor ").append(std::to_string(channel)).append(" ").append(kindName());
       switch (motor_kind) {
-        case MotorFaultKind::kLoss: out.append(" effectiveness ").append(num(effectiveness)); break;
+        case MotorFaultKind::kLoss: out.append(" effectiveness ").append(formatNumber(effectiveness)); break;
         case MotorFaultKind::kStuck:
-          out.append(has_command ? " command " + num(command) : std::string(" at current command"));
+          out.append(has_command ? " command " + formatNumber(command) : std::string(" at current command"));
           break;
-        case MotorFaultKind::kLimit: out.append(" omega_max_radps ").append(num(omega_max_radps)); break;
-        case MotorFaultKind::kLag: out.append(" tau_scale ").append(num(tau_scale)); break;
-        case MotorFaultKind::kNoise: out.append(" sigma ").append(num(sigma)); break;
+        case MotorFaultKind::kLimit: out.append(" omega_max_radps ").append(formatNumber(omega_max_radps)); break;
+        case MotorFaultKind::kLag: out.append(" tau_scale ").append(formatNumber(tau_scale)); break;
+        case MotorFaultKind::kNoise: out.append(" sigma ").append(formatNumber(sigma)); break;
         case MotorFaultKind::kIntermittent:
-          out.append(" period_s ").append(num(period_s)).append(" duty ").append(num(duty));
+          out.append(" period_s ").append(formatNumber(period_s)).append(" duty ").append(formatNumber(duty));
           break;
         case MotorFaultKind::kPropDamage:
-          out.append(" thrust_scale ").append(num(thrust_scale)).append(" imbalance_N ").append(num(imbalance_N));
+          out.append(" thrust_scale ").append(formatNumber(thrust_scale)).append(" imbalance_N ").append(formatNumber(imbalance_N));
           break;
         case MotorFaultKind::kOff:
         case MotorFaultKind::kReversed:
@@ -376,16 +371,16 @@ std::string FaultSpec::describe() const {
     case FaultTarget::kSensor:
       out.append("sensor ").append(sensor).append(" ").append(kindName());
       switch (sensor_kind) {
-        case SensorFaultKind::kBias: out.append(" value ").append(num(value)); break;
-        case SensorFaultKind::kDrift: out.append(" rate ").append(num(rate)); break;
+        case SensorFaultKind::kBias: out.append(" value ").append(formatNumber(value)); break;
+        case SensorFaultKind::kDrift: out.append(" rate ").append(formatNumber(rate)); break;
         case SensorFaultKind::kNoise:
-          out.append(noise_is_scale ? " scale " + num(noise_scale) : " sigma " + num(sigma));
+          out.append(noise_is_scale ? " scale " + formatNumber(noise_scale) : " sigma " + formatNumber(sigma));
           break;
-        case SensorFaultKind::kScale: out.append(" factor ").append(num(factor)); break;
+        case SensorFaultKind::kScale: out.append(" factor ").append(formatNumber(factor)); break;
         case SensorFaultKind::kSpike:
-          out.append(" magnitude ").append(num(magnitude)).append(" period_s ").append(num(period_s));
+          out.append(" magnitude ").append(formatNumber(magnitude)).append(" period_s ").append(formatNumber(period_s));
           break;
-        case SensorFaultKind::kDelay: out.append(" delay_s ").append(num(delay_s)); break;
+        case SensorFaultKind::kDelay: out.append(" delay_s ").append(formatNumber(delay_s)); break;
         case SensorFaultKind::kGlitch: out.append(" offset_m ").append(vec(offset_m)); break;
         case SensorFaultKind::kInterference: out.append(" field_gauss ").append(vec(field_gauss)); break;
         case SensorFaultKind::kStuck:
@@ -396,8 +391,8 @@ std::string FaultSpec::describe() const {
       break;
     case FaultTarget::kLink:
       out.append("link ").append(kindName());
-      if (link_kind == LinkFaultKind::kDelay) out.append(" delay_s ").append(num(delay_s));
-      else out.append(" pct ").append(num(pct));
+      if (link_kind == LinkFaultKind::kDelay) out.append(" delay_s ").append(formatNumber(delay_s));
+      else out.append(" pct ").append(formatNumber(pct));
       break;
   }
   return out;

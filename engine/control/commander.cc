@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/core/euler.h"
+#include "engine/core/format.h"
 
 namespace quadsim {
 namespace {
@@ -12,12 +13,6 @@ namespace {
 constexpr double kDefaultGotoSpeed_mps = 2.0;
 constexpr double kDefaultLandSpeed_mps = 0.5;
 constexpr double kLandedAfter_s = 0.5;  // on the ground this long while landing: disarm
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
 
 double yawOf(const Estimate& e) { return eulerFromQuat(e.q_WB)[2]; }
 
@@ -50,7 +45,7 @@ void Commander::apply(const Command& c, const Estimate& est) {
       step_pending_ = true;
       step_from_m_ = from.z();
       step_to_m_ = c.altitude_m;
-      event_("takeoff", "to " + fmt(c.altitude_m) + " m");
+      event_("takeoff", "to " + formatNumber(c.altitude_m) + " m");
       return;
     }
     case Kind::kHold:
@@ -60,7 +55,7 @@ void Commander::apply(const Command& c, const Estimate& est) {
       setpoint_.v_ff_W.setZero();
       setpoint_.yaw_rad = yawOf(est);
       phase_ = Phase::kFlying;
-      event_("hold", "at " + fmt(est.p_WB.x()) + " " + fmt(est.p_WB.y()) + " " + fmt(est.p_WB.z()));
+      event_("hold", "at " + formatNumber(est.p_WB.x()) + " " + formatNumber(est.p_WB.y()) + " " + formatNumber(est.p_WB.z()));
       return;
     case Kind::kGoto:
       if (!armed_) return event_("rejected", "goto while disarmed");
@@ -77,8 +72,8 @@ void Commander::apply(const Command& c, const Estimate& est) {
         step_to_m_ = goto_target_.z();
       }
       phase_ = Phase::kGoto;
-      event_("goto", fmt(c.position_m.x()) + " " + fmt(c.position_m.y()) + " " +
-                         fmt(c.position_m.z()) + " at " + fmt(goto_speed_mps_) + " m/s");
+      event_("goto", formatNumber(c.position_m.x()) + " " + formatNumber(c.position_m.y()) + " " +
+                         formatNumber(c.position_m.z()) + " at " + formatNumber(goto_speed_mps_) + " m/s");
       return;
     case Kind::kLand:
       if (!armed_) return event_("rejected", "land while disarmed");
@@ -90,7 +85,7 @@ void Commander::apply(const Command& c, const Estimate& est) {
       land_speed_mps_ = c.speed_mps > 0 ? c.speed_mps : kDefaultLandSpeed_mps;
       ground_updates_ = 0;
       phase_ = Phase::kLanding;
-      event_("land", "at " + fmt(land_speed_mps_) + " m/s");
+      event_("land", "at " + formatNumber(land_speed_mps_) + " m/s");
       return;
     case Kind::kSticks: {
       arm();
@@ -102,8 +97,8 @@ void Commander::apply(const Command& c, const Estimate& est) {
       setpoint_.p_W = {est.p_WB.x(), est.p_WB.y(), kThrottleAltitudePerDeg_m * c.throttle_deg};
       setpoint_.v_ff_W.setZero();
       phase_ = Phase::kFlying;
-      event_("sticks", "throttle " + fmt(c.throttle_deg) + " roll " + fmt(c.roll_deg) + " pitch " +
-                           fmt(c.pitch_deg) + " yaw " + fmt(c.yaw_stick_deg) + " deg");
+      event_("sticks", "throttle " + formatNumber(c.throttle_deg) + " roll " + formatNumber(c.roll_deg) + " pitch " +
+                           formatNumber(c.pitch_deg) + " yaw " + formatNumber(c.yaw_stick_deg) + " deg");
       return;
     }
   }

@@ -7,22 +7,17 @@
 #include <string_view>
 
 #include "engine/core/errors.h"
+#include "engine/core/format.h"
 #include "engine/core/noise.h"
 
 namespace quadsim {
 namespace {
 
 // FNV-1a, 64 bit (Fowler, Noll, Vo): a stable hash of a component name.
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 // "expected <expectation>, got <value>" (append, not operator+: GCC 12 -Wrestrict).
 std::string expected(std::string_view expectation, double value) {
   std::string out = "expected ";
-  out.append(expectation).append(", got ").append(num(value));
+  out.append(expectation).append(", got ").append(formatNumber(value));
   return out;
 }
 
@@ -52,8 +47,8 @@ std::optional<WindConfigProblem> findWindConfigProblem(const WindConfig& config)
     }
     if (2 * g.ramp_s > g.duration_s) {
       std::string problem = "2 x ramp_s (";
-      problem.append(num(2 * g.ramp_s)).append(") exceeds duration_s (");
-      problem.append(num(g.duration_s)).append(")");
+      problem.append(formatNumber(2 * g.ramp_s)).append(") exceeds duration_s (");
+      problem.append(formatNumber(g.duration_s)).append(")");
       return WindConfigProblem{indexed("gusts", i, "ramp_s"), problem};
     }
     if (!g.peak_mps.allFinite()) {

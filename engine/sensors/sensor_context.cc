@@ -4,31 +4,27 @@
 #include <sstream>
 
 #include "engine/core/errors.h"
+#include "engine/core/format.h"
 
 namespace quadsim {
 namespace {
-std::string number(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
 }  // namespace
 
 int64_t samplePeriodTicks(const SensorContext& ctx, double rate_hz, const std::string& key) {
   if (!(std::isfinite(ctx.physics_rate_hz) && ctx.physics_rate_hz > 0)) {
     throw InputError(ctx.config_file, 0, "physics.rate_hz",
-                     std::string("expected a positive rate, got ").append(number(ctx.physics_rate_hz)));
+                     std::string("expected a positive rate, got ").append(formatNumber(ctx.physics_rate_hz)));
   }
   if (!(std::isfinite(rate_hz) && rate_hz > 0)) {
     throw InputError(ctx.config_file, 0, key,
-                     std::string("expected a positive rate, got ").append(number(rate_hz)));
+                     std::string("expected a positive rate, got ").append(formatNumber(rate_hz)));
   }
   const double ratio = ctx.physics_rate_hz / rate_hz;
   const double ticks = std::round(ratio);
   if (ticks < 1 || std::abs(ratio - ticks) > 1e-9 * ratio) {
     std::string msg = "rate ";
-    msg.append(number(rate_hz)).append(" Hz does not divide the physics rate ");
-    msg.append(number(ctx.physics_rate_hz)).append(" Hz");
+    msg.append(formatNumber(rate_hz)).append(" Hz does not divide the physics rate ");
+    msg.append(formatNumber(ctx.physics_rate_hz)).append(" Hz");
     throw InputError(ctx.config_file, 0, key, msg);
   }
   return static_cast<int64_t>(ticks);
@@ -37,14 +33,14 @@ int64_t samplePeriodTicks(const SensorContext& ctx, double rate_hz, const std::s
 void validateNonNegative(const SensorContext& ctx, double value, const std::string& key) {
   if (!(std::isfinite(value) && value >= 0)) {
     throw InputError(ctx.config_file, 0, key,
-                     std::string("expected a finite value >= 0, got ").append(number(value)));
+                     std::string("expected a finite value >= 0, got ").append(formatNumber(value)));
   }
 }
 
 void validateFinite(const SensorContext& ctx, double value, const std::string& key) {
   if (!std::isfinite(value)) {
     throw InputError(ctx.config_file, 0, key,
-                     std::string("expected a finite value, got ").append(number(value)));
+                     std::string("expected a finite value, got ").append(formatNumber(value)));
   }
 }
 
