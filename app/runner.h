@@ -1,29 +1,22 @@
-// Runs one scenario and writes its outputs (DESIGN.md §2 tick order, §5 outputs).
+// Runs one scenario and writes its outputs (DESIGN.md §5): builds the Simulation and what
+// plugs into it from the scenario, flies it, then computes the metrics and the verdict.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "app/scenario/scenario.h"
 #include "app/tick_hooks.h"
+#include "engine/sim/simulation.h"
 
 namespace quadsim {
 
-/// Wall time spent in each phase of the tick (DESIGN.md §2), for make bench.
-struct PhaseTimes {
-  double physics_s = 0;     // motors, forces, Bullet step, contacts
-  double wind_s = 0;
-  double sensors_s = 0;
-  double estimator_s = 0;
-  double controller_s = 0;  // timeline, commander, controller, mixer
-  double logging_s = 0;     // log.csv rows and metric samples
-};
-
 struct RunOptions {
-  std::string out_dir;    // created if missing
+  std::string out_dir;    // created if missing, once the run is set up
   bool progress = false;  // a single updating line on stderr
   PhaseTimes* phases = nullptr;  // when set, the runner times each phase (costs ~0.2 us/tick)
-  RealtimeOptions realtime = {};  // pacing, FlightGear stream, joystick (scenarios/tick_hooks.h)
+  RealtimeOptions realtime = {};  // pacing, FlightGear stream, joystick (app/tick_hooks.h)
 };
 
 struct RunReport {
@@ -41,7 +34,10 @@ struct RunReport {
 
 /// Flies the scenario and writes log.csv, events.csv and summary.json into
 /// options.out_dir, each complete or not at all (a temporary name, renamed at the end).
-/// Throws RuntimeFailure when an output cannot be written.
+/// Throws InputError when a part of the run cannot be set up from the scenario (a model file
+/// the renderer cannot read, a joystick option without --realtime), RuntimeFailure when a
+/// link, a device or an output file cannot be opened or written; in both cases before the
+/// output folder exists, except for the outputs themselves.
 RunReport runScenario(const ScenarioConfig& scenario, const RunOptions& options);
 
 }  // namespace quadsim

@@ -1,6 +1,7 @@
 #include "app/tick_hooks.h"
 
 #include "engine/core/errors.h"
+#include "engine/sim/simulation.h"
 
 namespace quadsim {
 
@@ -18,7 +19,7 @@ TickHooks::TickHooks(const ScenarioConfig& sc, const RealtimeOptions& o)
   }
   if (fg)
     flightgear_ = std::make_unique<FlightGearOutput>(
-        *fg, GeodeticPoint{sc.home.lat_deg, sc.home.lon_deg, sc.home.alt_m}, sc.world.rate_hz);
+        *fg, sc.home, sc.world.rate_hz);
   if (!o.joystick.empty()) {
     if (!o.realtime)
       throw InputError("--joystick", 0, "", "a pilot needs a paced run: add --realtime");
@@ -28,13 +29,18 @@ TickHooks::TickHooks(const ScenarioConfig& sc, const RealtimeOptions& o)
   }
 }
 
-std::optional<StickAngles> TickHooks::pilotInput(int64_t tick) {
+std::optional<StickAngles> TickHooks::sticks(int64_t tick) {
   if (!joystick_ || tick % per_pilot_sample_ != 0) return std::nullopt;
   return joystick_->poll();
 }
 
-void TickHooks::observe(int64_t tick, const BodyState& truth, const Vehicle& vehicle, bool on_ground) {
+void TickHooks::record(const Simulation& sim) {
   if (!flightgear_) return;
+  const int64_t tick = sim.tick();
+  const SimVehicle& v = sim.vehicle(0);
+  const BodyState& truth = v.truth();
+  const Vehicle& vehicle = v.body();
+  const bool on_ground = v.inContact();
   // Acceleration by differencing the velocity of consecutive ticks (zero on the first).
   const Eigen::Vector3d a = last_tick_ == tick - 1 ? Eigen::Vector3d((truth.v_WB_W - last_v_W_) / dt_s_)
                                                    : Eigen::Vector3d::Zero();
@@ -61,8 +67,8 @@ void TickHooks::start() {
   if (pacer_) pacer_->start();
 }
 
-void TickHooks::endTick(int64_t tick) {
-  if (pacer_) pacer_->endTick(tick);
+void TickHooks::endTick(const Simulation& sim) {
+  if (pacer_) pacer_->endTick(sim.tick());
 }
 
 std::optional<PacingStats> TickHooks::pacing() const {

@@ -1,6 +1,6 @@
 // What a run does besides simulating, at fixed points of each tick (DESIGN.md §6): real-time
-// pacing, the FlightGear stream and live pilot input. The runner calls these hooks; none
-// of them changes what the simulation computes except the pilot's stick commands, which are
+// pacing, the FlightGear stream and live pilot input. It observes the Simulation; nothing
+// here changes what the simulation computes except the pilot's stick commands, which are
 // applied at log ticks and written to log.csv so the flight can be replayed exactly.
 #pragma once
 
@@ -12,6 +12,7 @@
 #include "app/scenario/scenario.h"
 #include "engine/core/body_state.h"
 #include "engine/physics/vehicle.h"
+#include "engine/sim/observer.h"
 #include "realtime/flightgear_output.h"
 #include "realtime/joystick.h"
 #include "realtime/pacer.h"
@@ -26,20 +27,22 @@ struct RealtimeOptions {
   std::string joystick;    // a /dev/input/jsN device; needs realtime
 };
 
-class TickHooks {
+class TickHooks : public Observer, public PilotInput {
  public:
   /// Opens the FlightGear socket and the joystick; throws InputError / RuntimeFailure.
   TickHooks(const ScenarioConfig& sc, const RealtimeOptions& options);
 
   /// Whether live pilot input drives the sticks (log.csv then has stick columns).
   bool pilotActive() const { return joystick_ != nullptr; }
+  /// Whether there is anything to do at each tick (pacing or a FlightGear stream).
+  bool observing() const { return pacer_ || flightgear_; }
   /// At each log tick with a pilot: the current stick angles.
-  std::optional<StickAngles> pilotInput(int64_t tick);
-  /// After the log phase of tick k: the state the log row of tick k shows.
-  void observe(int64_t tick, const BodyState& truth, const Vehicle& vehicle, bool on_ground);
-  /// Before tick 0, and after the work of tick k (the pacer waits here).
+  std::optional<StickAngles> sticks(int64_t tick) override;
+  /// In the record phase of each tick: the FlightGear stream sends the state of the tick.
+  void record(const Simulation& sim) override;
+  /// Before tick 0, and after the work of each tick (the pacer waits here).
   void start();
-  void endTick(int64_t tick);
+  void endTick(const Simulation& sim) override;
 
   std::optional<PacingStats> pacing() const;
   /// Adds the pacing and output keys to summary.json (only what this run used).

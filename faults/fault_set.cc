@@ -148,6 +148,12 @@ void FaultSet::activate(const FaultSpec& spec, int64_t tick) {
   order_.push_back(index);
 }
 
+void FaultSet::activate(size_t index, int64_t tick) {
+  QUADSIM_DEMAND(index < entries_.size());
+  const FaultSpec spec = entries_[index].spec;  // a copy: activate may add entries
+  activate(spec, tick);
+}
+
 size_t FaultSet::clear(const std::string& id_or_all, int64_t tick) {
   size_t n = 0;
   for (const size_t i : order_) {

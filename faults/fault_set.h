@@ -1,6 +1,7 @@
 // The runtime set of a scenario's faults (DESIGN.md §4): it holds every fault entry of the
-// timeline, switches them on and off by tick, and implements the engine's two hooks
-// (engine/physics/motor_fault_hook.h, engine/sensors/sensor_fault_hook.h), so faults act where the signal is produced (STYLE.md 6).
+// timeline, switches them on and off by tick, and implements the engine's FaultSchedule
+// (engine/sim/fault_schedule.h: the motor and sensor hooks, and the timeline's switches), so
+// faults act where the signal is produced (STYLE.md 6).
 //
 // Use: declare() every fault of the scenario before the run (so flagNames() is complete
 // for the log header and delay buffers record from tick 0); per tick, activate()/clear()
@@ -17,26 +18,14 @@
 
 #include "engine/core/geodetic.h"
 #include "engine/core/noise.h"
-#include "engine/physics/motor_fault_hook.h"
 #include "engine/physics/vehicle_config.h"
-#include "engine/sensors/sensor_fault_hook.h"
+#include "engine/sim/fault_schedule.h"
 #include "faults/fault_spec.h"
 #include "faults/link_fault.h"
 #include "faults/motor_fault.h"
 #include "faults/sensor_fault.h"
 
 namespace quadsim {
-
-/// One activation or clearing. kind: "fault_on", "fault_off" or "fault_ramped" (the ramp
-/// reached full magnitude); detail: FaultSpec::describe() plus a parenthesised note, e.g.
-/// "motor 2 loss effectiveness 0.6 (id m2, ramp_s 2, duration_s 5)",
-/// "motor 2 loss effectiveness 0.6 (id m2, duration over)".
-struct FaultEvent {
-  int64_t tick = 0;
-  double t_s = 0;  // tick * dt
-  std::string kind;
-  std::string detail;
-};
 
 /// One activation of a fault, for summary.json. off_tick is -1 while it is still active.
 struct FiredFault {
@@ -50,7 +39,7 @@ struct FiredFault {
   std::string off_reason;  // "cleared", "duration over", "re-activated"; empty while active
 };
 
-class FaultSet : public MotorFaultHook, public SensorFaultHook {
+class FaultSet : public FaultSchedule {
  public:
   /// `seed` is the scenario seed; each fault's noise stream is "fault.<name>" with name its
   /// id or its automatic name (see flagNames). `home`: origin of the local ENU frame GPS
@@ -69,25 +58,28 @@ class FaultSet : public MotorFaultHook, public SensorFaultHook {
   /// switched off, then on again); a spec never declared is declared now. Stuck without a
   /// command takes the throttle of the last motorEffect() call for its channel (0 if none).
   void activate(const FaultSpec& spec, int64_t tick);
+  /// The same for the spec of entry `index` (the timeline's fault number `index` when every
+  /// fault of the timeline was declared in its order).
+  void activate(size_t index, int64_t tick) override;
 
   /// Switches off, at `tick`, every active fault whose id is `id_or_all`, or every active
   /// fault for "all". Returns how many it cleared (0 for an unknown id).
-  size_t clear(const std::string& id_or_all, int64_t tick);
+  size_t clear(const std::string& id_or_all, int64_t tick) override;
 
   /// Events at ticks <= `tick` not yet returned (activations, clearings, duration expiry,
   /// ramp completion), in tick order.
-  std::vector<FaultEvent> update(int64_t tick);
+  std::vector<FaultEvent> update(int64_t tick) override;
 
   /// One log column per declared entry: "fault_" + id, or without id "fault_m<ch>_<kind>",
   /// "fault_<sensor with . as _>_<kind>", "fault_link_<kind>"; a repeated name gets "_2",
   /// "_3", ... in declaration order.
-  std::vector<std::string> flagNames() const;
+  std::vector<std::string> flagNames() const override;
   /// The flags at `tick`: 0 inactive, else the magnitude fraction (1 at full).
-  std::vector<double> flagValues(int64_t tick) const;
+  std::vector<double> flagValues(int64_t tick) const override;
   /// Every activation so far, in order.
   const std::vector<FiredFault>& fired() const { return fired_; }
   /// describe() of the faults active at `tick` (render overlay).
-  std::vector<std::string> activeDescriptions(int64_t tick) const;
+  std::vector<std::string> activeDescriptions(int64_t tick) const override;
 
   /// Active link faults composed: loss, corrupt and duplicate chances combine as
   /// independent events (1 - prod(1 - f p_i)), delays add (f delay_s each).

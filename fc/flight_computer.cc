@@ -4,38 +4,20 @@
 #include <cmath>
 #include <set>
 
+#include "app/scenario/flight_software.h"
 #include "engine/core/euler.h"
 
 namespace quadsim {
-namespace {
-
-CascadedConfig cascadedAt(double rate_hz) {
-  CascadedConfig c;
-  c.rate_hz = rate_hz;
-  return c;
-}
-
-}  // namespace
 
 FlightComputer::FlightComputer(const ScenarioConfig& sc, LinkProtocol protocol)
     : scenario_(sc),
       protocol_(protocol),
       control_dt_s_(1.0 / sc.link.rate_hz),
-      controller_(sc.vehicle, cascadedAt(sc.link.rate_hz)),
+      controller_(makeBuiltInController(ControllerType::kCascaded, sc.vehicle, sc.link.rate_hz)),
       commander_([](const std::string&, const std::string&) {}),
       sigma_(sc.vehicle.rotors.size(), 0.0) {
-  if (protocol == LinkProtocol::kFramed && sc.estimator == EstimatorType::kComplementary) {
-    // The same estimator, configured as the simulator configures its own (scenarios/runner.cc).
-    SensorContext ctx;
-    ctx.physics_rate_hz = sc.world.rate_hz;
-    ctx.scenario_seed = sc.seed;
-    ctx.home = GeodeticPoint{sc.home.lat_deg, sc.home.lon_deg, sc.home.alt_m};
-    ctx.gravity_mps2 = sc.world.gravity_mps2;
-    EstimatorConfig ec;
-    ec.initial_p_WB = sc.initial.p_WB;
-    ec.attitude.drag_per_s = (sc.vehicle.drag_linear_Nspm.head<2>() / sc.vehicle.mass_kg).eval();
-    estimator_ = std::make_unique<Estimator>(ec, ctx, sc.sensors.mag.field);
-  }
+  // The estimator the simulator's own controllers fly on, set up the same way.
+  if (protocol == LinkProtocol::kFramed) estimator_ = makeEstimator(sc);
 }
 
 std::vector<uint8_t> FlightComputer::answer(const std::vector<uint8_t>& m) {
@@ -138,10 +120,10 @@ std::vector<uint8_t> FlightComputer::answerFramed(const std::vector<uint8_t>& m)
   sp.speed_limit_mps = s.sp_speed_limit_mps;
 
   if (s.flags & QSHL_FLAG_ARMED) {
-    controller_.update(sp, est, &sigma_);
+    controller_->update(sp, est, &sigma_);
   } else {
     std::fill(sigma_.begin(), sigma_.end(), 0.0);
-    controller_.reset();
+    controller_->reset();
   }
 
   qshl_command c{};
@@ -180,10 +162,10 @@ std::vector<uint8_t> FlightComputer::answerRaw(const float state[9], uint32_t se
   commander_.update(control_dt_s_, est, est.p_WB.z() < rest_z + 0.01);
 
   if (commander_.armed()) {
-    controller_.update(commander_.setpoint(), est, &sigma_);
+    controller_->update(commander_.setpoint(), est, &sigma_);
   } else {
     std::fill(sigma_.begin(), sigma_.end(), 0.0);
-    controller_.reset();
+    controller_->reset();
   }
   std::vector<float> sigma(sigma_.begin(), sigma_.end());
   std::vector<uint8_t> out;

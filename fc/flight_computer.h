@@ -2,8 +2,8 @@
 // command message (docs/hil-protocol.md). It flies quadsim's own cascaded controller.
 //
 //   framed  runs its own Estimator on the raw IMU/baro/mag/GPS samples of each message
-//           (the same filter the simulator's built-in controller uses), and follows the
-//           set point the simulator's commander puts in each message;
+//           (the simulator's, set up the same way: app/scenario/flight_software.h), and
+//           follows the set point the simulator's commander puts in each message;
 //   raw     gets only the 9-float state (attitude, position, body rates): it takes the
 //   ascii   velocity as the difference of successive positions, and runs its own commander
 //           on the scenario's timeline (arm, takeoff, hold, goto, land, sticks at their
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "app/scenario/scenario.h"
-#include "engine/control/cascaded_controller.h"
+#include "engine/control/controller.h"
 #include "engine/control/commander.h"
 #include "engine/estimation/estimator.h"
 #include "hil/link_config.h"
@@ -44,7 +44,7 @@ class FlightComputer {
   ScenarioConfig scenario_;
   LinkProtocol protocol_;
   double control_dt_s_;
-  CascadedController controller_;
+  std::unique_ptr<Controller> controller_;  // quadsim's cascaded controller at the link rate
   std::unique_ptr<Estimator> estimator_;  // framed, unless the scenario says estimator: truth
   Commander commander_;                   // raw and ascii
   size_t next_entry_ = 0;

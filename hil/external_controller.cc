@@ -41,7 +41,7 @@ ExternalController::ExternalController(const LinkConfig& config, const VehicleCo
                          " motors; " + vehicle.name + " has " + std::to_string(n_motors_));
 }
 
-void ExternalController::observe(int64_t tick, const SensorSamples& s) {
+void ExternalController::observeSamples(int64_t tick, const SensorSamples& s) {
   auto f32 = [](double v) { return static_cast<float>(v); };
   if (s.imu.fresh) {
     qshl_imu m{};
@@ -78,12 +78,11 @@ void ExternalController::observe(int64_t tick, const SensorSamples& s) {
   }
 }
 
-void ExternalController::setTruth(int64_t tick, const BodyState& truth,
-                                  const std::vector<double>& omega_radps, bool armed) {
+void ExternalController::observeTruth(int64_t tick, const BodyState& truth, std::span<const double> omega_radps) {
   tick_ = tick;
   truth_ = truth;
   for (size_t i = 0; i < n_motors_ && i < omega_radps.size(); ++i) omega_radps_[i] = omega_radps[i];
-  armed_ = armed;
+  armed_ = true;
 }
 
 void ExternalController::buildState(const Setpoint& sp) {

@@ -1,6 +1,6 @@
 // The `external` controller (DESIGN.md §4, §6): motor commands come from a flight controller
 // in another process or on a board, over UDP or serial, in the raw, framed or ASCII
-// protocol (docs/hil-protocol.md). It sits behind the Controller interface: the runner
+// protocol (docs/hil-protocol.md). It sits behind the Controller interface: the Simulation
 // feeds it the truth and every sensor sample, and each update() is one exchange.
 //
 // Lockstep: update() sends the state and waits (wall clock) for the answer to it. The
@@ -48,16 +48,17 @@ class ExternalController : public Controller {
 
   /// Every physics tick, with the samples the flight software sees (after sensor faults):
   /// the framed state carries every IMU sample since the previous exchange.
-  void observe(int64_t tick, const SensorSamples& samples);
-  /// Before update(): the true state and rotor speeds at `tick`, and the commander's arming.
-  void setTruth(int64_t tick, const BodyState& truth, const std::vector<double>& omega_radps, bool armed);
+  void observeSamples(int64_t tick, const SensorSamples& samples) override;
+  /// Before update(), which runs only while the vehicle is armed: the true state and rotor
+  /// speeds at `tick` (the state message carries them, and the armed flag).
+  void observeTruth(int64_t tick, const BodyState& truth, std::span<const double> omega_radps) override;
 
   double rate_hz() const override { return config_.rate_hz; }
   void update(const Setpoint& setpoint, const Estimate& estimate, std::vector<double>* sigma) override;
   void reset() override {}
 
   /// Tells the peer the run is over (framed: a BYE message).
-  void finish();
+  void finish() override;
 
   const LinkCounters& counters() const { return counters_; }
   const LinkConfig& config() const { return config_; }

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <string>
 
+#include "engine/control/command.h"
+
 namespace quadsim {
 
 /// `pilot:` in a scenario: which joystick axis is which stick, the centre dead-band and the
@@ -19,14 +21,8 @@ struct PilotConfig {
   bool invert_throttle = false, invert_roll = false, invert_pitch = false, invert_yaw = false;
 };
 
-/// Stick angles in degrees (the `sticks` action's throttle_deg, roll_deg, pitch_deg, yaw_deg),
-/// quantised to 0.001 deg so that log.csv holds them exactly.
-struct StickAngles {
-  double throttle_deg = 0, roll_deg = 0, pitch_deg = 0, yaw_deg = 0;
-  bool operator==(const StickAngles&) const = default;
-};
-
-/// The mapping alone (pure, for tests): raw axis values to stick angles.
+/// The mapping alone (pure, for tests): raw axis values to stick angles, quantised to
+/// 0.001 deg so that log.csv holds them exactly.
 StickAngles sticksFromAxes(const PilotConfig& config, const std::array<int16_t, 256>& axes);
 
 /// Reads js_event records from a joystick device (or anything that delivers them: a FIFO,

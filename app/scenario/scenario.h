@@ -9,6 +9,7 @@
 
 #include "engine/config/config_node.h"
 #include "engine/core/body_state.h"
+#include "engine/core/geodetic.h"
 #include "engine/physics/vehicle_config.h"
 #include "engine/physics/wind.h"
 #include "engine/physics/world.h"
@@ -25,12 +26,6 @@ namespace quadsim {
 enum class ControllerType { kOpenLoop, kCascaded, kPd, kExternal };
 enum class EstimatorType { kNone, kComplementary, kTruth };
 
-/// Geodetic origin of the world frame (used by sensors and interop outputs).
-struct Home {
-  double lat_deg = 37.6189;  // KSFO
-  double lon_deg = -122.375;
-  double alt_m = 4;
-};
 
 struct ScenarioConfig {
   std::string file;
@@ -46,7 +41,7 @@ struct ScenarioConfig {
   // Whether the sensors are simulated: always with a flight controller; in open loop only
   // when asked (a `sensors:` block or an estimator), since nothing else reads them.
   bool simulate_sensors = true;
-  Home home;
+  GeodeticPoint home = kKsfoHome;  // geodetic origin of the world frame (sensors, interop outputs)
   double log_rate_hz = 100;
   ControllerType controller = ControllerType::kOpenLoop;
   // Default: complementary for the built-in controllers, none for open loop (nothing

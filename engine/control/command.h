@@ -19,4 +19,22 @@ struct Command {
   double throttle_deg = 0, roll_deg = 0, pitch_deg = 0, yaw_stick_deg = 0;
 };
 
+/// Stick angles in degrees: the `sticks` action's throttle_deg, roll_deg, pitch_deg, yaw_deg,
+/// as a joystick or the timeline sets them.
+struct StickAngles {
+  double throttle_deg = 0, roll_deg = 0, pitch_deg = 0, yaw_deg = 0;
+  bool operator==(const StickAngles&) const = default;
+};
+
+/// The sticks command for these angles.
+inline Command sticksCommand(const StickAngles& a) {
+  Command c;
+  c.kind = Command::Kind::kSticks;
+  c.throttle_deg = a.throttle_deg;
+  c.roll_deg = a.roll_deg;
+  c.pitch_deg = a.pitch_deg;
+  c.yaw_stick_deg = a.yaw_deg;
+  return c;
+}
+
 }  // namespace quadsim

@@ -3,15 +3,19 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
+#include "engine/core/body_state.h"
 #include "engine/estimation/estimate.h"
+#include "engine/sensors/sensors.h"
 
 namespace quadsim {
 
-/// What the vehicle is asked to do. The runner's timeline (takeoff, goto, land, sticks)
-/// produces it; controllers read it.
+/// What the vehicle is asked to do. The commander makes it from the timeline (takeoff, goto,
+/// land, sticks); controllers read it.
 struct Setpoint {
   enum class Mode {
     kIdle,      // disarmed or motors stopped: every command 0
@@ -46,6 +50,17 @@ class Controller {
   /// The attitude the last update() asked the inner loops for (R_WB), when the controller
   /// has one: metrics measure attitude tracking error against it.
   virtual std::optional<Eigen::Quaterniond> attitudeTarget() const { return std::nullopt; }
+
+  // A controller in another process (HIL, an autopilot) sees more than the estimate: the
+  // built-in controllers ignore these.
+
+  /// Every physics tick, after the sensors: the samples the flight software sees (after the
+  /// sensor faults).
+  virtual void observeSamples(int64_t /*tick*/, const SensorSamples& /*samples*/) {}
+  /// Right before update(): the true state and rotor speeds at `tick`.
+  virtual void observeTruth(int64_t /*tick*/, const BodyState& /*truth*/, std::span<const double> /*omega_radps*/) {}
+  /// The run is over (a HIL peer is told so).
+  virtual void finish() {}
 };
 
 }  // namespace quadsim

@@ -45,7 +45,7 @@ void FlightLog::append(double t_s, const Vehicle& vehicle, const std::vector<dou
 
 EventLog::EventLog(const std::string& path) : file_(path) { file_.write("t_s,kind,detail\n"); }
 
-void EventLog::append(double t_s, const std::string& kind, const std::string& detail) {
+void EventLog::append(double t_s, std::string_view kind, std::string_view detail) {
   row_.clear();
   row_.add(t_s, 3).add(kind).add(detail);
   file_.write(row_.finish());

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/core/output_file.h"
@@ -39,7 +40,7 @@ class FlightLog {
 class EventLog {
  public:
   explicit EventLog(const std::string& path);
-  void append(double t_s, const std::string& kind, const std::string& detail);
+  void append(double t_s, std::string_view kind, std::string_view detail);
   void commit() { file_.commit(); }
   size_t count() const { return count_; }
 

@@ -68,17 +68,21 @@ struct CrashRecord {
   double yaw_rate_radps = 0;
 };
 
+/// What happened in a run apart from its samples: the Simulation records it.
+struct FlightFacts {
+  std::vector<Touchdown> touchdowns;
+  std::vector<AltitudeStep> steps;
+  std::optional<CrashRecord> crash;
+};
+
 /// Everything recorded during a run that metrics are computed from.
-struct FlightRecord {
+struct FlightRecord : FlightFacts {
   std::vector<MetricSample> samples;
   // Per channel of each sample, in sample order: channels values per sample (sample i,
   // channel c at i * channels + c).
   size_t channels = 0;
   std::vector<double> cmd;          // throttle commanded
   std::vector<double> omega_radps;  // rotor speed
-  std::vector<Touchdown> touchdowns;
-  std::vector<AltitudeStep> steps;
-  std::optional<CrashRecord> crash;
 };
 
 using Window = std::optional<std::pair<double, double>>;

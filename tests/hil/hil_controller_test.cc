@@ -85,7 +85,7 @@ TEST(HilController, AsciiSequenceNumbersThatAreNotPlainU32AreMalformed) {
   });
   ExternalController ec(cfg, quad(), 1000, std::move(transport));
   for (int64_t tick = 0; tick < 6; tick += 2) {
-    ec.setTruth(tick, BodyState{}, {0, 0, 0, 0}, true);
+    ec.observeTruth(tick, BodyState{}, std::vector<double>{0, 0, 0, 0});
     std::vector<double> sigma;
     ec.update(Setpoint{}, Estimate{}, &sigma);
     EXPECT_EQ(sigma, std::vector<double>(4, 0.5));
@@ -180,7 +180,7 @@ TEST(HilController, ALockstepPeerSilentForTheStartupTimeoutIsGivenUpForLost) {
   ExternalController ec(cfg, quad(), 1000, fallsSilentAfter(3));
   // 1000 exchanges with a peer dead after 3: waiting out each would take 10 s.
   for (int exchange = 0; exchange < 1000; ++exchange) {
-    ec.setTruth(2 * exchange, BodyState{}, {0, 0, 0, 0}, true);
+    ec.observeTruth(2 * exchange, BodyState{}, std::vector<double>{0, 0, 0, 0});
     std::vector<double> sigma;
     ec.update(Setpoint{}, Estimate{}, &sigma);  // never throws: silence is not fatal
   }
@@ -203,7 +203,7 @@ TEST(HilController, ALostPeerThatAnswersAgainIsWaitedForAgain) {
   // answers every state again.
   ExternalController ec(cfg, quad(), 1000, answeringWhen([](int n) { return n <= 3 || n > 60; }));
   for (int exchange = 0; exchange < 100; ++exchange) {
-    ec.setTruth(2 * exchange, BodyState{}, {0, 0, 0, 0}, true);
+    ec.observeTruth(2 * exchange, BodyState{}, std::vector<double>{0, 0, 0, 0});
     std::vector<double> sigma;
     ec.update(Setpoint{}, Estimate{}, &sigma);
   }
@@ -251,7 +251,7 @@ std::vector<double> commandsWithLinkFaults(int stale_every, LinkCounters* counte
   ec.attachFaults(&faults);
   std::vector<double> out;
   for (int64_t tick = 0; tick < 1000; tick += 2) {
-    ec.setTruth(tick, BodyState{}, {0, 0, 0, 0}, true);
+    ec.observeTruth(tick, BodyState{}, std::vector<double>{0, 0, 0, 0});
     std::vector<double> sigma;
     ec.update(Setpoint{}, Estimate{}, &sigma);
     out.push_back(sigma[0]);

@@ -1,0 +1,135 @@
+#include "engine/sim/recorders.h"
+
+#include <cmath>
+#include <limits>
+
+#include "engine/core/errors.h"
+#include "engine/core/euler.h"
+#include "engine/sim/simulation.h"
+
+namespace quadsim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// log.csv's columns after the truth and the rotors (DESIGN.md §5 order): sensor samples,
+// estimate, set point, air velocity; then the fault flags and the sticks.
+std::vector<LogColumn> logColumns(const FaultSchedule* faults, bool stick_columns) {
+  std::vector<LogColumn> columns = {
+      {"gyro_x_radps"}, {"gyro_y_radps"}, {"gyro_z_radps"}, {"accel_x_mps2"}, {"accel_y_mps2"},
+      {"accel_z_mps2"}, {"baro_alt_m", 4}, {"mag_x_gauss"}, {"mag_y_gauss"}, {"mag_z_gauss"},
+      {"gps_lat_deg", 9}, {"gps_lon_deg", 9}, {"gps_alt_m", 4},
+      {"est_pos_x_m"}, {"est_pos_y_m"}, {"est_pos_z_m"}, {"est_vel_x_mps"}, {"est_vel_y_mps"},
+      {"est_vel_z_mps"}, {"est_roll_deg", 4}, {"est_pitch_deg", 4}, {"est_yaw_deg", 4},
+      {"sp_pos_x_m"}, {"sp_pos_y_m"}, {"sp_pos_z_m"}, {"sp_yaw_deg", 4},
+      {"wind_x_mps", 4}, {"wind_y_mps", 4}, {"wind_z_mps", 4}};
+  if (faults)
+    for (const std::string& flag : faults->flagNames()) columns.push_back({flag, 3});
+  if (stick_columns)
+    for (const char* c : {"stick_throttle_deg", "stick_roll_deg", "stick_pitch_deg", "stick_yaw_deg"})
+      columns.push_back({c, 3});
+  return columns;
+}
+
+double tiltOf(const Eigen::Quaterniond& q_WB) {
+  const double cos_tilt = (q_WB * Eigen::Vector3d::UnitZ()).z();
+  return std::acos(std::clamp(cos_tilt, -1.0, 1.0));
+}
+
+}  // namespace
+
+LogWriter::LogWriter(const std::string& path, const Simulation& sim, int64_t period_ticks,
+                     const FaultSchedule* faults, bool stick_columns)
+    : faults_(faults),
+      stick_columns_(stick_columns),
+      due_(period_ticks),
+      log_(path, sim.vehicle(0).body(), logColumns(faults, stick_columns)) {}
+
+void LogWriter::record(const Simulation& sim) {
+  if (!due_.due(sim.tick())) return;
+  const SimVehicle& v = sim.vehicle(0);
+  const BodyState& truth = v.truth();
+  const Estimate& estimate = v.estimate();
+  const bool has_estimate = v.hasEstimate();
+  const Eigen::Vector3d est_rpy = has_estimate ? Eigen::Vector3d(eulerFromQuat(estimate.q_WB)) : Eigen::Vector3d::Constant(kNaN);
+  const Eigen::Vector3d est_p = has_estimate ? estimate.p_WB : Eigen::Vector3d::Constant(kNaN);
+  const Eigen::Vector3d est_v = has_estimate ? estimate.v_WB_W : Eigen::Vector3d::Constant(kNaN);
+  const SensorSamples& samples = v.samples();
+  const Eigen::Vector3d& gyro = samples.imu.gyro_B_radps;
+  const Eigen::Vector3d& accel = samples.imu.accel_B_mps2;
+  const Eigen::Vector3d& mag = samples.mag.mag_B_gauss;
+  const Eigen::Vector3d& air = v.body().airVelocity();
+  // Without a set point (open loop, disarmed) the set-point columns repeat the truth.
+  const bool flying = v.flying();
+  const Setpoint& sp = v.setpoint();
+  const Eigen::Vector3d sp_p = flying ? sp.p_W : truth.p_WB;
+  const double sp_yaw = flying ? sp.yaw_rad : eulerFromQuat(truth.q_WB)[2];
+  row_ = {gyro.x(), gyro.y(), gyro.z(), accel.x(), accel.y(), accel.z(),
+          samples.baro.baro_alt_m, mag.x(), mag.y(), mag.z(),
+          samples.gps.position.lat_deg, samples.gps.position.lon_deg, samples.gps.position.alt_m,
+          est_p.x(), est_p.y(), est_p.z(), est_v.x(), est_v.y(), est_v.z(),
+          radToDeg(est_rpy[0]), radToDeg(est_rpy[1]), radToDeg(est_rpy[2]),
+          sp_p.x(), sp_p.y(), sp_p.z(), radToDeg(sp_yaw), air.x(), air.y(), air.z()};
+  if (faults_)
+    for (double flag : faults_->flagValues(sim.tick())) row_.push_back(flag);
+  if (stick_columns_) {
+    const std::optional<StickAngles>& s = v.sticks();
+    row_.insert(row_.end(), {s ? s->throttle_deg : kNaN, s ? s->roll_deg : kNaN, s ? s->pitch_deg : kNaN,
+                             s ? s->yaw_deg : kNaN});
+  }
+  log_.append(sim.time_s(), v.body(), row_);
+}
+
+MetricsRecorder::MetricsRecorder(const Simulation& sim, double rate_hz)
+    : due_(std::max<int64_t>(1, std::llround(sim.config().world.rate_hz / rate_hz))) {
+  const int64_t per_sample = due_.period();
+  record_.samples.reserve(static_cast<size_t>(sim.config().total_ticks / per_sample + 2));
+  record_.channels = sim.vehicle(0).body().rotorCount();
+  record_.cmd.reserve(record_.samples.capacity() * record_.channels);
+  record_.omega_radps.reserve(record_.samples.capacity() * record_.channels);
+}
+
+void MetricsRecorder::record(const Simulation& sim) {
+  if (!due_.due(sim.tick())) return;
+  const SimVehicle& v = sim.vehicle(0);
+  const BodyState& truth = v.truth();
+  const Estimate& estimate = v.estimate();
+  const Setpoint& sp = v.setpoint();
+  MetricSample m;
+  m.t_s = sim.time_s();
+  m.p_WB = truth.p_WB;
+  m.v_WB_W = truth.v_WB_W;
+  m.rpy_rad = eulerFromQuat(truth.q_WB);
+  m.tilt_rad = tiltOf(truth.q_WB);
+  m.flying = v.flying();
+  m.sp_p_W = sp.p_W;
+  m.sp_yaw_rad = sp.yaw_rad;
+  m.yaw_rate_radps = truth.w_WB_B.z();
+  m.accel_B_mps2 = v.samples().imu.accel_B_mps2;
+  m.has_estimate = v.hasEstimate();
+  m.est_p_WB = estimate.p_WB;
+  m.est_attitude_error_rad = estimate.q_WB.angularDistance(truth.q_WB);
+  if (v.estimator()) m.gps_fixes_dropped = v.estimator()->position().droppedSamples();
+  const std::span<const double> commands = v.commands();
+  QUADSIM_DEMAND(commands.size() == record_.channels);
+  for (size_t i = 0; i < record_.channels; ++i) {
+    record_.cmd.push_back(commands[i]);
+    record_.omega_radps.push_back(v.body().rotor(i).state().omega_radps);
+  }
+  if (const auto q = v.controller() ? v.controller()->attitudeTarget() : std::nullopt) {
+    const Eigen::Vector3d target = eulerFromQuat(*q);
+    m.target_roll_rad = target[0];
+    m.target_pitch_rad = target[1];
+  } else if (sp.mode == Setpoint::Mode::kAttitude) {
+    m.target_roll_rad = sp.roll_rad;
+    m.target_pitch_rad = sp.pitch_rad;
+  }
+  record_.samples.push_back(std::move(m));
+}
+
+const FlightRecord& MetricsRecorder::finish(const Simulation& sim) {
+  static_cast<FlightFacts&>(record_) = sim.facts();
+  return record_;
+}
+
+}  // namespace quadsim

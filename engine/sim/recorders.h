@@ -1,0 +1,64 @@
+// The observers that make a run's outputs (DESIGN.md §5): log.csv rows, events.csv and the
+// metric samples the expectations are computed from. Each reads the Simulation's const view.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/tick_period.h"
+#include "engine/sim/fault_schedule.h"
+#include "engine/sim/flight_log.h"
+#include "engine/sim/metrics.h"
+#include "engine/sim/observer.h"
+
+namespace quadsim {
+
+class Simulation;
+
+/// log.csv of vehicle 0, one row every `period_ticks`: the truth, the rotors, then the sensor
+/// samples, the estimate, the set point, the air velocity, one flag per fault and, when the
+/// run has sticks, the stick angles in force (nan before the first).
+class LogWriter : public Observer {
+ public:
+  LogWriter(const std::string& path, const Simulation& sim, int64_t period_ticks, const FaultSchedule* faults,
+            bool stick_columns);
+  void record(const Simulation& sim) override;
+  void commit() { log_.commit(); }
+  size_t rows() const { return log_.rows(); }
+
+ private:
+  const FaultSchedule* faults_;
+  bool stick_columns_;
+  TickPeriod due_;
+  FlightLog log_;
+  std::vector<double> row_;
+};
+
+/// events.csv: every event of the run as it is raised.
+class EventWriter : public Observer {
+ public:
+  explicit EventWriter(const std::string& path) : log_(path) {}
+  void record(const Simulation&) override {}
+  void event(double t_s, std::string_view kind, std::string_view detail) override { log_.append(t_s, kind, detail); }
+  void commit() { log_.commit(); }
+  size_t count() const { return log_.count(); }
+
+ private:
+  EventLog log_;
+};
+
+/// The metric samples of vehicle 0 at `rate_hz` (truth against set point and estimate).
+class MetricsRecorder : public Observer {
+ public:
+  MetricsRecorder(const Simulation& sim, double rate_hz);
+  void record(const Simulation& sim) override;
+  /// The samples with the run's touchdowns, altitude steps and crash.
+  const FlightRecord& finish(const Simulation& sim);
+
+ private:
+  TickPeriod due_;
+  FlightRecord record_;
+};
+
+}  // namespace quadsim

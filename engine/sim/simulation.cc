@@ -1,0 +1,389 @@
+#include "engine/sim/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "engine/core/errors.h"
+#include "engine/core/euler.h"
+#include "engine/core/format.h"
+
+namespace quadsim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double tiltOf(const Eigen::Quaterniond& q_WB) {
+  const double cos_tilt = (q_WB * Eigen::Vector3d::UnitZ()).z();
+  return std::acos(std::clamp(cos_tilt, -1.0, 1.0));
+}
+
+// Whether a `when` trigger holds on the true state and the events so far.
+bool whenHolds(const WhenTrigger& w, const BodyState& s, const Simulation& sim) {
+  if (w.altitude_above_m && !(s.p_WB.z() > *w.altitude_above_m)) return false;
+  if (w.altitude_below_m && !(s.p_WB.z() < *w.altitude_below_m)) return false;
+  if (w.speed_above_mps && !(s.v_WB_W.norm() > *w.speed_above_mps)) return false;
+  if (!w.after_event.empty() && !sim.happened(w.after_event)) return false;
+  return true;
+}
+
+// Ticks per period of a component at rate_hz. Validation (app/scenario) has made sure it
+// divides the physics rate; a caller that skipped it is a bug.
+int64_t ticksPer(double rate_hz, double physics_rate_hz) {
+  const double ratio = physics_rate_hz / rate_hz;
+  const auto k = static_cast<int64_t>(std::llround(ratio));
+  QUADSIM_DEMAND(k >= 1 && std::abs(ratio - static_cast<double>(k)) <= 1e-9 * ratio);
+  return k;
+}
+
+int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+bool diverged(const BodyState& s) {
+  return !s.p_WB.allFinite() || !s.v_WB_W.allFinite() || !s.w_WB_B.allFinite() ||
+         !s.q_WB.coeffs().allFinite() || s.p_WB.norm() > 1e6 || s.v_WB_W.norm() > 1e4;
+}
+
+Estimate truthEstimate(const BodyState& s) {
+  Estimate e;
+  e.p_WB = s.p_WB;
+  e.v_WB_W = s.v_WB_W;
+  e.q_WB = s.q_WB;
+  e.w_WB_B = s.w_WB_B;
+  return e;
+}
+
+SimVehicle::SimVehicle(Vehicle* body, size_t index, VehicleSetup setup, double dt_s, bool ground)
+    : body_(body),
+      index_(index),
+      sensors_(setup.sensors, setup.sensor_context),
+      simulate_sensors_(setup.simulate_sensors),
+      faults_(setup.faults),
+      estimator_(std::move(setup.estimator)),
+      has_estimate_(setup.has_estimate),
+      controller_(std::move(setup.controller)),
+      commander_([](const std::string&, const std::string&) {}),
+      motor_detector_(body->config(), MotorFailureDetectorConfig{}),
+      commands_(body->rotorCount(), 0.0),
+      rotor_speeds_(body->rotorCount(), 0.0) {
+  if (controller_) {
+    const int64_t per_control = ticksPer(controller_->rate_hz(), 1.0 / dt_s);
+    control_due_ = TickPeriod(per_control);
+    control_dt_s_ = static_cast<double>(per_control) * dt_s;
+  }
+  if (!simulate_sensors_) {
+    seen_.imu.gyro_B_radps.setConstant(kNaN);
+    seen_.imu.accel_B_mps2.setConstant(kNaN);
+    seen_.mag.mag_B_gauss.setConstant(kNaN);
+    seen_.baro.baro_alt_m = kNaN;
+    seen_.gps.position = GeodeticPoint{kNaN, kNaN, kNaN};
+  }
+  body_->setState(setup.initial);
+  body_->setRotorSpeeds(setup.initial_omega_radps);
+  body_->setMotorCommands(commands_);
+  if (faults_ && !faults_->flagNames().empty()) {
+    body_->setMotorFaultHook(faults_);
+  } else {
+    faults_ = nullptr;  // nothing to corrupt: the samples are read straight from the sensors
+  }
+  truth_ = body_->state();
+  v_before_W_ = setup.initial.v_WB_W;
+  // At rest on the ground at the start (within 2 mm): the first touchdown is a real one.
+  in_contact_ = ground && setup.initial.p_WB.z() - body_->config().collision.bottom_m() < 2e-3;
+}
+
+Simulation::Simulation(SimulationConfig config)
+    : config_(std::move(config)),
+      world_(config_.world),
+      // The wind is updated at 100 Hz (or the physics rate if lower) and held in between:
+      // Dryden turbulence has its power far below 50 Hz (V / L ~ 0.02-0.5 1/s here), and its
+      // filters are discretised exactly at that period.
+      wind_(config_.wind, config_.seed,
+            static_cast<double>(std::max<int64_t>(1, std::llround(config_.world.rate_hz / 100.0))) * world_.dt_s()),
+      has_wind_(!config_.wind.mean_mps.isZero() || !config_.wind.gusts.empty() ||
+                config_.wind.turbulence.kind != TurbulenceKind::kNone),
+      fired_(config_.timeline.size(), false) {
+  per_wind_ = std::max<int64_t>(1, std::llround(config_.world.rate_hz / 100.0));
+  wind_due_ = TickPeriod(per_wind_);
+  check_due_ = TickPeriod(std::max<int64_t>(1, config_.check_period_ticks));
+  for (size_t i = 0; i < config_.timeline.size(); ++i)
+    if (config_.timeline[i].when) pending_when_.push_back(i);
+}
+
+Simulation::~Simulation() = default;
+
+size_t Simulation::addVehicle(std::unique_ptr<Vehicle> body, VehicleSetup setup) {
+  QUADSIM_DEMAND(!begun_);
+  const size_t index = world_.addVehicle(std::move(body));
+  vehicles_.push_back(std::unique_ptr<SimVehicle>(
+      new SimVehicle(&world_.vehicle(index), index, std::move(setup), world_.dt_s(), config_.world.ground)));
+  vehicles_.back()->commander_ =
+      Commander([this](const std::string& kind, const std::string& detail) { event(kind, detail); });
+  return index;
+}
+
+void Simulation::run() {
+  begin();
+  while (step()) {
+  }
+}
+
+void Simulation::finish() {
+  for (auto& v : vehicles_)
+    if (v->controller_) v->controller_->finish();
+}
+
+void Simulation::begin() {
+  QUADSIM_DEMAND(!begun_ && !vehicles_.empty());
+  begun_ = true;
+  if (phases_) lap_start_ns_ = nowNs();
+  const SimVehicle& first = *vehicles_.front();
+  event("start", "vehicle " + first.config().name + ", seed " + std::to_string(config_.seed));
+  for (auto& v : vehicles_) {
+    sense(*v);
+    estimate(*v);
+  }
+  for (auto& v : vehicles_) {
+    timeline(*v);
+    control(*v);
+  }
+  if (!status_.over) record();
+}
+
+bool Simulation::step() {
+  QUADSIM_DEMAND(begun_);
+  if (status_.over) return false;
+  if (tick() >= config_.total_ticks || (facts_.crash && config_.end_on_crash)) {
+    status_.over = true;
+    return false;
+  }
+  endTick();
+  physics();
+  for (auto& v : vehicles_) sense(*v);
+  lap(phases_ ? &phases_->sensors_s : nullptr);
+  for (auto& v : vehicles_) estimate(*v);
+  lap(phases_ ? &phases_->estimator_s : nullptr);
+  for (auto& v : vehicles_) contacts(*v);
+  lap(phases_ ? &phases_->physics_s : nullptr);
+  for (auto& v : vehicles_) {
+    timeline(*v);
+    control(*v);
+    if (status_.over) return false;
+  }
+  lap(phases_ ? &phases_->controller_s : nullptr);
+  record();
+  lap(phases_ ? &phases_->logging_s : nullptr);
+  return !status_.over;
+}
+
+// Wind (at its own rate), then one World::step: every vehicle's motors and forces, one
+// Bullet step with its contacts.
+void Simulation::physics() {
+  const int64_t k = tick();
+  for (auto& v : vehicles_) {
+    v->v_before_W_ = v->truth_.v_WB_W;
+    if (has_wind_ && wind_due_.due(k))
+      v->body_->setAirVelocity(wind_.velocity(k / per_wind_, v->truth_.p_WB, v->truth_.v_WB_W));
+  }
+  lap(phases_ ? &phases_->wind_s : nullptr);
+  world_.step();
+  for (auto& v : vehicles_) v->truth_ = v->body_->state();
+  lap(phases_ ? &phases_->physics_s : nullptr);
+}
+
+void Simulation::sense(SimVehicle& v) {
+  if (!v.simulate_sensors_) return;
+  if (v.faults_) {
+    v.seen_ = v.sensors_.update(tick(), v.truth_);
+    v.faults_->corruptSensors(tick(), &v.seen_);
+    v.samples_ = &v.seen_;
+  } else {
+    v.samples_ = &v.sensors_.update(tick(), v.truth_);
+  }
+}
+
+void Simulation::estimate(SimVehicle& v) {
+  if (v.estimator_) v.estimator_->update(*v.samples_);
+  if (v.controller_) v.controller_->observeSamples(tick(), *v.samples_);
+}
+
+// Touchdown on the onset of a contact; a crash on a hard impact or a tilt beyond the limit.
+void Simulation::contacts(SimVehicle& v) {
+  const bool in_contact = world_.inContact(v.index_);
+  if (in_contact && !facts_.crash) {
+    const CrashConfig& limit = v.config().crash;
+    const double impact_mps = v.v_before_W_.norm();
+    if (!v.in_contact_) {
+      facts_.touchdowns.push_back({time_s(), impact_mps, -v.v_before_W_.z()});
+      event("touchdown", "at " + formatNumber(impact_mps) + " m/s");
+    }
+    const double tilt_deg = radToDeg(tiltOf(v.truth_.q_WB));
+    std::string reason;
+    if (!v.in_contact_ && impact_mps > limit.impact_speed_mps) {
+      reason = "impact at " + formatNumber(impact_mps) + " m/s (limit " + formatNumber(limit.impact_speed_mps) + ")";
+    } else if (tilt_deg > limit.tilt_deg) {
+      reason = "tilt " + formatNumber(tilt_deg) + " deg on contact (limit " + formatNumber(limit.tilt_deg) + ")";
+    }
+    if (!reason.empty()) {
+      facts_.crash = CrashRecord{time_s(), reason, impact_mps, v.truth_.w_WB_B.z()};
+      event("crash", reason);
+      v.commander_.disarm("crash");
+    }
+  }
+  v.in_contact_ = in_contact;
+}
+
+// Timed entries due now (file order), then `when` entries that hold, then live sticks and
+// the events of the faults.
+void Simulation::timeline(SimVehicle& v) {
+  const int64_t k = tick();
+  v.estimate_ = v.estimator_ ? v.estimator_->estimate() : truthEstimate(v.truth_);
+  const std::vector<TimelineEntry>& entries = config_.timeline;
+  while (next_timed_ < entries.size() && entries[next_timed_].tick <= k) fire(entries[next_timed_++], v);
+  if (!pending_when_.empty()) {
+    size_t kept = 0;
+    for (size_t j = 0; j < pending_when_.size(); ++j) {
+      const size_t i = pending_when_[j];
+      if (whenHolds(*entries[i].when, v.truth_, *this)) {
+        fire(entries[i], v);
+      } else {
+        pending_when_[kept++] = i;
+      }
+    }
+    pending_when_.resize(kept);
+  }
+  if (pilot_) {
+    if (const std::optional<StickAngles> sticks = pilot_->sticks(k); sticks && sticks != v.sticks_) {
+      v.commander_.apply(sticksCommand(*sticks), v.estimate_);
+      v.sticks_ = sticks;
+    }
+  }
+  if (v.faults_) {
+    for (const FaultEvent& f : v.faults_->update(k)) {
+      emit(f.t_s, f.kind, f.detail);
+      if (f.kind == "fault_on") kinds_seen_.insert("fault");
+    }
+  }
+}
+
+void Simulation::fire(const TimelineEntry& e, SimVehicle& v) {
+  using Kind = TimelineEntry::Kind;
+  switch (e.kind) {
+    case Kind::kMotors:
+      std::copy(e.motors.begin(), e.motors.end(), v.commands_.begin());
+      v.body_->setMotorCommands(v.commands_);
+      event("motors", joinNumbers(e.motors));
+      break;
+    case Kind::kFault:
+      QUADSIM_DEMAND(v.faults_ != nullptr);
+      v.faults_->activate(e.index, tick());
+      break;
+    case Kind::kClearFault:
+      if (!v.faults_ || v.faults_->clear(e.clear, tick()) == 0)
+        event("rejected", "clear_fault " + e.clear + ": no such active fault");
+      break;
+    case Kind::kSnapshot:
+      snapshot(e.index);
+      break;
+    case Kind::kCommand:
+      v.commander_.apply(e.command, v.estimate_);
+      if (e.command.kind == Command::Kind::kSticks)
+        v.sticks_ = StickAngles{e.command.throttle_deg, e.command.roll_deg, e.command.pitch_deg,
+                                e.command.yaw_stick_deg};
+      break;
+  }
+  double from_m = 0, to_m = 0;
+  if (v.commander_.takeAltitudeStep(&from_m, &to_m)) facts_.steps.push_back({time_s(), from_m, to_m});
+}
+
+// A snapshot that cannot be drawn is an event; the flight goes on, its outputs are written,
+// and the run ends with exit 3.
+void Simulation::snapshot(size_t index) {
+  QUADSIM_DEMAND(snapshots_ != nullptr);
+  try {
+    event("snapshot", snapshots_->take(index, *this));
+  } catch (const RuntimeFailure& failure) {
+    event("snapshot_failed", failure.what());
+    if (!status_.failed) {
+      status_.failed = true;
+      status_.error = std::string("snapshot ") + failure.what();
+    }
+  }
+}
+
+// The controller at its rate, on the estimate, after the flight software's motor-failure
+// detection on ESC speed telemetry and the commander's set point.
+void Simulation::control(SimVehicle& v) {
+  if (!v.controller_ || !v.control_due_.due(tick())) return;
+  for (size_t i = 0; i < v.rotor_speeds_.size(); ++i) v.rotor_speeds_[i] = v.body_->rotor(i).state().omega_radps;
+  if (v.commander_.armed()) {
+    for (size_t failed : v.motor_detector_.update(v.control_dt_s_, v.commands_, v.rotor_speeds_)) {
+      const bool reallocated = v.controller_->motorFailed(failed);
+      event("motor_failure_detected",
+            "motor " + std::to_string(failed) + (reallocated ? ", re-allocated over the others" : ""));
+    }
+  }
+  v.commander_.update(v.control_dt_s_, v.estimate_, v.in_contact_);
+  if (v.commander_.armed()) {
+    v.controller_->observeTruth(tick(), v.truth_, v.rotor_speeds_);
+    try {
+      v.controller_->update(v.commander_.setpoint(), v.estimate_, &v.commands_);
+    } catch (const RuntimeFailure& e) {
+      // A controller in another process that never answered: the run ends here, with its
+      // outputs (a HIL link's counters among them).
+      fail(e.what());
+      return;
+    }
+  } else {
+    std::fill(v.commands_.begin(), v.commands_.end(), 0.0);
+    v.controller_->reset();
+  }
+  v.body_->setMotorCommands(v.commands_);
+}
+
+// The divergence check (at its period: a log never holds a row the physics cannot
+// represent), then every observer reads the tick.
+void Simulation::record() {
+  if (check_due_.due(tick())) {
+    for (auto& v : vehicles_) {
+      if (!diverged(v->truth_)) continue;
+      const std::string error = "state diverged at t = " + formatNumber(time_s()) + " s";
+      event("diverged", error);
+      fail(error);
+      return;
+    }
+  }
+  for (Observer* o : observers_) o->record(*this);
+}
+
+void Simulation::endTick() {
+  for (Observer* o : observers_) o->endTick(*this);
+}
+
+void Simulation::event(std::string_view kind, std::string_view detail) { emit(time_s(), kind, detail); }
+
+void Simulation::emit(double t_s, std::string_view kind, std::string_view detail) {
+  kinds_seen_.emplace(kind);
+  for (Observer* o : observers_) o->event(t_s, kind, detail);
+}
+
+// The run ends here; this failure is the one reported (exit 3).
+void Simulation::fail(const std::string& error) {
+  status_.over = true;
+  status_.failed = true;
+  status_.error = error;
+}
+
+void Simulation::lap(double* slot) {
+  if (!slot) return;
+  const int64_t now = nowNs();
+  *slot += static_cast<double>(now - lap_start_ns_) * 1e-9;
+  lap_start_ns_ = now;
+}
+
+}  // namespace quadsim

@@ -1,0 +1,227 @@
+// The Simulation (DESIGN.md §2): one world, its vehicles with their flight software, and the
+// tick as named phases. Everything else plugs in through small interfaces: a Controller per
+// vehicle (built-in, HIL or autopilot alike), a FaultSchedule, a PilotInput, a SnapshotHook
+// and Observers, which read a const view of each tick. docs/architecture.md has the picture.
+//
+// One tick k >= 1 (tick 0 has no physics step and no contact check):
+//   physics   wind, motors (motor faults inside), forces, one Bullet step: world at tick k
+//   sense     the sensors sample the state of tick k; sensor faults corrupt the samples
+//   estimate  the estimator reads them; so does a controller in another process
+//   contacts  touchdown, crash (impact or tilt on contact)
+//   timeline  due entries fire (commands, motors, faults, snapshots), live sticks, fault events
+//   control   motor-failure detection, commander, controller at its rate: motor commands
+//   record    the divergence check, then the observers read the tick (log.csv, metrics, ...)
+// The timeline acts on the state of tick k: a fault it switches on first alters the samples
+// of tick k + 1, a command first moves the motors in the step to k + 1.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <unordered_set>
+#include <vector>
+
+#include "engine/control/commander.h"
+#include "engine/control/controller.h"
+#include "engine/control/motor_failure_detector.h"
+#include "engine/core/body_state.h"
+#include "engine/core/geodetic.h"
+#include "engine/core/tick_period.h"
+#include "engine/estimation/estimator.h"
+#include "engine/physics/wind.h"
+#include "engine/physics/world.h"
+#include "engine/sensors/sensors.h"
+#include "engine/sim/fault_schedule.h"
+#include "engine/sim/metrics.h"
+#include "engine/sim/observer.h"
+#include "engine/sim/timeline.h"
+
+namespace quadsim {
+
+/// Wall time spent in each phase of the tick, for make bench.
+struct PhaseTimes {
+  double physics_s = 0;     // motors, forces, Bullet step, contacts
+  double wind_s = 0;
+  double sensors_s = 0;
+  double estimator_s = 0;
+  double controller_s = 0;  // timeline, commander, controller, mixer
+  double logging_s = 0;     // the record phase: log.csv rows, metric samples, other observers
+};
+
+/// What a run is, apart from its vehicles.
+struct SimulationConfig {
+  WorldConfig world;
+  uint64_t seed = 0;
+  int64_t total_ticks = 0;         // the run ends after the record phase of this tick
+  int64_t check_period_ticks = 1;  // the divergence check runs every so many ticks
+  bool end_on_crash = true;
+  WindConfig wind;
+  std::vector<TimelineEntry> timeline;  // sorted by tick; applies to vehicle 0
+};
+
+/// One vehicle's flight software and start, for Simulation::addVehicle.
+struct VehicleSetup {
+  std::string name;                     // in the start event
+  SensorsConfig sensors;
+  SensorContext sensor_context;         // rate, seed, home, gravity of the sensors
+  bool simulate_sensors = true;         // false: the sample columns stay nan
+  std::unique_ptr<Estimator> estimator;  // null: no estimator
+  bool has_estimate = true;             // without an estimator: the estimate is the truth
+  std::unique_ptr<Controller> controller;  // null: open loop (the timeline's motors entries)
+  BodyState initial;
+  std::vector<double> initial_omega_radps;  // one per rotor
+  FaultSchedule* faults = nullptr;          // not owned; null: no faults
+};
+
+/// One vehicle of a Simulation: its body in the world and its flight software, and what the
+/// phases of the current tick handed each other. Read through Simulation::vehicle().
+class SimVehicle {
+ public:
+  const Vehicle& body() const { return *body_; }
+  const VehicleConfig& config() const { return body_->config(); }
+  /// The true state of this tick (after the physics step that made it).
+  const BodyState& truth() const { return truth_; }
+  /// What the flight software sees this tick: the sensors' samples after the sensor faults.
+  const SensorSamples& samples() const { return *samples_; }
+  const Estimate& estimate() const { return estimate_; }
+  bool hasEstimate() const { return has_estimate_; }
+  const Estimator* estimator() const { return estimator_.get(); }
+  const Controller* controller() const { return controller_.get(); }
+  const Setpoint& setpoint() const { return commander_.setpoint(); }
+  bool armed() const { return commander_.armed(); }
+  /// Armed with a position or attitude set point: what the tracking metrics measure.
+  bool flying() const { return controller_ && commander_.armed() && setpoint().mode != Setpoint::Mode::kIdle; }
+  /// The throttle per channel in force (the controller's output, or the timeline's motors).
+  std::span<const double> commands() const { return commands_; }
+  /// Touching the ground, an obstacle or another vehicle at this tick.
+  bool inContact() const { return in_contact_; }
+  /// The stick angles in force, once a sticks entry or the pilot has set them.
+  const std::optional<StickAngles>& sticks() const { return sticks_; }
+
+ private:
+  friend class Simulation;
+  SimVehicle(Vehicle* body, size_t index, VehicleSetup setup, double dt_s, bool ground);
+
+  Vehicle* body_;  // owned by the World
+  size_t index_;   // in the World
+  Sensors sensors_;
+  bool simulate_sensors_;
+  FaultSchedule* faults_;
+  SensorSamples seen_;                   // the samples after faults (or nan without sensors)
+  const SensorSamples* samples_ = &seen_;
+  std::unique_ptr<Estimator> estimator_;
+  bool has_estimate_;
+  Estimate estimate_;
+  std::unique_ptr<Controller> controller_;
+  Commander commander_;
+  MotorFailureDetector motor_detector_;
+  TickPeriod control_due_{1};
+  double control_dt_s_ = 0;
+  std::vector<double> commands_;
+  std::vector<double> rotor_speeds_;  // ESC telemetry for the failure detector and HIL
+  BodyState truth_;
+  Eigen::Vector3d v_before_W_ = Eigen::Vector3d::Zero();  // velocity before the last step
+  bool in_contact_ = false;
+  std::optional<StickAngles> sticks_;
+};
+
+/// How a run ended (so far).
+struct SimulationStatus {
+  bool over = false;
+  bool failed = false;  // a runtime failure: exit 3 (the run may have gone on: a snapshot)
+  std::string error;    // the first failure
+};
+
+class Simulation {
+ public:
+  explicit Simulation(SimulationConfig config);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Adds a vehicle: its body (vehicles/airframe_builder makes it for this world's dt) and its
+  /// flight software. Before begin().
+  size_t addVehicle(std::unique_ptr<Vehicle> body, VehicleSetup setup);
+  /// Not owned; before begin().
+  void setPilot(PilotInput* pilot) { pilot_ = pilot; }
+  void setSnapshots(SnapshotHook* snapshots) { snapshots_ = snapshots; }
+  void addObserver(Observer* observer) { observers_.push_back(observer); }
+  /// When set, each phase's wall time is added to it (costs ~0.2 us per tick).
+  void setPhaseTimes(PhaseTimes* phases) { phases_ = phases; }
+
+  /// The start event and tick 0: sense, estimate, timeline, control, record.
+  void begin();
+  /// The next tick; false (and nothing done) once the run is over: after the last tick, a
+  /// crash with end_on_crash, a diverged state or a controller's runtime failure.
+  bool step();
+  /// begin(), then step() until the run is over.
+  void run();
+  /// After the run: tells every controller it is over (a HIL peer gets its goodbye).
+  void finish();
+
+  /// An event at the current time (the end-of-run events of the caller).
+  void event(std::string_view kind, std::string_view detail);
+
+  // The const view: what observers and the caller read.
+  int64_t tick() const { return world_.tick(); }
+  double time_s() const { return world_.time_s(); }
+  const SimulationConfig& config() const { return config_; }
+  const World& world() const { return world_; }
+  size_t vehicleCount() const { return vehicles_.size(); }
+  const SimVehicle& vehicle(size_t i) const { return *vehicles_.at(i); }
+  /// Touchdowns, altitude steps and the crash, so far.
+  const FlightFacts& facts() const { return facts_; }
+  const SimulationStatus& status() const { return status_; }
+  /// Whether an event of this kind has happened (`when: {after_event: ...}`).
+  bool happened(const std::string& kind) const { return kinds_seen_.count(kind) > 0; }
+
+ private:
+  // The phases of a tick, in order (the header comment says what each does).
+  void physics();
+  void sense(SimVehicle& v);
+  void estimate(SimVehicle& v);
+  void contacts(SimVehicle& v);
+  void timeline(SimVehicle& v);
+  void control(SimVehicle& v);
+  void record();
+  void endTick();
+
+  void fire(const TimelineEntry& e, SimVehicle& v);
+  void snapshot(size_t index);
+  void emit(double t_s, std::string_view kind, std::string_view detail);
+  void fail(const std::string& error);
+  void lap(double* slot);
+
+  SimulationConfig config_;
+  World world_;
+  std::vector<std::unique_ptr<SimVehicle>> vehicles_;
+  Wind wind_;
+  bool has_wind_;
+  TickPeriod wind_due_{1};
+  int64_t per_wind_ = 1;
+  TickPeriod check_due_{1};
+  size_t next_timed_ = 0;            // the first timed timeline entry not fired yet
+  std::vector<bool> fired_;          // per timeline entry
+  std::vector<size_t> pending_when_;  // `when` entries not fired yet, in timeline order
+  PilotInput* pilot_ = nullptr;
+  SnapshotHook* snapshots_ = nullptr;
+  std::vector<Observer*> observers_;
+  std::unordered_set<std::string> kinds_seen_;
+  FlightFacts facts_;
+  SimulationStatus status_;
+  bool begun_ = false;
+  PhaseTimes* phases_ = nullptr;
+  int64_t lap_start_ns_ = 0;
+};
+
+/// A state the physics can no longer represent: NaN, or beyond any sane flight envelope.
+bool diverged(const BodyState& s);
+
+/// The estimate a vehicle flies on with `estimator: truth`: the true state.
+Estimate truthEstimate(const BodyState& s);
+
+}  // namespace quadsim
