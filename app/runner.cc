@@ -156,29 +156,38 @@ nlohmann::json firedFaults(const FaultSet& faults) {
   return out;
 }
 
-// Every known metric over the whole run (per-rotor ones for each channel).
-nlohmann::json metricsJson(const FlightRecord& record, size_t rotor_count) {
-  nlohmann::json metrics = nlohmann::json::object();
+// What the run measures: each expectation's metric over its window, then every known metric
+// over the whole run (per-rotor ones for each channel), for summary.json.
+std::vector<MetricQuery> metricQueries(const ScenarioConfig& sc) {
+  std::vector<MetricQuery> queries;
+  for (const Expectation& e : sc.expectations) queries.push_back({e.metric, e.window_s});
   for (const std::string& name : knownMetrics()) {
     const auto open = name.find("<i>");
-    if (open != std::string::npos) {
-      for (size_t i = 0; i < rotor_count; ++i) {
-        std::string per = name;
-        per.replace(open, 3, std::to_string(i));
-        metrics[per] = number(computeMetric(per, record, std::nullopt));
-      }
+    if (open == std::string::npos) {
+      queries.push_back({name, std::nullopt});
       continue;
     }
-    const double v = computeMetric(name, record, std::nullopt);
-    metrics[name] = isBooleanMetric(name) ? nlohmann::json(v != 0) : number(v);
+    for (size_t i = 0; i < sc.vehicle.rotors.size(); ++i) {
+      std::string per = name;
+      per.replace(open, 3, std::to_string(i));
+      queries.push_back({per, std::nullopt});
+    }
   }
+  return queries;
+}
+
+// The whole-run metrics of summary.json: the values after the expectations' ones.
+nlohmann::json metricsJson(const std::vector<MetricQuery>& queries, const std::vector<double>& values, size_t first) {
+  nlohmann::json metrics = nlohmann::json::object();
+  for (size_t i = first; i < queries.size(); ++i)
+    metrics[queries[i].name] = isBooleanMetric(queries[i].name) ? nlohmann::json(values[i] != 0) : number(values[i]);
   return metrics;
 }
 
 // The expectations, each an event and an entry of summary.json; failures go to the report.
-nlohmann::json checkAll(const ScenarioConfig& sc, const FlightRecord& record, Simulation& sim, RunReport* report) {
+nlohmann::json checkAll(const ScenarioConfig& sc, const std::vector<double>& actual, Simulation& sim, RunReport* report) {
   nlohmann::json expectations = nlohmann::json::array();
-  for (const ExpectationResult& r : checkExpectations(sc.expectations, record)) {
+  for (const ExpectationResult& r : checkExpectations(sc.expectations, actual)) {
     const Expectation& e = *r.expectation;
     nlohmann::json j = {{"metric", e.metric},
                         {"expected", e.text},
@@ -277,7 +286,8 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   LogWriter log((dir / "log.csv").string(), run.sim, sc.ticksPerLogRow(), run.faults.flagNames().empty() ? nullptr : &run.faults,
                 run.hooks.pilotActive() || hasSticks(sc));
   EventWriter events((dir / "events.csv").string());
-  MetricsRecorder metrics(run.sim, kMetricRate_hz);
+  const std::vector<MetricQuery> queries = metricQueries(sc);
+  MetricsRecorder metrics(run.sim, kMetricRate_hz, queries);
 
   RunReport report;
   report.wall_time_s = fly(run, sc, options, log, events, metrics);
@@ -293,10 +303,12 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   report.crashed = sim.facts().crash.has_value();
   report.pacing = run.hooks.pacing();
 
-  const FlightRecord& record = metrics.finish(sim);
-  nlohmann::json metric_values = metricsJson(record, sim.vehicle(0).body().rotorCount());
+  const std::vector<double> values = metrics.values(sim);
+  const size_t n_expected = sc.expectations.size();
+  nlohmann::json metric_values = metricsJson(queries, values, n_expected);
   nlohmann::json expectations = nlohmann::json::array();
-  if (report.exit_code == 0) expectations = checkAll(sc, record, sim, &report);
+  if (report.exit_code == 0)
+    expectations = checkAll(sc, std::vector<double>(values.begin(), values.begin() + n_expected), sim, &report);
   sim.event("end", report.exit_code == 3 ? report.error : (report.exit_code == 1 ? "expectation failed" : "ok"));
 
   OutputFile summary_file((dir / "summary.json").string());

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/core/errors.h"
 #include "engine/core/euler.h"
 
 namespace quadsim {
@@ -20,35 +21,6 @@ double wrapPi(double a) {
   return a - kPi;
 }
 
-// Folds f over the samples in the window (optionally only while flying).
-template <typename F>
-void forSamples(const FlightRecord& r, const Window& w, bool flying_only, F f) {
-  for (const MetricSample& s : r.samples) {
-    if (inWindow(s.t_s, w) && (!flying_only || s.flying)) f(s);
-  }
-}
-
-double rms(const FlightRecord& r, const Window& w, double (*err)(const MetricSample&)) {
-  double sum = 0;
-  size_t n = 0;
-  forSamples(r, w, true, [&](const MetricSample& s) {
-    const double e = err(s);
-    sum += e * e;
-    ++n;
-  });
-  return n ? std::sqrt(sum / static_cast<double>(n)) : kNaN;
-}
-
-double maxOf(const FlightRecord& r, const Window& w, bool flying_only,
-             double (*value)(const MetricSample&)) {
-  double m = kNaN;
-  forSamples(r, w, flying_only, [&](const MetricSample& s) {
-    const double v = value(s);
-    m = std::isnan(m) ? v : std::max(m, v);
-  });
-  return m;
-}
-
 // Attitude tracking errors: roll and pitch against the attitude the controller asked its
 // inner loops for (what a rig's e_phi, e_theta are), yaw against the yaw set point.
 double rollError(const MetricSample& s) { return radToDeg(wrapPi(s.rpy_rad[0] - s.target_roll_rad)); }
@@ -56,57 +28,6 @@ double pitchError(const MetricSample& s) { return radToDeg(wrapPi(s.rpy_rad[1] -
 double yawError(const MetricSample& s) { return radToDeg(wrapPi(s.rpy_rad[2] - s.sp_yaw_rad)); }
 double positionError(const MetricSample& s) { return (s.p_WB - s.sp_p_W).norm(); }
 double altitudeError(const MetricSample& s) { return std::abs(s.p_WB.z() - s.sp_p_W.z()); }
-double tiltDeg(const MetricSample& s) { return radToDeg(s.tilt_rad); }
-double altitude(const MetricSample& s) { return s.p_WB.z(); }
-double speed(const MetricSample& s) { return s.v_WB_W.norm(); }
-
-// The altitude step the window is about: the last one inside it, else the last before it.
-const AltitudeStep* stepFor(const FlightRecord& r, const Window& w) {
-  const AltitudeStep* found = nullptr;
-  for (const AltitudeStep& s : r.steps) {
-    if (w && s.t_s > w->second + 1e-9) break;
-    if (std::abs(s.to_m - s.from_m) > 1e-6) found = &s;
-  }
-  return found;
-}
-
-double overshootPct(const FlightRecord& r, const Window& w) {
-  const AltitudeStep* step = stepFor(r, w);
-  if (step == nullptr) return kNaN;
-  const double span = step->to_m - step->from_m;
-  double worst = 0;
-  for (const MetricSample& s : r.samples) {
-    if (s.t_s < step->t_s || !inWindow(s.t_s, w)) continue;
-    worst = std::max(worst, (s.p_WB.z() - step->to_m) / span);
-  }
-  return 100 * worst;
-}
-
-// Time from the step until the altitude stays within 5 % of the step (at least 5 cm).
-double settleTime(const FlightRecord& r, const Window& w) {
-  const AltitudeStep* step = stepFor(r, w);
-  if (step == nullptr) return kNaN;
-  const double band = std::max(0.05 * std::abs(step->to_m - step->from_m), 0.05);
-  double last_outside = step->t_s;
-  double last_t = step->t_s;
-  bool any = false;
-  for (const MetricSample& s : r.samples) {
-    if (s.t_s < step->t_s || !inWindow(s.t_s, w)) continue;
-    any = true;
-    last_t = s.t_s;
-    if (std::abs(s.p_WB.z() - step->to_m) > band) last_outside = s.t_s;
-  }
-  if (!any) return kNaN;
-  // Settled only if some sample after the last excursion shows it inside the band.
-  if (last_outside >= last_t - 1e-9) return std::numeric_limits<double>::infinity();
-  return last_outside - step->t_s;
-}
-
-const MetricSample* lastSample(const FlightRecord& r, const Window& w, bool flying_only) {
-  const MetricSample* last = nullptr;
-  forSamples(r, w, flying_only, [&](const MetricSample& s) { last = &s; });
-  return last;
-}
 
 }  // namespace
 
@@ -154,115 +75,242 @@ bool isKnownMetric(const std::string& name, size_t rotor_count) {
 
 bool isBooleanMetric(const std::string& name) { return name == "crashed"; }
 
-double computeMetric(const std::string& name, const FlightRecord& r, const Window& w) {
-  if (name == "crashed") return r.crash && inWindow(r.crash->t_s, w) ? 1.0 : 0.0;
-  if (name == "final_altitude_m") {
-    const MetricSample* s = lastSample(r, w, false);
-    return s ? s->p_WB.z() : kNaN;
+enum class MetricAccumulator::Kind {
+  kCrashed, kFinalAltitude, kFinalPositionError, kFinalSpeed,
+  kMeanCmd, kMeanOmega, kStdOmega,
+  kMaxYawRate, kMaxTilt, kMaxAltitude, kMaxSpeed, kMaxPositionError, kMaxAltitudeError,
+  kRmsRoll, kRmsPitch, kRmsYaw, kRmsPosition, kRmsVibration,
+  kMaxEstimatePosition, kMaxEstimateAltitude, kRmsEstimateAttitude, kGpsFixesDropped,
+  kOvershoot, kSettleTime, kLandingSpeed, kTimeToGround,
+};
+
+namespace {
+
+using Kind = MetricAccumulator::Kind;
+
+Kind kindOf(const std::string& name) {
+  static const std::vector<std::pair<std::string, Kind>> kinds = {
+      {"crashed", Kind::kCrashed},
+      {"final_altitude_m", Kind::kFinalAltitude},
+      {"final_position_error_m", Kind::kFinalPositionError},
+      {"final_speed_mps", Kind::kFinalSpeed},
+      {"max_yaw_rate_dps", Kind::kMaxYawRate},
+      {"max_tilt_deg", Kind::kMaxTilt},
+      {"max_altitude_m", Kind::kMaxAltitude},
+      {"max_speed_mps", Kind::kMaxSpeed},
+      {"max_position_error_m", Kind::kMaxPositionError},
+      {"max_altitude_error_m", Kind::kMaxAltitudeError},
+      {"rms_roll_error_deg", Kind::kRmsRoll},
+      {"rms_pitch_error_deg", Kind::kRmsPitch},
+      {"rms_yaw_error_deg", Kind::kRmsYaw},
+      {"rms_position_error_m", Kind::kRmsPosition},
+      {"rms_accel_vibration_mps2", Kind::kRmsVibration},
+      {"max_estimate_position_error_m", Kind::kMaxEstimatePosition},
+      {"max_estimate_altitude_error_m", Kind::kMaxEstimateAltitude},
+      {"rms_estimate_attitude_error_deg", Kind::kRmsEstimateAttitude},
+      {"gps_fixes_dropped", Kind::kGpsFixesDropped},
+      {"overshoot_pct", Kind::kOvershoot},
+      {"settle_time_s", Kind::kSettleTime},
+      {"landing_speed_mps", Kind::kLandingSpeed},
+      {"time_to_ground_s", Kind::kTimeToGround},
+  };
+  for (const auto& [n, k] : kinds)
+    if (n == name) return k;
+  const auto [prefix, channel] = perRotorMetric(name);
+  QUADSIM_DEMAND(channel >= 0);  // validation accepts known metrics only
+  return prefix == "mean_cmd" ? Kind::kMeanCmd : prefix == "mean_omega" ? Kind::kMeanOmega : Kind::kStdOmega;
+}
+
+}  // namespace
+
+MetricAccumulator::MetricAccumulator(const std::string& name, Window window, size_t channels)
+    : kind_(kindOf(name)), window_(window), extreme_(kNaN) {
+  if (kind_ == Kind::kMeanCmd || kind_ == Kind::kMeanOmega || kind_ == Kind::kStdOmega) {
+    channel_ = perRotorMetric(name).second;
+    if (static_cast<size_t>(channel_) >= channels) channel_ = -1;  // no such channel: no value
   }
-  if (name == "final_position_error_m") {
-    const MetricSample* s = lastSample(r, w, true);
-    return s ? positionError(*s) : kNaN;
-  }
-  if (const auto [prefix, ch] = perRotorMetric(name); ch >= 0) {
-    const auto c = static_cast<size_t>(ch);
-    double sum = 0, sum2 = 0;
-    size_t n = 0;
-    const std::vector<double>& values = prefix == "mean_cmd" ? r.cmd : r.omega_radps;
-    for (size_t i = 0; i < r.samples.size() && c < r.channels; ++i) {
-      const MetricSample& s = r.samples[i];
-      if (!inWindow(s.t_s, w) || (prefix == "mean_cmd" && !s.flying)) continue;
-      const size_t k = i * r.channels + c;
-      if (k >= values.size()) break;
-      const double v = values[k];
-      sum += v;
-      sum2 += v * v;
-      ++n;
+}
+
+// The altitude step a window is about: the last one inside it, else the last before it. A
+// step is counted from its own tick: the samples before it belong to the one before.
+void MetricAccumulator::addStep(const AltitudeStep& step) {
+  if (kind_ != Kind::kOvershoot && kind_ != Kind::kSettleTime) return;
+  if (window_ && step.t_s > window_->second + 1e-9) return;
+  if (!(std::abs(step.to_m - step.from_m) > 1e-6)) return;
+  step_known_ = true;
+  step_ = step;
+  n_ = 0;
+  extreme_ = 0;  // overshoot: the worst excess so far
+  last_t_ = last_outside_t_ = step.t_s;
+}
+
+void MetricAccumulator::addSample(const MetricSample& s, std::span<const double> cmd,
+                                  std::span<const double> omega_radps) {
+  if (!inWindow(s.t_s, window_)) return;
+  auto fold_max = [this](double v) { extreme_ = std::isnan(extreme_) ? v : std::max(extreme_, v); };
+  auto fold_square = [this](double e) {
+    sum_ += e * e;
+    ++n_;
+  };
+  switch (kind_) {
+    case Kind::kCrashed:
+    case Kind::kLandingSpeed:
+    case Kind::kTimeToGround:
+      return;  // from the facts
+    case Kind::kFinalAltitude:
+      last_ = s.p_WB.z();
+      ++n_;
+      return;
+    case Kind::kFinalSpeed:
+      last_ = s.v_WB_W.norm();
+      ++n_;
+      return;
+    case Kind::kFinalPositionError:
+      if (!s.flying) return;
+      last_ = positionError(s);
+      ++n_;
+      return;
+    case Kind::kMeanCmd:
+    case Kind::kMeanOmega:
+    case Kind::kStdOmega: {
+      if (channel_ < 0 || (kind_ == Kind::kMeanCmd && !s.flying)) return;
+      const std::span<const double> values = kind_ == Kind::kMeanCmd ? cmd : omega_radps;
+      if (static_cast<size_t>(channel_) >= values.size()) return;
+      const double v = values[static_cast<size_t>(channel_)];
+      sum_ += v;
+      sum2_ += v * v;
+      ++n_;
+      return;
     }
-    if (n == 0) return kNaN;
-    const double mean = sum / static_cast<double>(n);
-    if (prefix != "std_omega") return mean;
-    return std::sqrt(std::max(0.0, sum2 / static_cast<double>(n) - mean * mean));
+    case Kind::kMaxYawRate: return fold_max(radToDeg(std::abs(s.yaw_rate_radps)));
+    case Kind::kMaxTilt: return fold_max(radToDeg(s.tilt_rad));
+    case Kind::kMaxAltitude: return fold_max(s.p_WB.z());
+    case Kind::kMaxSpeed: return fold_max(s.v_WB_W.norm());
+    case Kind::kMaxPositionError: return s.flying ? fold_max(positionError(s)) : void();
+    case Kind::kMaxAltitudeError: return s.flying ? fold_max(altitudeError(s)) : void();
+    case Kind::kRmsRoll: return s.flying ? fold_square(rollError(s)) : void();
+    case Kind::kRmsPitch: return s.flying ? fold_square(pitchError(s)) : void();
+    case Kind::kRmsYaw: return s.flying ? fold_square(yawError(s)) : void();
+    case Kind::kRmsPosition: return s.flying ? fold_square(positionError(s)) : void();
+    case Kind::kRmsVibration: {
+      // The accelerometer's deviation from its mean over the window (Welford, per axis).
+      ++n_;
+      const Eigen::Vector3d d = s.accel_B_mps2 - mean_;
+      mean_ += d / static_cast<double>(n_);
+      m2_ += d.cwiseProduct(s.accel_B_mps2 - mean_);
+      return;
+    }
+    case Kind::kMaxEstimatePosition: return s.has_estimate ? fold_max((s.est_p_WB - s.p_WB).norm()) : void();
+    case Kind::kMaxEstimateAltitude:
+      return s.has_estimate ? fold_max(std::abs(s.est_p_WB.z() - s.p_WB.z())) : void();
+    case Kind::kRmsEstimateAttitude: return s.has_estimate ? fold_square(radToDeg(s.est_attitude_error_rad)) : void();
+    case Kind::kGpsFixesDropped:
+      // Fixes dropped between the window's first and last samples (the whole flight without
+      // a window).
+      if (n_++ == 0) first_ = s.gps_fixes_dropped;
+      last_ = s.gps_fixes_dropped;
+      return;
+    case Kind::kOvershoot:
+      if (!step_known_) return;
+      extreme_ = std::max(extreme_, (s.p_WB.z() - step_.to_m) / (step_.to_m - step_.from_m));
+      return;
+    case Kind::kSettleTime: {
+      // Within 5 % of the step (at least 5 cm).
+      if (!step_known_) return;
+      const double band = std::max(0.05 * std::abs(step_.to_m - step_.from_m), 0.05);
+      ++n_;
+      last_t_ = s.t_s;
+      if (std::abs(s.p_WB.z() - step_.to_m) > band) last_outside_t_ = s.t_s;
+      return;
+    }
   }
-  if (name == "max_yaw_rate_dps") {
-    return maxOf(r, w, false, [](const MetricSample& s) { return radToDeg(std::abs(s.yaw_rate_radps)); });
+}
+
+double MetricAccumulator::value(const FlightFacts& facts) const {
+  const double n = static_cast<double>(n_);
+  switch (kind_) {
+    case Kind::kCrashed:
+      return facts.crash && inWindow(facts.crash->t_s, window_) ? 1.0 : 0.0;
+    case Kind::kLandingSpeed: {
+      double v = kNaN;
+      for (const Touchdown& t : facts.touchdowns)
+        if (inWindow(t.t_s, window_)) v = t.speed_mps;
+      return v;
+    }
+    case Kind::kTimeToGround: {
+      const double t0 = window_ ? window_->first : 0.0;
+      for (const Touchdown& t : facts.touchdowns)
+        if (t.t_s >= t0 && inWindow(t.t_s, window_)) return t.t_s - t0;
+      return kNaN;
+    }
+    case Kind::kFinalAltitude:
+    case Kind::kFinalSpeed:
+    case Kind::kFinalPositionError:
+      return n_ ? last_ : kNaN;
+    case Kind::kMeanCmd:
+    case Kind::kMeanOmega:
+    case Kind::kStdOmega: {
+      if (n_ == 0) return kNaN;
+      const double mean = sum_ / n;
+      if (kind_ != Kind::kStdOmega) return mean;
+      return std::sqrt(std::max(0.0, sum2_ / n - mean * mean));
+    }
+    case Kind::kRmsRoll:
+    case Kind::kRmsPitch:
+    case Kind::kRmsYaw:
+    case Kind::kRmsPosition:
+    case Kind::kRmsEstimateAttitude:
+      return n_ ? std::sqrt(sum_ / n) : kNaN;
+    case Kind::kRmsVibration:
+      return n_ ? std::sqrt(m2_.sum() / n) : kNaN;
+    case Kind::kGpsFixesDropped:
+      return n_ ? last_ - (window_ ? first_ : 0) : kNaN;
+    case Kind::kOvershoot:
+      return step_known_ ? 100 * extreme_ : kNaN;
+    case Kind::kSettleTime:
+      if (!step_known_ || n_ == 0) return kNaN;
+      // Settled only if some sample after the last excursion shows it inside the band.
+      if (last_outside_t_ >= last_t_ - 1e-9) return std::numeric_limits<double>::infinity();
+      return last_outside_t_ - step_.t_s;
+    default:
+      return extreme_;  // the maxima
   }
-  if (name == "rms_accel_vibration_mps2") {
-    // RMS of the accelerometer's deviation from its mean over the window: vibration.
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    size_t n = 0;
-    forSamples(r, w, false, [&](const MetricSample& s) { sum += s.accel_B_mps2; ++n; });
-    if (n == 0) return kNaN;
-    const Eigen::Vector3d mean = sum / static_cast<double>(n);
-    double ss = 0;
-    forSamples(r, w, false, [&](const MetricSample& s) { ss += (s.accel_B_mps2 - mean).squaredNorm(); });
-    return std::sqrt(ss / static_cast<double>(n));
+}
+
+double computeMetric(const std::string& name, const FlightRecord& r, const Window& w) {
+  MetricAccumulator acc(name, w, r.channels);
+  size_t next_step = 0;
+  for (size_t i = 0; i < r.samples.size(); ++i) {
+    const MetricSample& s = r.samples[i];
+    while (next_step < r.steps.size() && r.steps[next_step].t_s <= s.t_s) acc.addStep(r.steps[next_step++]);
+    const size_t at = i * r.channels;
+    const std::span<const double> cmd =
+        at + r.channels <= r.cmd.size() ? std::span<const double>(r.cmd).subspan(at, r.channels) : std::span<const double>();
+    const std::span<const double> omega = at + r.channels <= r.omega_radps.size()
+                                              ? std::span<const double>(r.omega_radps).subspan(at, r.channels)
+                                              : std::span<const double>();
+    acc.addSample(s, cmd, omega);
   }
-  if (name == "max_estimate_position_error_m" || name == "max_estimate_altitude_error_m" ||
-      name == "rms_estimate_attitude_error_deg") {
-    double worst = kNaN, ss = 0;
-    size_t n = 0;
-    forSamples(r, w, false, [&](const MetricSample& s) {
-      if (!s.has_estimate) return;
-      const double e = name == "max_estimate_position_error_m" ? (s.est_p_WB - s.p_WB).norm()
-                       : name == "max_estimate_altitude_error_m" ? std::abs(s.est_p_WB.z() - s.p_WB.z())
-                                                                 : radToDeg(s.est_attitude_error_rad);
-      worst = std::isnan(worst) ? e : std::max(worst, e);
-      ss += e * e;
-      ++n;
-    });
-    if (name == "rms_estimate_attitude_error_deg") return n ? std::sqrt(ss / static_cast<double>(n)) : kNaN;
-    return worst;
-  }
-  if (name == "gps_fixes_dropped") {
-    // Fixes dropped between the window's first and last samples (the whole flight without
-    // a window).
-    const MetricSample* first = nullptr;
-    const MetricSample* last = nullptr;
-    forSamples(r, w, false, [&](const MetricSample& s) {
-      if (!first) first = &s;
-      last = &s;
-    });
-    if (!last) return kNaN;
-    return static_cast<double>(last->gps_fixes_dropped - (w ? first->gps_fixes_dropped : 0));
-  }
-  if (name == "final_speed_mps") {
-    const MetricSample* s = lastSample(r, w, false);
-    return s ? s->v_WB_W.norm() : kNaN;
-  }
-  if (name == "max_tilt_deg") return maxOf(r, w, false, tiltDeg);
-  if (name == "rms_roll_error_deg") return rms(r, w, rollError);
-  if (name == "rms_pitch_error_deg") return rms(r, w, pitchError);
-  if (name == "rms_yaw_error_deg") return rms(r, w, yawError);
-  if (name == "rms_position_error_m") return rms(r, w, positionError);
-  if (name == "max_position_error_m") return maxOf(r, w, true, positionError);
-  if (name == "max_altitude_error_m") return maxOf(r, w, true, altitudeError);
-  if (name == "max_altitude_m") return maxOf(r, w, false, altitude);
-  if (name == "max_speed_mps") return maxOf(r, w, false, speed);
-  if (name == "overshoot_pct") return overshootPct(r, w);
-  if (name == "settle_time_s") return settleTime(r, w);
-  if (name == "landing_speed_mps") {
-    double v = kNaN;
-    for (const Touchdown& t : r.touchdowns)
-      if (inWindow(t.t_s, w)) v = t.speed_mps;
-    return v;
-  }
-  if (name == "time_to_ground_s") {
-    const double t0 = w ? w->first : 0.0;
-    for (const Touchdown& t : r.touchdowns)
-      if (t.t_s >= t0 && inWindow(t.t_s, w)) return t.t_s - t0;
-    return kNaN;
-  }
-  return kNaN;
+  while (next_step < r.steps.size()) acc.addStep(r.steps[next_step++]);
+  return acc.value(r);
 }
 
 std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
                                                  const FlightRecord& record) {
+  std::vector<double> actual;
+  for (const Expectation& e : expectations) actual.push_back(computeMetric(e.metric, record, e.window_s));
+  return checkExpectations(expectations, actual);
+}
+
+std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
+                                                 const std::vector<double>& actual) {
+  QUADSIM_DEMAND(actual.size() == expectations.size());
   std::vector<ExpectationResult> out;
-  for (const Expectation& e : expectations) {
+  for (size_t i = 0; i < expectations.size(); ++i) {
+    const Expectation& e = expectations[i];
     ExpectationResult r;
     r.expectation = &e;
-    r.actual = computeMetric(e.metric, record, e.window_s);
+    r.actual = actual[i];
     const double a = r.actual;
     double by = 0;
     switch (e.op) {

@@ -1,9 +1,12 @@
 // Flight metrics over optional time windows, and the scenario's expectations on them
-// (the metric list is in knownMetrics(); definitions in metrics.cc and the README).
+// (the metric list is in knownMetrics(); definitions in metrics.cc and the README). Each
+// metric is computed as the samples come (MetricAccumulator), so a run's memory does not
+// grow with its duration; computeMetric() feeds a recorded FlightRecord through the same code.
 #pragma once
 
 #include <Eigen/Core>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -87,7 +90,37 @@ struct FlightRecord : FlightFacts {
 
 using Window = std::optional<std::pair<double, double>>;
 
-/// The value of a metric over a window (NaN when it has none, e.g. no touchdown in it).
+/// One metric over one window, folded over the samples in time order.
+class MetricAccumulator {
+ public:
+  /// `name` must be a known metric for `channels` rotors (isKnownMetric).
+  MetricAccumulator(const std::string& name, Window window, size_t channels);
+  /// An altitude step, before the samples of its tick.
+  void addStep(const AltitudeStep& step);
+  /// One sample with the throttle and rotor speed of each channel at that instant.
+  void addSample(const MetricSample& s, std::span<const double> cmd, std::span<const double> omega_radps);
+  /// The value over what was added (NaN when there is none, e.g. no touchdown in the window);
+  /// `facts` gives the crash and the touchdowns.
+  double value(const FlightFacts& facts) const;
+
+  enum class Kind;  // which metric (metrics.cc)
+
+ private:
+  Kind kind_;
+  int channel_ = -1;  // per-rotor metrics
+  Window window_;
+  bool step_known_ = false;  // overshoot, settle time: the step the window is about
+  AltitudeStep step_;
+  // The fold: a count, sums, an extreme, the first and last values seen.
+  size_t n_ = 0;
+  double sum_ = 0, sum2_ = 0;
+  double extreme_;
+  double first_ = 0, last_ = 0;
+  double last_t_ = 0, last_outside_t_ = 0;
+  Eigen::Vector3d mean_ = Eigen::Vector3d::Zero(), m2_ = Eigen::Vector3d::Zero();  // Welford, per axis
+};
+
+/// The value of a metric over a window of a recorded flight.
 double computeMetric(const std::string& name, const FlightRecord& record, const Window& window);
 
 struct ExpectationResult {
@@ -97,6 +130,10 @@ struct ExpectationResult {
   std::string message;  // "rms_position_error_m = 0.42, not below 0.3 (by 0.12)"
 };
 
+/// Each expectation against its metric's value (`actual[i]` for expectations[i]).
+std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
+                                                 const std::vector<double>& actual);
+/// The same with the values computed from a recorded flight.
 std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
                                                  const FlightRecord& record);
 

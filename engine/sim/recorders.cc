@@ -80,17 +80,23 @@ void LogWriter::record(const Simulation& sim) {
   log_.append(sim.time_s(), v.body(), row_);
 }
 
-MetricsRecorder::MetricsRecorder(const Simulation& sim, double rate_hz)
-    : due_(std::max<int64_t>(1, std::llround(sim.config().world.rate_hz / rate_hz))) {
-  const int64_t per_sample = due_.period();
-  record_.samples.reserve(static_cast<size_t>(sim.config().total_ticks / per_sample + 2));
-  record_.channels = sim.vehicle(0).body().rotorCount();
-  record_.cmd.reserve(record_.samples.capacity() * record_.channels);
-  record_.omega_radps.reserve(record_.samples.capacity() * record_.channels);
+MetricsRecorder::MetricsRecorder(const Simulation& sim, double rate_hz, const std::vector<MetricQuery>& queries)
+    : due_(std::max<int64_t>(1, std::llround(sim.config().world.rate_hz / rate_hz))),
+      cmd_(sim.vehicle(0).body().rotorCount()),
+      omega_radps_(cmd_.size()) {
+  metrics_.reserve(queries.size());
+  for (const MetricQuery& q : queries) metrics_.emplace_back(q.name, q.window, cmd_.size());
+}
+
+void MetricsRecorder::addSteps(const Simulation& sim) {
+  const std::vector<AltitudeStep>& steps = sim.facts().steps;
+  for (; next_step_ < steps.size(); ++next_step_)
+    for (MetricAccumulator& m : metrics_) m.addStep(steps[next_step_]);
 }
 
 void MetricsRecorder::record(const Simulation& sim) {
   if (!due_.due(sim.tick())) return;
+  addSteps(sim);
   const SimVehicle& v = sim.vehicle(0);
   const BodyState& truth = v.truth();
   const Estimate& estimate = v.estimate();
@@ -111,10 +117,10 @@ void MetricsRecorder::record(const Simulation& sim) {
   m.est_attitude_error_rad = estimate.q_WB.angularDistance(truth.q_WB);
   if (v.estimator()) m.gps_fixes_dropped = v.estimator()->position().droppedSamples();
   const std::span<const double> commands = v.commands();
-  QUADSIM_DEMAND(commands.size() == record_.channels);
-  for (size_t i = 0; i < record_.channels; ++i) {
-    record_.cmd.push_back(commands[i]);
-    record_.omega_radps.push_back(v.body().rotor(i).state().omega_radps);
+  QUADSIM_DEMAND(commands.size() == cmd_.size());
+  for (size_t i = 0; i < cmd_.size(); ++i) {
+    cmd_[i] = commands[i];
+    omega_radps_[i] = v.body().rotor(i).state().omega_radps;
   }
   if (const auto q = v.controller() ? v.controller()->attitudeTarget() : std::nullopt) {
     const Eigen::Vector3d target = eulerFromQuat(*q);
@@ -124,12 +130,15 @@ void MetricsRecorder::record(const Simulation& sim) {
     m.target_roll_rad = sp.roll_rad;
     m.target_pitch_rad = sp.pitch_rad;
   }
-  record_.samples.push_back(std::move(m));
+  for (MetricAccumulator& metric : metrics_) metric.addSample(m, cmd_, omega_radps_);
 }
 
-const FlightRecord& MetricsRecorder::finish(const Simulation& sim) {
-  static_cast<FlightFacts&>(record_) = sim.facts();
-  return record_;
+std::vector<double> MetricsRecorder::values(const Simulation& sim) {
+  addSteps(sim);
+  std::vector<double> out;
+  out.reserve(metrics_.size());
+  for (const MetricAccumulator& m : metrics_) out.push_back(m.value(sim.facts()));
+  return out;
 }
 
 }  // namespace quadsim

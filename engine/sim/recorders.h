@@ -48,17 +48,28 @@ class EventWriter : public Observer {
   EventLog log_;
 };
 
-/// The metric samples of vehicle 0 at `rate_hz` (truth against set point and estimate).
+/// A metric over a window, for MetricsRecorder.
+struct MetricQuery {
+  std::string name;  // a known metric (isKnownMetric)
+  Window window;
+};
+
+/// The metrics of vehicle 0, sampled at `rate_hz` (truth against set point and estimate) and
+/// folded as the run goes: memory does not grow with the duration.
 class MetricsRecorder : public Observer {
  public:
-  MetricsRecorder(const Simulation& sim, double rate_hz);
+  MetricsRecorder(const Simulation& sim, double rate_hz, const std::vector<MetricQuery>& queries);
   void record(const Simulation& sim) override;
-  /// The samples with the run's touchdowns, altitude steps and crash.
-  const FlightRecord& finish(const Simulation& sim);
+  /// One value per query, at the end of the run.
+  std::vector<double> values(const Simulation& sim);
 
  private:
+  void addSteps(const Simulation& sim);
+
   TickPeriod due_;
-  FlightRecord record_;
+  std::vector<MetricAccumulator> metrics_;
+  size_t next_step_ = 0;  // the run's altitude steps already added
+  std::vector<double> cmd_, omega_radps_;
 };
 
 }  // namespace quadsim
