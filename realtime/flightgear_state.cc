@@ -73,6 +73,10 @@ FgNetFdm fgNetFdmFromState(const FgVehicleState& s, const LocalEnuFrame& frame) 
     f.eng_state[i] = s.omega_radps[i] > 1.0 ? 2 : 0;
   }
 
+  // Fuel that never runs out (see kFgTankLevelGalUs).
+  f.num_tanks = kFgMaxTanks;
+  f.fuel_quantity.fill(kFgTankLevelGalUs);
+
   // One "wheel": the landing gear, weight on it while on the ground.
   f.num_wheels = 1;
   f.wow[0] = s.on_ground ? 1 : 0;

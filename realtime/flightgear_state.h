@@ -13,6 +13,16 @@ namespace quadsim {
 inline constexpr double kFtPerM = 1.0 / 0.3048;   // international foot
 inline constexpr double kKtPerMps = 3600.0 / 1852.0;
 
+/// What each of the packet's four fuel tanks reads, US gallons. quadsim burns no fuel, but
+/// FlightGear's native-fdm input writes fuel_quantity[i] to
+/// /consumables/fuel/tank[i]/level-gal_us for i < num_tanks, and aircraft scripts watch it
+/// (the default c172p pops up "Out of fuel!" while its engine runs and no selected tank
+/// holds more than 0 gal), so all four tanks are sent full. FlightGear reads a level back
+/// only from a tank with a density (and a capacity, against scripts that set level-norm):
+/// flightgear/quadsim/ gives its tanks both; the c172p under --fdm=null has neither, so
+/// there the packet alone does not stop the popup (docs/flightgear.md).
+inline constexpr float kFgTankLevelGalUs = 10.0f;
+
 /// What FlightGear is told about one vehicle at one instant.
 struct FgVehicleState {
   double t_s = 0;

@@ -130,6 +130,8 @@ TEST(FgNetFdm, EncoderPutsEveryFieldAtItsOffsetBigEndian) {
   f.eng_state = {2, 2, 0, 1};
   f.rpm = {7000, 7100, 7200, 7300};
   f.oil_px[3] = 9.5f;
+  f.num_tanks = 3;
+  f.fuel_quantity = {1.5f, 2.5f, 3.5f, 4.5f};
   f.num_wheels = 1;
   f.wow[0] = 1;
   f.gear_compression[2] = 0.5f;
@@ -162,6 +164,9 @@ TEST(FgNetFdm, EncoderPutsEveryFieldAtItsOffsetBigEndian) {
   EXPECT_EQ(x.eng_state[3], 1u);
   EXPECT_EQ(x.rpm[3], 7300.0f);
   EXPECT_EQ(x.engine_rest[31], 9.5f);  // oil_px[3], the last engine float
+  EXPECT_EQ(x.num_tanks, 3u);
+  EXPECT_EQ(x.fuel[0], 1.5f);
+  EXPECT_EQ(x.fuel[3], 4.5f);
   EXPECT_EQ(x.num_wheels, 1u);
   EXPECT_EQ(x.wow[0], 1u);
   EXPECT_EQ(x.gear[8], 0.5f);  // gear_compression[2]
@@ -193,6 +198,31 @@ TEST(FgNetFdm, NoseUpIsPositiveThetaAndRightWingDownPositivePhi) {
   s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(rad(10), Eigen::Vector3d::UnitX()));
   ASSERT_GT((s.q_WB * Eigen::Vector3d::UnitY()).z(), 0);
   EXPECT_NEAR(deg(fgNetFdmFromState(s, frame).phi_rad), 10, 1e-4);
+}
+
+TEST(FgNetFdm, FourTanksOfTenGallonsSoNoTankReadsEmpty) {
+  // FlightGear's native-fdm input writes fuel_quantity[i] to
+  // /consumables/fuel/tank[i]/level-gal_us for i < num_tanks, and aircraft scripts (the
+  // default c172p's "Out of fuel!") read it: every packet fills all four, at rest or not.
+  const LocalEnuFrame frame(GeodeticPoint{21.3187, -157.9225, 4});
+  FgVehicleState s;
+  for (const bool on_ground : {true, false}) {
+    s.on_ground = on_ground;
+    s.omega_radps = on_ground ? std::vector<double>{0, 0, 0, 0} : std::vector<double>{800, 810, 820, 830};
+    const auto bytes = encodeFgNetFdm(fgNetFdmFromState(s, frame));
+    const std::vector<uint8_t> d(bytes.begin(), bytes.end());
+    // num_tanks at 284, then four big-endian floats; 10.0f is 41 20 00 00
+    EXPECT_EQ(beU32(d, 284), 4u);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_EQ(d[288 + 4 * i], 0x41);
+      EXPECT_EQ(d[289 + 4 * i], 0x20);
+      EXPECT_EQ(beF32(d, 288 + 4 * i), 10.0f);
+    }
+    // and no engine reads a fuel flow: quadsim has none to tell
+    const Decoded x = decode(d);
+    for (float v : x.engine_rest) EXPECT_EQ(v, 0.0f);
+    EXPECT_EQ(x.num_engines, 4u);
+  }
 }
 
 // A short flight over PHNL that climbs, turns to face north-west and moves.
@@ -303,7 +333,8 @@ TEST(FlightGearStream, EveryPacketDecodesToTheLoggedState) {
     EXPECT_EQ(x.cur_time, static_cast<uint32_t>(std::floor(0.02 * static_cast<double>(j) + 1e-9)));
     EXPECT_EQ(x.warp, 0);
     EXPECT_EQ(x.visibility, 20000.0f);
-    EXPECT_EQ(x.num_tanks, 0u);
+    EXPECT_EQ(x.num_tanks, 4u);
+    for (float v : x.fuel) EXPECT_EQ(v, 10.0f);
     for (float v : x.engine_rest) EXPECT_EQ(v, 0.0f);
     for (float v : x.surfaces) EXPECT_EQ(v, 0.0f);
     EXPECT_EQ(x.stall, 0.0f);
