@@ -1,4 +1,6 @@
 quadsim_add_test_suite(realtime_tests
+  fg_aircraft_check.cc
+  flightgear_aircraft_test.cc
   flightgear_test.cc
   joystick_test.cc
   pacer_test.cc
