@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """Checks quadsim's FlightGear output against a real FlightGear (manual verification).
 
-Starts Xvfb and fgfs headless (null FDM, native-fdm input on UDP, HTTP property server),
-waits for the scenery, flies tools/fg_check_flight.yaml with --realtime --flightgear, reads
-FlightGear's position and attitude properties during and after the flight, and compares
-them with log.csv. Needs the Debian packages flightgear, xvfb and xauth (not in the
-project's install list: about 3 GB). Exit 0 when every value agrees, 1 otherwise.
+Starts Xvfb and fgfs headless (null FDM, native-fdm input on UDP, HTTP property server,
+the quadsim-iris aircraft of flightgear/quadsim/), waits for the scenery, flies
+tools/fg_check_flight.yaml with --realtime --flightgear, reads FlightGear's position,
+attitude, rotor and fuel properties during and after the flight, and compares them with
+log.csv. Needs the Debian packages flightgear, xvfb and xauth (not in the project's
+install list: about 3 GB). Exit 0 when every value agrees, 1 otherwise.
 
-usage: tools/fg_check.py [--quadsim build/scenarios/quadsim] [--keep DIR]
+usage: tools/fg_check.py [--quadsim build/scenarios/quadsim] [--keep DIR] [--aircraft c172p]
 """
 import argparse
 import csv
@@ -15,6 +16,7 @@ import json
 import math
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -46,12 +48,26 @@ def state():
     s = position()
     o = children("/orientation")
     s.update(roll=float(o["roll-deg"]), pitch=float(o["pitch-deg"]), heading=float(o["heading-deg"]))
-    s["rpm0"] = float(prop("/engines/engine[0]/rpm"))
+    for i in range(4):
+        s["rpm%d" % i] = float(prop("/engines/engine[%d]/rpm" % i))
     return s
 
 
+def f32(x):
+    return struct.unpack("f", struct.pack("f", x))[0]
+
+
+# FlightGear turns the packet's radians into degrees with SimGear's single-precision
+# SG_RADIANS_TO_DEGREES = 180.0f / SG_PI, SG_PI = (float) M_PI: 57.2957763671875, not
+# 57.29577951308232 (relative -5.49e-8, FlightGear's FDM/flightProperties.cxx and SimGear's
+# constants.h; docs/flightgear.md). Every angle it shows is that much closer to 0 than sent:
+# at PHNL the position sits 0.90 m east and 0.13 m south of the packet's.
+FG_DEG_PER_RAD = f32(180.0 / f32(math.pi))
+
+
 def expected(row):
-    """What FlightGear should show for a log row: the test's own flat-earth geodesy."""
+    """What FlightGear should show for a log row: the test's own flat-earth geodesy, then
+    FlightGear's radians-to-degrees factor."""
     a, f = 6378137.0, 1 / 298.257223563
     e2 = f * (2 - f)
     lat0, lon0, h0 = 21.3187, -157.9225, 4.0
@@ -59,12 +75,15 @@ def expected(row):
     n = a / math.sqrt(1 - e2 * s * s)
     m = a * (1 - e2) / (1 - e2 * s * s) ** 1.5
     x, y, z = float(row["pos_x_m"]), float(row["pos_y_m"]), float(row["pos_z_m"])
-    return {"lat": lat0 + math.degrees(y / (m + h0)),
-            "lon": lon0 + math.degrees(x / ((n + h0) * math.cos(math.radians(lat0)))),
-            "alt_ft": (h0 + z + (x * x + y * y) / (2 * n)) / 0.3048,  # the earth curves away
-            "roll": float(row["roll_deg"]),
-            "pitch": -float(row["pitch_deg"]), "heading": (90 - float(row["yaw_deg"])) % 360,
-            "rpm0": float(row["omega0_radps"]) * 60 / (2 * math.pi)}
+    lat = math.radians(lat0) + y / (m + h0)
+    lon = math.radians(lon0) + x / ((n + h0) * math.cos(math.radians(lat0)))
+    e = {"lat": lat * FG_DEG_PER_RAD, "lon": lon * FG_DEG_PER_RAD,
+         "alt_ft": (h0 + z + (x * x + y * y) / (2 * n)) / 0.3048,  # the earth curves away
+         "roll": float(row["roll_deg"]),
+         "pitch": -float(row["pitch_deg"]), "heading": (90 - float(row["yaw_deg"])) % 360}
+    for i in range(4):
+        e["rpm%d" % i] = float(row["omega%d_radps" % i]) * 60 / (2 * math.pi)
+    return e
 
 
 def diffs(fg, exp):
@@ -76,15 +95,14 @@ def diffs(fg, exp):
     return d
 
 
-# FlightGear prints positions to 1e-6 deg (0.11 m north, 0.10 m east here), and in our runs
-# showed a constant offset of about +0.93 m east, -0.11 m north from the packet (whatever
-# the heading or position; the packet itself is checked to 1 cm by the ctest decoder):
-# horizontal tolerance 1.5 m, reported separately.
-TOLERANCE = {"north_m": 1.5, "east_m": 1.5, "alt_ft": 0.05, "roll": 0.01, "pitch": 0.01,
-             "heading": 0.01, "rpm0": 0.5}
+# FlightGear prints positions to 1e-6 deg (0.11 m north, 0.10 m east here): with its
+# radians-to-degrees factor modelled (FG_DEG_PER_RAD), what is left is that rounding.
+TOLERANCE = {"north_m": 0.2, "east_m": 0.2, "alt_ft": 0.05, "roll": 0.01, "pitch": 0.01,
+             "heading": 0.01, "rpm0": 0.5, "rpm1": 0.5, "rpm2": 0.5, "rpm3": 0.5}
+TANK_GAL_US = 10  # what quadsim sends for each tank (kFgTankLevelGalUs)
 
 
-def start_flightgear(work, env, procs):
+def start_flightgear(work, env, procs, aircraft):
     """Xvfb and fgfs headless; True once the scenery is loaded."""
     procs.append(subprocess.Popen(["Xvfb", DISPLAY, "-screen", "0", "800x600x24", "-nolisten", "tcp"],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
@@ -96,6 +114,10 @@ def start_flightgear(work, env, procs):
             "--prop:/sim/rendering/draw-mask/terrain=false",
             "--prop:/sim/rendering/draw-mask/models=false",
             "--prop:/sim/rendering/draw-mask/clouds=false"]
+    if aircraft.startswith("quadsim-"):
+        fgfs += ["--aircraft-dir=" + os.path.join(ROOT, "flightgear", "quadsim"), "--aircraft=" + aircraft]
+    elif aircraft:
+        fgfs += ["--aircraft=" + aircraft]
     print("starting:", " ".join(fgfs), flush=True)
     log = open(os.path.join(work, "fgfs.log"), "w")
     procs.append(subprocess.Popen(fgfs, env=env, stdout=log, stderr=subprocess.STDOUT))
@@ -119,6 +141,9 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quadsim", default=os.path.join(ROOT, "build/scenarios/quadsim"))
     ap.add_argument("--keep", help="keep the run folder here")
+    ap.add_argument("--aircraft", default="quadsim-iris",
+                    help="FlightGear aircraft: quadsim-iris (default, from flightgear/quadsim/) or "
+                         "one of FlightGear's own, e.g. c172p")
     ap.add_argument("--running", metavar="FDM_PORT,HTTP_PORT",
                     help="use a FlightGear already started with these ports instead of starting one")
     args = ap.parse_args()
@@ -130,7 +155,7 @@ def main():
     env = dict(os.environ, DISPLAY=DISPLAY, DBUS_FATAL_WARNINGS="0")
     procs = []
     try:
-        if not args.running and not start_flightgear(work, env, procs):
+        if not args.running and not start_flightgear(work, env, procs, args.aircraft):
             return 1
         out = os.path.join(work, "run")
         run = subprocess.Popen([args.quadsim, "run", os.path.join(ROOT, "tools/fg_check_flight.yaml"),
@@ -164,10 +189,20 @@ def main():
             best = min((diffs(fg, expected(r)) for r in near),
                        key=lambda dd: math.hypot(dd["north_m"], dd["east_m"], dd["alt_ft"] * 0.3048))
             worst_pos = max(worst_pos, math.hypot(best["north_m"], best["east_m"], best["alt_ft"] * 0.3048))
-        good = worst_pos < 1.5
+        good = worst_pos < 0.3
         ok &= good
         print(f"during the flight: {len(samples)} samples, worst distance to a log row within 1 s: "
               f"{worst_pos:.3f} m  {'ok' if good else 'OFF'}")
+        # Fuel: the packet fills four tanks; the quadsim aircraft reads them back, and no
+        # script of FlightGear's complains (the c172p pops up "Out of fuel!" without).
+        levels = [float(prop("/consumables/fuel/tank[%d]/level-gal_us" % t)) for t in range(4)]
+        good = all(abs(v - TANK_GAL_US) < 1e-3 for v in levels)
+        print(f"fuel tanks (US gal): {levels}  {'ok' if good else 'OFF'}")
+        ok &= good or not args.aircraft.startswith("quadsim-")
+        if not args.running:
+            complaints = open(os.path.join(work, "fgfs.log")).read().count("Out of fuel!")
+            print(f"'Out of fuel!' in fgfs.log: {complaints} times  {'ok' if complaints == 0 else 'OFF'}")
+            ok &= complaints == 0
         print("final FlightGear state:", json.dumps(final))
         return 0 if ok else 1
     finally:
