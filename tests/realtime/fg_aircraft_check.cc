@@ -69,10 +69,12 @@ Eigen::Matrix3d rotation(double deg, const Eigen::Vector3d& axis) {
 }
 
 // The checks of the -set.xml; returns the model file it names ("" when it names none).
-fs::path checkSetFile(const fs::path& folder, const json& set, const std::string& file,
-                      std::vector<std::string>* out) {
-  auto problem = [&](const std::string& key, const std::string& what) { out->push_back(file + ": " + key + ": " + what); };
-  if (set.at("tag") != "PropertyList") problem("root", "expected PropertyList, got " + set.at("tag").get<std::string>());
+fs::path checkSetFile(const fs::path& folder, const json& set, const std::string& file, std::vector<std::string>* out) {
+  auto problem = [&](const std::string& key, const std::string& what) {
+    out->push_back(file + ": " + key + ": " + what);
+  };
+  if (set.at("tag") != "PropertyList")
+    problem("root", "expected PropertyList, got " + set.at("tag").get<std::string>());
   if (xmlText(set, "sim/flight-model") != "null")
     problem("sim/flight-model", "expected null (quadsim flies it), got \"" + xmlText(set, "sim/flight-model") + "\"");
   if (xmlText(set, "sim/view[0]/internal") != "true")
@@ -81,7 +83,8 @@ fs::path checkSetFile(const fs::path& folder, const json& set, const std::string
   // script's level-norm only with a capacity).
   for (int t = 0; t < kFgMaxTanks; ++t) {
     const std::string tank = "consumables/fuel/tank[" + std::to_string(t) + "]";
-    if (!(number(set, tank + "/capacity-gal_us", 0) >= kFgTankLevelGalUs) || !(number(set, tank + "/density-ppg", 0) > 0))
+    if (!(number(set, tank + "/capacity-gal_us", 0) >= kFgTankLevelGalUs) ||
+        !(number(set, tank + "/density-ppg", 0) > 0))
       problem(tank, "needs capacity-gal_us >= " + std::to_string(static_cast<int>(kFgTankLevelGalUs)) +
                         " and density-ppg > 0, or FlightGear reads the fuel quadsim sends as 0");
   }
@@ -120,11 +123,14 @@ void checkOffsets(const json& model, const std::string& file, std::vector<std::s
     out->push_back(file + ": offsets: x-m, y-m, z-m move the centre of mass off the packet's position");
 }
 
-// One spin animation per rotor, turned by the rpm native-fdm writes for it.
-void checkRotors(const json& model, const std::string& file, const VehicleConfig& v,
-                 const std::map<std::string, Eigen::AlignedBox3d>& boxes, const std::string& ac_name,
-                 std::vector<std::string>* out) {
-  std::map<std::string, std::vector<const json*>> spins;
+using Boxes = std::map<std::string, Eigen::AlignedBox3d>;
+using SpinsByObject = std::map<std::string, std::vector<const json*>>;
+
+// Every animation names objects of the AC3D file and is a spin on an rpm native-fdm
+// writes, or a scale of the whole vehicle. Returns the spins by the object they turn.
+SpinsByObject checkAnimations(const json& model, const std::string& file, const Boxes& boxes,
+                              const std::string& ac_name, std::vector<std::string>* out) {
+  SpinsByObject spins;
   const std::vector<const json*> animations = childrenNamed(model, "animation");
   for (size_t i = 0; i < animations.size(); ++i) {
     const json& a = *animations[i];
@@ -147,11 +153,19 @@ void checkRotors(const json& model, const std::string& file, const VehicleConfig
       if (names.size() != boxes.size())
         out->push_back(where + ": a scale animation must list every object of " + ac_name);
       const Eigen::Vector3d s = vector3(a, "", "x-offset", "y-offset", "z-offset");
-      if (s.x() != s.y() || s.y() != s.z()) out->push_back(where + ": scale " + vec(s) + " is not the same on each axis");
+      if (s.x() != s.y() || s.y() != s.z())
+        out->push_back(where + ": scale " + vec(s) + " is not the same on each axis");
     } else {
       out->push_back(where + ": type " + type + ": only spin and scale are expected");
     }
   }
+  return spins;
+}
+
+// One spin animation per rotor, turned by the rpm native-fdm writes for it, the vehicle's
+// way, about its hub and axis.
+void checkRotors(const VehicleConfig& v, const std::string& file, const Boxes& boxes, const std::string& ac_name,
+                 SpinsByObject spins, std::vector<std::string>* out) {
   const Eigen::Matrix3d L = acToModelRotation();
   for (size_t c = 0; c < v.rotors.size(); ++c) {
     const std::string rotor = "rotor" + std::to_string(c + 1);
@@ -172,15 +186,16 @@ void checkRotors(const json& model, const std::string& file, const VehicleConfig
       while (v.rotors[engine].spin != v.rotors[c].spin) ++engine;
     }
     const std::string want = "/engines/engine[" + std::to_string(engine) + "]/rpm";
-    if (xmlText(a, "property") != want) out->push_back(where + ": turns with " + xmlText(a, "property") + ", expected " + want);
+    if (xmlText(a, "property") != want)
+      out->push_back(where + ": turns with " + xmlText(a, "property") + ", expected " + want);
     const double factor = number(a, "factor", 1);
     if (factor != spinSign(v.rotors[c].spin))
       out->push_back(where + ": factor " + xmlText(a, "factor") + ", expected " +
                      (v.rotors[c].spin == Spin::kCcw ? "1 (ccw" : "-1 (cw") + " seen from above)");
     const Eigen::Vector3d centre = L * boxes.at(rotor).center();
     if ((vector3(a, "center", "x-m", "y-m", "z-m") - centre).norm() > 1e-6)
-      out->push_back(where + ": center " + vec(vector3(a, "center", "x-m", "y-m", "z-m")) + ", expected " + vec(centre) +
-                     " (the hub, in SimGear's axes of the AC3D file)");
+      out->push_back(where + ": center " + vec(vector3(a, "center", "x-m", "y-m", "z-m")) + ", expected " +
+                     vec(centre) + " (the hub, in SimGear's axes of the AC3D file)");
     const Eigen::Vector3d axis = L * v.rotors[c].axis_B.normalized();
     const Eigen::Vector3d got = vector3(a, "axis", "x", "y", "z");
     if (got.norm() == 0 || (got.normalized() - axis).norm() > 1e-6)
@@ -228,7 +243,9 @@ std::vector<AcObject> readAcObjects(const fs::path& ac) {
 json readXmlFolder(const fs::path& folder) {
   TempDir capture;
   std::string cmd = "python3 ";
-  cmd.append(shellQuote(QUADSIM_SOURCE_DIR "/tests/realtime/xml_to_json.py")).append(" ").append(shellQuote(folder.string()));
+  cmd.append(shellQuote(QUADSIM_SOURCE_DIR "/tests/realtime/xml_to_json.py"))
+      .append(" ")
+      .append(shellQuote(folder.string()));
   cmd.append(" >").append(shellQuote(capture.str("out"))).append(" 2>").append(shellQuote(capture.str("err")));
   if (std::system(cmd.c_str()) != 0) throw std::runtime_error(cmd + " failed: " + readFile(capture.path() / "err"));
   return json::parse(readFile(capture.path() / "out"));
@@ -278,10 +295,10 @@ std::vector<std::string> aircraftProblems(const fs::path& folder, const json& xm
   if (!set) return out;
   const fs::path model_file = checkSetFile(folder, *set, set_file, &out);
   if (model_file.empty()) return out;
-  const json* model_tree = tree(fs::relative(model_file, folder).string());
+  const std::string file = fs::relative(model_file, folder).string();
+  const json* model_tree = tree(file);
   if (!model_tree) return out;
   const json& model = *model_tree;
-  const std::string file = fs::relative(model_file, folder).string();
   const std::string ac_name = xmlText(model, "path");
   const fs::path ac = model_file.parent_path() / ac_name;
   if (ac_name.empty() || !fs::exists(ac)) {
@@ -291,10 +308,10 @@ std::vector<std::string> aircraftProblems(const fs::path& folder, const json& xm
   if (readFile(ac) != readFile(assets / v.model.file))
     out.push_back(file + ": path: " + ac_name + " differs from assets/" + v.model.file +
                   ": rerun tools/make_fg_aircraft.py");
-  std::map<std::string, Eigen::AlignedBox3d> boxes;
+  Boxes boxes;
   for (const AcObject& o : readAcObjects(ac)) boxes[o.name] = o.box;
   checkOffsets(model, file, &out);
-  checkRotors(model, file, v, boxes, ac_name, &out);
+  checkRotors(v, file, boxes, ac_name, checkAnimations(model, file, boxes, ac_name, &out), &out);
   return out;
 }
 

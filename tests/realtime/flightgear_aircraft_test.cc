@@ -36,7 +36,8 @@ std::string lines(const std::vector<std::string>& v) {
 }
 
 bool mentions(const std::vector<std::string>& problems, const std::string& text) {
-  return std::any_of(problems.begin(), problems.end(), [&](const std::string& p) { return p.find(text) != std::string::npos; });
+  return std::any_of(problems.begin(), problems.end(),
+                     [&](const std::string& p) { return p.find(text) != std::string::npos; });
 }
 
 // Replaces the first `from` in a file (which must hold it).
@@ -90,16 +91,18 @@ TEST(FlightGearAircraft, FolderIsWhatTheGeneratorWrites) {
   const auto fresh = tree(dir.path() / "quadsim"), shipped = tree(kAircraft);
   for (const auto& [file, bytes] : fresh) {
     ASSERT_TRUE(shipped.count(file)) << file << " is not in flightgear/quadsim/";
-    EXPECT_TRUE(shipped.at(file) == bytes) << "flightgear/quadsim/" << file << " differs from what the generator writes";
+    EXPECT_TRUE(shipped.at(file) == bytes)
+        << "flightgear/quadsim/" << file << " differs from what the generator writes";
   }
-  for (const auto& [file, bytes] : shipped) EXPECT_TRUE(fresh.count(file)) << file << " is not written by the generator";
+  for (const auto& [file, bytes] : shipped)
+    EXPECT_TRUE(fresh.count(file)) << file << " is not written by the generator";
 }
 
 TEST(FlightGearAircraft, OffsetsRotationIsTheMatrixFlightGearBuilt) {
   // GIVEN the matrix FlightGear 2020.3.16 built from iris.xml's <offsets> (roll -90,
   // heading 180), as its <debug-outfile> wrote it: OSG's row-vector convention, v' = v M
   Eigen::Matrix3d osg_rows;
-  osg_rows << -1, -8.74228e-08, 0,  //
+  osg_rows << -1, -8.74228e-08, 0,    //
       -3.82137e-15, 4.37114e-08, -1,  //
       8.74228e-08, -1, -4.37114e-08;
   // THEN our reading of the offsets is its transpose, and a flipped roll is not
@@ -132,7 +135,8 @@ TEST(FlightGearAircraft, BrokenAircraftAreNamedWithTheirProblem) {
   edit(q / "Models/iris.xml", "<roll-deg>-90</roll-deg>", "<roll-deg>90</roll-deg>");
   edit(q / "Models/fg_quad.xml", "/engines/engine[1]/rpm", "/engines/engine[4]/rpm");
   edit(q / "Models/dipo_quad.xml", "<factor>-1</factor>", "<factor>1</factor>");  // rotor1, cw
-  edit(q / "quadsim-crazyflie-set.xml", "<internal type=\"bool\">true</internal>", "<internal type=\"bool\">false</internal>");
+  edit(q / "quadsim-crazyflie-set.xml", "<internal type=\"bool\">true</internal>",
+       "<internal type=\"bool\">false</internal>");
   edit(q / "quadsim-crazyflie-set.xml", "<density-ppg type=\"double\">6</density-ppg></tank>\n    </fuel>",
        "</tank>\n    </fuel>");  // tank 3
   writeFile(q / "Models/crazyflie.ac", readFile(q / "Models/crazyflie.ac") + "\n");
@@ -141,27 +145,32 @@ TEST(FlightGearAircraft, BrokenAircraftAreNamedWithTheirProblem) {
 
   // THEN each is named, with the file and the key
   auto hexa = aircraftProblems(q, xml, vehicle("hexa"), assets);
-  EXPECT_TRUE(mentions(hexa, "quadsim-hexa-set.xml: line 4, column 23: not well-formed (invalid token)")) << lines(hexa);
+  EXPECT_TRUE(mentions(hexa, "quadsim-hexa-set.xml: line 4, column 23: not well-formed (invalid token)"))
+      << lines(hexa);
   auto iris = aircraftProblems(q, xml, vehicle("iris"), assets);
   EXPECT_TRUE(mentions(iris, "Models/iris.xml: animation[2]: object-name rotor9: no such object in quadrotor.ac"))
       << lines(iris);
   EXPECT_TRUE(mentions(iris, "Models/iris.xml: rotor3: 0 spin animations, expected 1")) << lines(iris);
-  EXPECT_TRUE(mentions(iris, "Models/iris.xml: offsets: body up ends up along (0, 0, -1) of FlightGear's aircraft "
-                             "frame, expected (0, 0, 1)"))
+  EXPECT_TRUE(mentions(iris,
+                       "Models/iris.xml: offsets: body up ends up along (0, 0, -1) of FlightGear's aircraft "
+                       "frame, expected (0, 0, 1)"))
       << lines(iris);
   auto fg = aircraftProblems(q, xml, vehicle("fg_quad"), assets);
-  EXPECT_TRUE(mentions(fg, "Models/fg_quad.xml: animation[1]: property /engines/engine[4]/rpm: native-fdm writes "
-                           "/engines/engine[0..3]/rpm only"))
+  EXPECT_TRUE(mentions(fg,
+                       "Models/fg_quad.xml: animation[1]: property /engines/engine[4]/rpm: native-fdm writes "
+                       "/engines/engine[0..3]/rpm only"))
       << lines(fg);
-  EXPECT_TRUE(mentions(fg, "Models/fg_quad.xml: rotor2: turns with /engines/engine[4]/rpm, expected "
-                           "/engines/engine[1]/rpm"))
+  EXPECT_TRUE(mentions(fg,
+                       "Models/fg_quad.xml: rotor2: turns with /engines/engine[4]/rpm, expected "
+                       "/engines/engine[1]/rpm"))
       << lines(fg);
   auto dipo = aircraftProblems(q, xml, vehicle("dipo_quad"), assets);
   EXPECT_EQ(lines(dipo), "Models/dipo_quad.xml: rotor1: factor 1, expected -1 (cw seen from above)\n");
   auto cf = aircraftProblems(q, xml, vehicle("crazyflie"), assets);
   EXPECT_TRUE(mentions(cf, "quadsim-crazyflie-set.xml: sim/view[0]/internal: expected true")) << lines(cf);
-  EXPECT_TRUE(mentions(cf, "quadsim-crazyflie-set.xml: consumables/fuel/tank[3]: needs capacity-gal_us >= 10 and "
-                           "density-ppg > 0"))
+  EXPECT_TRUE(mentions(cf,
+                       "quadsim-crazyflie-set.xml: consumables/fuel/tank[3]: needs capacity-gal_us >= 10 and "
+                       "density-ppg > 0"))
       << lines(cf);
   EXPECT_TRUE(mentions(cf, "Models/crazyflie.xml: path: crazyflie.ac differs from assets/crazyflie.ac")) << lines(cf);
   // AND the unbroken ones stay clean
