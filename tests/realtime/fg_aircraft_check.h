@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/vehicle_config.h"
+#include "engine/physics/vehicle_config.h"
 
 namespace quadsim::test {
 
