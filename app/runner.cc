@@ -116,6 +116,7 @@ struct Run {
     v.controller = makeController(sc);
     v.initial = sc.initial;
     v.initial_omega_radps = sc.initial_omega_radps;
+    v.start_flying = sc.start_flying;
     v.faults = &faults;
     sim.addVehicle(buildVehicle(sc.vehicle, sim.world().dt_s()), std::move(v));
     if (hooks.pilotActive()) sim.setPilot(&hooks);

@@ -6,8 +6,10 @@
 #include <sstream>
 
 #include "engine/config/config_node.h"
+#include "engine/control/mixer.h"
 #include "engine/core/errors.h"
 #include "engine/core/euler.h"
+#include "engine/core/format.h"
 #include "engine/sim/metrics.h"
 #include "hil/quadsim_hil.h"
 #include "vehicles/sensor_overrides.h"
@@ -137,15 +139,42 @@ double lowestPointZ(const CollisionConfig& c, const BodyState& s) {
   return lowest;
 }
 
+// A vehicle that starts in the air with a flight controller is already flying (unless
+// `initial: {flying: false}`): armed, holding its initial position, rotors at hover speed
+// unless `motors_radps` says otherwise.
+void readFlyingStart(const ConfigNode& in, ScenarioConfig* s) {
+  constexpr double kAirborne_m = 0.05;  // lowest point this far above the ground: in the air
+  const bool in_air = !s->world.ground || lowestPointZ(s->vehicle.collision, s->initial) > kAirborne_m;
+  const bool controlled = s->controller != ControllerType::kOpenLoop;
+  s->start_flying = in_air && controlled;
+  if (!in.isNull() && in.has("flying")) {
+    const ConfigNode f = in.get("flying");
+    s->start_flying = f.asBool();
+    if (s->start_flying && !controlled) f.fail("a vehicle flies at the start only with a flight controller, not open_loop");
+    if (s->start_flying && !in_air)
+      f.fail("the vehicle starts on the ground (its lowest point within " + formatNumber(kAirborne_m) +
+             " m of z = 0): raise initial.position_m");
+  }
+  if (!s->start_flying || (!in.isNull() && in.has("motors_radps"))) return;
+  try {
+    s->initial_omega_radps = hoverSpeeds_radps(s->vehicle, s->world.gravity_mps2);
+  } catch (const std::invalid_argument& e) {
+    in.fail(std::string("cannot start in flight: ") + e.what());
+  }
+}
+
 void readInitial(const ConfigNode& root, ScenarioConfig* s) {
   const size_t n_rotors = s->vehicle.rotors.size();
   s->initial = BodyState{};
   s->initial.p_WB = {0, 0, s->world.ground ? s->vehicle.collision.bottom_m() : 0.0};
   s->initial_omega_radps.assign(n_rotors, 0.0);
-  if (!root.has("initial")) return;
+  if (!root.has("initial")) {
+    readFlyingStart(root.get("initial"), s);
+    return;
+  }
 
   const ConfigNode in = root.get("initial");
-  in.expectMap({"position_m", "velocity_mps", "attitude_deg", "rates_radps", "motors_radps"});
+  in.expectMap({"position_m", "velocity_mps", "attitude_deg", "rates_radps", "motors_radps", "flying"});
   if (in.has("position_m")) s->initial.p_WB = in.get("position_m").asVector3();
   s->initial.v_WB_W = in.getVector3("velocity_mps", Eigen::Vector3d::Zero());
   const Eigen::Vector3d att = in.getVector3("attitude_deg", Eigen::Vector3d::Zero());
@@ -171,6 +200,7 @@ void readInitial(const ConfigNode& root, ScenarioConfig* s) {
                  " m into the ground (its collision shape must stay above z = 0)");
     }
   }
+  readFlyingStart(in, s);
 }
 
 WhenTrigger readWhen(const ConfigNode& w) {

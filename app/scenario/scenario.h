@@ -50,6 +50,7 @@ struct ScenarioConfig {
   bool end_on_crash = true;  // a crash ends the run (the outputs say so)
   BodyState initial;
   std::vector<double> initial_omega_radps;  // one per rotor
+  bool start_flying = false;  // already flying at the start: in the air with a flight controller
   std::vector<TimelineEntry> timeline;      // sorted by tick, file order kept for ties
   std::vector<FaultSpec> faults;            // of the timeline's fault entries, in timeline order
   std::vector<SnapshotSpec> snapshots;      // of the timeline's snapshot entries

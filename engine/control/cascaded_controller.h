@@ -104,6 +104,8 @@ class CascadedController : public Controller {
               std::vector<double>* sigma) override;
   void reset() override;
   std::optional<Eigen::Quaterniond> attitudeTarget() const override { return q_sp_WB_; }
+  double thrustTarget_N() const override { return thrust_sp_N_; }
+  double yawRateTarget_radps() const override { return w_sp_B_.z(); }
   /// Takes the motor out of the mixer (if the rest can still control the vehicle).
   bool motorFailed(size_t channel) override;
 

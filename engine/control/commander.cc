@@ -36,7 +36,8 @@ void Commander::apply(const Command& c, const Estimate& est) {
       return;
     case Kind::kTakeoff: {
       arm();
-      const Eigen::Vector3d from = est.p_WB;
+      // Already holding a position (in the air): the step is from the set point, as for goto.
+      const Eigen::Vector3d from = setpoint_.mode == Setpoint::Mode::kPosition ? setpoint_.p_W : est.p_WB;
       setpoint_ = Setpoint{};
       setpoint_.mode = Setpoint::Mode::kPosition;
       setpoint_.p_W = {from.x(), from.y(), c.altitude_m};
@@ -102,6 +103,17 @@ void Commander::apply(const Command& c, const Estimate& est) {
       return;
     }
   }
+}
+
+void Commander::startFlying(const Eigen::Vector3d& p_W, double yaw_rad) {
+  armed_ = true;
+  setpoint_ = Setpoint{};
+  setpoint_.mode = Setpoint::Mode::kPosition;
+  setpoint_.p_W = p_W;
+  setpoint_.yaw_rad = yaw_rad;
+  phase_ = Phase::kFlying;
+  event_("arm", "flying at the start: holding " + formatNumber(p_W.x()) + " " + formatNumber(p_W.y()) + " " +
+                    formatNumber(p_W.z()));
 }
 
 void Commander::disarm(const std::string& why) {

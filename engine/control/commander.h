@@ -32,6 +32,10 @@ class Commander {
   /// `on_ground` is true while the vehicle touches the ground.
   void update(double dt_s, const Estimate& estimate, bool on_ground);
 
+  /// Already flying at the start (a vehicle that starts in the air): armed, holding position
+  /// p_W at yaw_rad.
+  void startFlying(const Eigen::Vector3d& p_W, double yaw_rad);
+
   /// Cuts the motors (after a crash).
   void disarm(const std::string& why);
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -50,6 +51,10 @@ class Controller {
   /// The attitude the last update() asked the inner loops for (R_WB), when the controller
   /// has one: metrics measure attitude tracking error against it.
   virtual std::optional<Eigen::Quaterniond> attitudeTarget() const { return std::nullopt; }
+  /// The collective thrust [N] and the body yaw rate [rad/s] the last update() commanded,
+  /// NaN for a controller that has no such command (log.csv's set-point columns).
+  virtual double thrustTarget_N() const { return std::numeric_limits<double>::quiet_NaN(); }
+  virtual double yawRateTarget_radps() const { return std::numeric_limits<double>::quiet_NaN(); }
 
   // A controller in another process (HIL, an autopilot) sees more than the estimate: the
   // built-in controllers ignore these.

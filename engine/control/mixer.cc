@@ -161,4 +161,14 @@ void Mixer::mix(double thrust_N, const Eigen::Vector3d& tau_B, std::vector<doubl
     (*sigma)[i] = throttleForThrust(i, f[static_cast<Eigen::Index>(i)]);
 }
 
+std::vector<double> hoverSpeeds_radps(const VehicleConfig& vehicle, double gravity_mps2) {
+  const std::vector<double> sigma = Mixer(vehicle).mix(vehicle.mass_kg * gravity_mps2, Eigen::Vector3d::Zero());
+  std::vector<double> omega(sigma.size());
+  for (size_t i = 0; i < sigma.size(); ++i) {
+    const MotorConfig& m = vehicle.rotors[i].motor;
+    omega[i] = std::clamp(m.cr_radps * sigma[i] + m.omega_b_radps, m.omega_min_radps, m.omega_max_radps);
+  }
+  return omega;
+}
+
 }  // namespace quadsim

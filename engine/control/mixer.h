@@ -61,4 +61,9 @@ class Mixer {
   Eigen::VectorXd f_max_nominal_;
 };
 
+/// The rotor speeds [rad/s] at which the vehicle hovers level (the mixer's allocation of
+/// thrust m g with no torque, each rotor at the speed its throttle settles to). Throws
+/// std::invalid_argument for an airframe the Mixer rejects.
+std::vector<double> hoverSpeeds_radps(const VehicleConfig& vehicle, double gravity_mps2);
+
 }  // namespace quadsim

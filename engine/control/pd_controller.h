@@ -74,6 +74,7 @@ class PdController : public Controller {
   void reset() override;
   /// The roll and pitch references of the last update (yaw: the set point's).
   std::optional<Eigen::Quaterniond> attitudeTarget() const override;
+  double thrustTarget_N() const override { return u1_N_; }
 
   const PdConfig& config() const { return config_; }
   /// The last U1 [N] and (U2, U3, U4) [N m] handed to the Mixer.

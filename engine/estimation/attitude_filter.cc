@@ -51,6 +51,12 @@ AttitudeFilter::AttitudeFilter(const AttitudeFilterConfig& config,
     throw std::invalid_argument("AttitudeFilter: reference field has no horizontal part");
 }
 
+void AttitudeFilter::setState(const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& gyro_bias_B) {
+  q_WB_ = q_WB.normalized();
+  gyro_bias_B_ = gyro_bias_B;
+  clampEach(&gyro_bias_B_, config_.gyro_bias_limit_radps);
+}
+
 void AttitudeFilter::initialise(const Eigen::Vector3d& f_B, const Eigen::Vector3d& m_B,
                                 const Eigen::Vector3d& gyro_bias_B) {
   // At rest f_B = R_WB^T (0, 0, g) = g (-sin pitch, sin roll cos pitch, cos roll cos pitch).

@@ -60,6 +60,8 @@ class AttitudeFilter {
   /// pitch from f_B, yaw from the tilt-compensated field), gyro bias b_g.
   void initialise(const Eigen::Vector3d& f_B, const Eigen::Vector3d& m_B,
                   const Eigen::Vector3d& gyro_bias_B);
+  /// Sets the attitude and gyro bias directly (a filter that has converged in flight).
+  void setState(const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& gyro_bias_B);
   /// Sets the body x, y accelerometer bias (z is unused).
   void setAccelBias(const Eigen::Vector3d& b_B) { accel_bias_B_ = Eigen::Vector3d(b_B.x(), b_B.y(), 0); }
 

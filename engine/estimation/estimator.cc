@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/core/errors.h"
+
 namespace quadsim {
 
 void EstimatorConfig::validate() const {
@@ -62,7 +64,11 @@ void Estimator::update(const SensorSamples& s) {
 void Estimator::updateImu(const ImuSample& imu) {
   const Eigen::Vector3d& f_B = imu.accel_B_mps2;
   last_gyro_B_ = imu.gyro_B_radps;
-  if (!initialised_) {
+  if (!initialised_ && in_flight_start_) {
+    initialised_ = true;
+    first_tick_ = imu.tick;
+    last_imu_tick_ = imu.tick;
+  } else if (!initialised_) {
     // First samples: attitude from accel + mag (without a mag sample yet, a field along
     // the reference heading, i.e. yaw 0), gyro bias 0 until the start-up means are known.
     const Eigen::Vector3d& m_ref = attitude_.referenceField_W_gauss();
@@ -112,6 +118,15 @@ void Estimator::updateImu(const ImuSample& imu) {
   } else {
     position_.predict(imu.tick, Eigen::Vector2d::Zero(), dt, Eigen::Vector2d::Zero());
   }
+}
+
+void Estimator::startInFlight(const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& gyro_bias_B,
+                              const Eigen::Vector3d& accel_bias_B) {
+  QUADSIM_DEMAND(!initialised_);
+  attitude_.setState(q_WB, gyro_bias_B);
+  attitude_.setAccelBias(accel_bias_B);
+  in_flight_start_ = true;
+  startup_done_ = true;
 }
 
 Estimate Estimator::estimate() const {

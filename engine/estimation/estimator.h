@@ -67,6 +67,13 @@ class Estimator {
 
   Estimate estimate() const;
 
+  /// Starts as an estimator that has converged in flight (a vehicle that starts in the air):
+  /// attitude and gyro and accelerometer biases as given, no start-up calibration. Call
+  /// before the first update(). Position and height start at the configured initial
+  /// position; the barometer's offset is still taken from its first samples.
+  void startInFlight(const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& gyro_bias_B,
+                     const Eigen::Vector3d& accel_bias_B);
+
   const EstimatorConfig& config() const { return config_; }
   const AttitudeFilter& attitude() const { return attitude_; }
   const AltitudeFilter& altitude() const { return altitude_; }
@@ -88,6 +95,7 @@ class Estimator {
   // State.
   bool initialised_ = false;
   bool startup_done_ = false;
+  bool in_flight_start_ = false;  // startInFlight(): no start-up calibration
   int64_t first_tick_ = -1;
   int64_t last_imu_tick_ = -1;
   int64_t last_mag_tick_ = -1;

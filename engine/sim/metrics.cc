@@ -37,7 +37,7 @@ const std::vector<std::string>& knownMetrics() {
       "max_tilt_deg",     "rms_roll_error_deg",   "rms_pitch_error_deg",
       "rms_yaw_error_deg", "rms_position_error_m", "max_position_error_m",
       "max_altitude_error_m", "max_altitude_m",   "max_speed_mps",
-      "overshoot_pct",    "settle_time_s",        "landing_speed_mps",
+      "overshoot_pct",    "settle_time_s",        "landing_speed_mps", "landing_bounces",
       "time_to_ground_s", "final_speed_mps",
       "max_yaw_rate_dps", "rms_accel_vibration_mps2", "max_estimate_position_error_m",
       "max_estimate_altitude_error_m", "rms_estimate_attitude_error_deg", "gps_fixes_dropped",
@@ -81,7 +81,8 @@ enum class MetricAccumulator::Kind {
   kMaxYawRate, kMaxTilt, kMaxAltitude, kMaxSpeed, kMaxPositionError, kMaxAltitudeError,
   kRmsRoll, kRmsPitch, kRmsYaw, kRmsPosition, kRmsVibration,
   kMaxEstimatePosition, kMaxEstimateAltitude, kRmsEstimateAttitude, kGpsFixesDropped,
-  kOvershoot, kSettleTime, kLandingSpeed, kTimeToGround,
+  kOvershoot, kSettleTime, kLandingSpeed, kLandingBounces, kTimeToGround,
+  kUnknown,  // no such metric (validation refuses it; computeMetric gives NaN)
 };
 
 namespace {
@@ -112,12 +113,13 @@ Kind kindOf(const std::string& name) {
       {"overshoot_pct", Kind::kOvershoot},
       {"settle_time_s", Kind::kSettleTime},
       {"landing_speed_mps", Kind::kLandingSpeed},
+      {"landing_bounces", Kind::kLandingBounces},
       {"time_to_ground_s", Kind::kTimeToGround},
   };
   for (const auto& [n, k] : kinds)
     if (n == name) return k;
   const auto [prefix, channel] = perRotorMetric(name);
-  QUADSIM_DEMAND(channel >= 0);  // validation accepts known metrics only
+  if (channel < 0) return Kind::kUnknown;
   return prefix == "mean_cmd" ? Kind::kMeanCmd : prefix == "mean_omega" ? Kind::kMeanOmega : Kind::kStdOmega;
 }
 
@@ -155,7 +157,9 @@ void MetricAccumulator::addSample(const MetricSample& s, std::span<const double>
   switch (kind_) {
     case Kind::kCrashed:
     case Kind::kLandingSpeed:
+    case Kind::kLandingBounces:
     case Kind::kTimeToGround:
+    case Kind::kUnknown:
       return;  // from the facts
     case Kind::kFinalAltitude:
       last_ = s.p_WB.z();
@@ -231,16 +235,24 @@ double MetricAccumulator::value(const FlightFacts& facts) const {
   switch (kind_) {
     case Kind::kCrashed:
       return facts.crash && inWindow(facts.crash->t_s, window_) ? 1.0 : 0.0;
-    case Kind::kLandingSpeed: {
-      double v = kNaN;
-      for (const Touchdown& t : facts.touchdowns)
-        if (inWindow(t.t_s, window_)) v = t.speed_mps;
-      return v;
+    case Kind::kLandingSpeed:
+    case Kind::kLandingBounces: {
+      // The last landing in the window: its first (hardest) impact, and its bounces.
+      double speed = kNaN, bounces = kNaN;
+      for (const Touchdown& t : facts.touchdowns) {
+        if (!t.bounce && inWindow(t.t_s, window_)) {
+          speed = t.speed_mps;
+          bounces = 0;
+        } else if (t.bounce && !std::isnan(bounces)) {
+          bounces += 1;
+        }
+      }
+      return kind_ == Kind::kLandingSpeed ? speed : bounces;
     }
     case Kind::kTimeToGround: {
       const double t0 = window_ ? window_->first : 0.0;
       for (const Touchdown& t : facts.touchdowns)
-        if (t.t_s >= t0 && inWindow(t.t_s, window_)) return t.t_s - t0;
+        if (!t.bounce && t.t_s >= t0 && inWindow(t.t_s, window_)) return t.t_s - t0;
       return kNaN;
     }
     case Kind::kFinalAltitude:
@@ -272,6 +284,8 @@ double MetricAccumulator::value(const FlightFacts& facts) const {
       // Settled only if some sample after the last excursion shows it inside the band.
       if (last_outside_t_ >= last_t_ - 1e-9) return std::numeric_limits<double>::infinity();
       return last_outside_t_ - step_.t_s;
+    case Kind::kUnknown:
+      return kNaN;
     default:
       return extreme_;  // the maxima
   }

@@ -51,11 +51,15 @@ struct MetricSample {
   // and rotor speed are in FlightRecord, flat, with no allocation per sample.)
 };
 
+/// The onset of a contact. A landing's first touchdown is its impact; a touchdown less than
+/// kBounceWindow_s after the vehicle left the ground is a bounce of the landing before it.
 struct Touchdown {
   double t_s = 0;
   double speed_mps = 0;           // |v| just before contact
   double vertical_speed_mps = 0;  // -v_z just before contact
+  bool bounce = false;
 };
+inline constexpr double kBounceWindow_s = 1.0;
 
 /// An altitude step asked for by takeoff or goto (for overshoot and settle time).
 struct AltitudeStep {

@@ -22,6 +22,7 @@ std::vector<LogColumn> logColumns(const FaultSchedule* faults, bool stick_column
       {"est_pos_x_m"}, {"est_pos_y_m"}, {"est_pos_z_m"}, {"est_vel_x_mps"}, {"est_vel_y_mps"},
       {"est_vel_z_mps"}, {"est_roll_deg", 4}, {"est_pitch_deg", 4}, {"est_yaw_deg", 4},
       {"sp_pos_x_m"}, {"sp_pos_y_m"}, {"sp_pos_z_m"}, {"sp_yaw_deg", 4},
+      {"sp_roll_deg", 4}, {"sp_pitch_deg", 4}, {"sp_yaw_rate_radps"}, {"sp_thrust_N", 4},
       {"wind_x_mps", 4}, {"wind_y_mps", 4}, {"wind_z_mps", 4}};
   if (faults)
     for (const std::string& flag : faults->flagNames()) columns.push_back({flag, 3});
@@ -54,22 +55,35 @@ void LogWriter::record(const Simulation& sim) {
   const Eigen::Vector3d est_rpy = has_estimate ? Eigen::Vector3d(eulerFromQuat(estimate.q_WB)) : Eigen::Vector3d::Constant(kNaN);
   const Eigen::Vector3d est_p = has_estimate ? estimate.p_WB : Eigen::Vector3d::Constant(kNaN);
   const Eigen::Vector3d est_v = has_estimate ? estimate.v_WB_W : Eigen::Vector3d::Constant(kNaN);
+  // A sensor's columns are nan until it has produced its first sample (the GPS: while it
+  // has no fix).
   const SensorSamples& samples = v.samples();
-  const Eigen::Vector3d& gyro = samples.imu.gyro_B_radps;
-  const Eigen::Vector3d& accel = samples.imu.accel_B_mps2;
-  const Eigen::Vector3d& mag = samples.mag.mag_B_gauss;
+  const Eigen::Vector3d nan3 = Eigen::Vector3d::Constant(kNaN);
+  const Eigen::Vector3d& gyro = samples.imu.tick >= 0 ? samples.imu.gyro_B_radps : nan3;
+  const Eigen::Vector3d& accel = samples.imu.tick >= 0 ? samples.imu.accel_B_mps2 : nan3;
+  const Eigen::Vector3d& mag = samples.mag.tick >= 0 ? samples.mag.mag_B_gauss : nan3;
+  const double baro_alt_m = samples.baro.tick >= 0 ? samples.baro.baro_alt_m : kNaN;
+  const bool gps_fix = samples.gps.tick >= 0 && samples.gps.fix != GpsFix::kNone;
+  const GeodeticPoint gps = gps_fix ? samples.gps.position : GeodeticPoint{kNaN, kNaN, kNaN};
   const Eigen::Vector3d& air = v.body().airVelocity();
-  // Without a set point (open loop, disarmed) the set-point columns repeat the truth.
+  // Without a set point (open loop, disarmed) the set-point columns repeat the truth, and
+  // no thrust is commanded.
   const bool flying = v.flying();
   const Setpoint& sp = v.setpoint();
+  const Eigen::Vector3d rpy = eulerFromQuat(truth.q_WB);
   const Eigen::Vector3d sp_p = flying ? sp.p_W : truth.p_WB;
-  const double sp_yaw = flying ? sp.yaw_rad : eulerFromQuat(truth.q_WB)[2];
+  const double sp_yaw = flying ? sp.yaw_rad : rpy[2];
+  const std::optional<Eigen::Vector2d> target = flying ? v.rollPitchTarget_rad() : std::nullopt;
+  const Eigen::Vector2d sp_rp = target ? *target : (flying ? Eigen::Vector2d::Zero() : Eigen::Vector2d(rpy[0], rpy[1]));
+  const Controller* c = v.controller();
+  const double sp_yaw_rate = flying && c ? c->yawRateTarget_radps() : (flying ? kNaN : truth.w_WB_B.z());
+  const double sp_thrust = flying && c ? c->thrustTarget_N() : kNaN;
   row_ = {gyro.x(), gyro.y(), gyro.z(), accel.x(), accel.y(), accel.z(),
-          samples.baro.baro_alt_m, mag.x(), mag.y(), mag.z(),
-          samples.gps.position.lat_deg, samples.gps.position.lon_deg, samples.gps.position.alt_m,
+          baro_alt_m, mag.x(), mag.y(), mag.z(), gps.lat_deg, gps.lon_deg, gps.alt_m,
           est_p.x(), est_p.y(), est_p.z(), est_v.x(), est_v.y(), est_v.z(),
           radToDeg(est_rpy[0]), radToDeg(est_rpy[1]), radToDeg(est_rpy[2]),
-          sp_p.x(), sp_p.y(), sp_p.z(), radToDeg(sp_yaw), air.x(), air.y(), air.z()};
+          sp_p.x(), sp_p.y(), sp_p.z(), radToDeg(sp_yaw), radToDeg(sp_rp.x()), radToDeg(sp_rp.y()),
+          sp_yaw_rate, sp_thrust, air.x(), air.y(), air.z()};
   if (faults_)
     for (double flag : faults_->flagValues(sim.tick())) row_.push_back(flag);
   if (stick_columns_) {
@@ -122,13 +136,9 @@ void MetricsRecorder::record(const Simulation& sim) {
     cmd_[i] = commands[i];
     omega_radps_[i] = v.body().rotor(i).state().omega_radps;
   }
-  if (const auto q = v.controller() ? v.controller()->attitudeTarget() : std::nullopt) {
-    const Eigen::Vector3d target = eulerFromQuat(*q);
-    m.target_roll_rad = target[0];
-    m.target_pitch_rad = target[1];
-  } else if (sp.mode == Setpoint::Mode::kAttitude) {
-    m.target_roll_rad = sp.roll_rad;
-    m.target_pitch_rad = sp.pitch_rad;
+  if (const auto target = v.rollPitchTarget_rad()) {
+    m.target_roll_rad = target->x();
+    m.target_pitch_rad = target->y();
   }
   for (MetricAccumulator& metric : metrics_) metric.addSample(m, cmd_, omega_radps_);
 }

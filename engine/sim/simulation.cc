@@ -92,9 +92,25 @@ SimVehicle::SimVehicle(Vehicle* body, size_t index, VehicleSetup setup, double d
     faults_ = nullptr;  // nothing to corrupt: the samples are read straight from the sensors
   }
   truth_ = body_->state();
+  start_ = truth_;
   v_before_W_ = setup.initial.v_WB_W;
+  start_flying_ = setup.start_flying && controller_;
+  if (start_flying_ && estimator_) {
+    // As after a long calibration: the biases the sensors really have at the start.
+    estimator_->startInFlight(setup.initial.q_WB, sensors_.imu().gyroNoise().state().bias(),
+                              sensors_.imu().accelNoise().state().bias());
+  }
   // At rest on the ground at the start (within 2 mm): the first touchdown is a real one.
   in_contact_ = ground && setup.initial.p_WB.z() - body_->config().collision.bottom_m() < 2e-3;
+}
+
+std::optional<Eigen::Vector2d> SimVehicle::rollPitchTarget_rad() const {
+  if (const auto q = controller_ ? controller_->attitudeTarget() : std::nullopt) {
+    const Eigen::Vector3d rpy = eulerFromQuat(*q);
+    return Eigen::Vector2d(rpy[0], rpy[1]);
+  }
+  if (setpoint().mode == Setpoint::Mode::kAttitude) return Eigen::Vector2d(setpoint().roll_rad, setpoint().pitch_rad);
+  return std::nullopt;
 }
 
 Simulation::Simulation(SimulationConfig config)
@@ -144,6 +160,8 @@ void Simulation::begin() {
   if (phases_) lap_start_ns_ = nowNs();
   const SimVehicle& first = *vehicles_.front();
   event("start", "vehicle " + first.config().name + ", seed " + std::to_string(config_.seed));
+  for (auto& v : vehicles_)
+    if (v->start_flying_) v->commander_.startFlying(v->truth_.p_WB, eulerFromQuat(v->truth_.q_WB)[2]);
   for (auto& v : vehicles_) {
     sense(*v);
     estimate(*v);
@@ -208,19 +226,38 @@ void Simulation::sense(SimVehicle& v) {
 }
 
 void Simulation::estimate(SimVehicle& v) {
-  if (v.estimator_) v.estimator_->update(*v.samples_);
+  if (v.estimator_) {
+    v.estimator_->update(*v.samples_);
+    if (!v.warned_calibration_ && !v.estimator_->startupDone()) warnIfMoving(v);
+  }
   if (v.controller_) v.controller_->observeSamples(tick(), *v.samples_);
 }
 
-// Touchdown on the onset of a contact; a crash on a hard impact or a tilt beyond the limit.
+// The estimator's start-up calibration takes the vehicle to be at rest; say so when it is not
+// (moved or turned since the start: a contact settling moves it by micrometres).
+void Simulation::warnIfMoving(SimVehicle& v) {
+  constexpr double kMoved_m = 0.02, kTurned_rad = 0.0175;
+  const double moved_m = (v.truth_.p_WB - v.start_.p_WB).norm();
+  const double turned_rad = v.truth_.q_WB.angularDistance(v.start_.q_WB);
+  if (moved_m <= kMoved_m && turned_rad <= kTurned_rad) return;
+  v.warned_calibration_ = true;
+  event("warning", "the estimator calibrates at rest but the vehicle moves (" + formatNumber(moved_m) + " m, " +
+                       formatNumber(radToDeg(turned_rad)) + " deg since the start): its attitude and biases will be "
+                       "off; start at rest on the ground, or in the air with a flight controller (initial.flying)");
+}
+
+// Touchdown on the onset of a contact (a bounce when it comes soon after leaving the
+// ground); a crash on a hard impact or a tilt beyond the limit.
 void Simulation::contacts(SimVehicle& v) {
   const bool in_contact = world_.inContact(v.index_);
+  if (!in_contact && v.in_contact_) v.left_ground_t_s_ = time_s();
   if (in_contact && !facts_.crash) {
     const CrashConfig& limit = v.config().crash;
     const double impact_mps = v.v_before_W_.norm();
     if (!v.in_contact_) {
-      facts_.touchdowns.push_back({time_s(), impact_mps, -v.v_before_W_.z()});
-      event("touchdown", "at " + formatNumber(impact_mps) + " m/s");
+      const bool bounce = v.left_ground_t_s_ && time_s() - *v.left_ground_t_s_ < kBounceWindow_s;
+      facts_.touchdowns.push_back({time_s(), impact_mps, -v.v_before_W_.z(), bounce});
+      event(bounce ? "bounce" : "touchdown", "at " + formatNumber(impact_mps) + " m/s");
     }
     const double tilt_deg = radToDeg(tiltOf(v.truth_.q_WB));
     std::string reason;

@@ -75,6 +75,10 @@ struct VehicleSetup {
   BodyState initial;
   std::vector<double> initial_omega_radps;  // one per rotor
   FaultSchedule* faults = nullptr;          // not owned; null: no faults
+  // Already flying at the start (a vehicle that starts in the air with a flight controller):
+  // armed and holding its initial position and yaw, the estimator converged (its biases the
+  // sensors' own). The rotors should then start at hover speed (initial_omega_radps).
+  bool start_flying = false;
 };
 
 /// One vehicle of a Simulation: its body in the world and its flight software, and what the
@@ -99,6 +103,9 @@ class SimVehicle {
   std::span<const double> commands() const { return commands_; }
   /// Touching the ground, an obstacle or another vehicle at this tick.
   bool inContact() const { return in_contact_; }
+  /// The roll and pitch [rad] the controller's inner loops were asked for at its last update
+  /// (its attitude target, or the pilot's attitude set point), when there is one.
+  std::optional<Eigen::Vector2d> rollPitchTarget_rad() const;
   /// The stick angles in force, once a sticks entry or the pilot has set them.
   const std::optional<StickAngles>& sticks() const { return sticks_; }
 
@@ -124,8 +131,12 @@ class SimVehicle {
   std::vector<double> commands_;
   std::vector<double> rotor_speeds_;  // ESC telemetry for the failure detector and HIL
   BodyState truth_;
+  BodyState start_;  // the state at tick 0
   Eigen::Vector3d v_before_W_ = Eigen::Vector3d::Zero();  // velocity before the last step
   bool in_contact_ = false;
+  std::optional<double> left_ground_t_s_;  // when the last contact ended
+  bool start_flying_;
+  bool warned_calibration_ = false;  // the estimator calibrated while the vehicle moved
   std::optional<StickAngles> sticks_;
 };
 
@@ -190,6 +201,7 @@ class Simulation {
   void record();
   void endTick();
 
+  void warnIfMoving(SimVehicle& v);
   void fire(const TimelineEntry& e, SimVehicle& v);
   void snapshot(size_t index);
   void emit(double t_s, std::string_view kind, std::string_view detail);

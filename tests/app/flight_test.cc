@@ -556,7 +556,7 @@ TEST(FlightBadInput, UnknownMetricListsTheKnownOnes) {
                             "rms_roll_error_deg, rms_pitch_error_deg, rms_yaw_error_deg, "
                             "rms_position_error_m, max_position_error_m, max_altitude_error_m, "
                             "max_altitude_m, max_speed_mps, overshoot_pct, settle_time_s, "
-                            "landing_speed_mps, time_to_ground_s, final_speed_mps"))
+                            "landing_speed_mps, landing_bounces, time_to_ground_s, final_speed_mps"))
       << got;
 }
 
@@ -628,6 +628,159 @@ TEST(FlightBadInput, GoodKeysParse) {
   EXPECT_EQ(s.expectations[1].text, "equals true");
   EXPECT_EQ(s.expectations[1].value, 1);
   EXPECT_DOUBLE_EQ(s.sensors.gps.rate_hz, 10);
+}
+
+// ------------------------------------------------------------ what a new user hits (#12)
+
+// A start in the air with a flight controller is a flight already under way: armed, rotors
+// at hover speed, the estimator converged, holding the initial position. Before, the demo
+// started at 10 m crashed at 1.78 s (motors off, the estimator calibrating while it fell).
+TEST(FlightInAirStart, AVehicleStartedAt10mHoldsItsPosition) {
+  TempDir dir;
+  const std::string text =
+      "name: air\nvehicle: iris\nduration_s: 20\nseed: 3\n"
+      "initial: {position_m: [2, -1, 10], attitude_deg: [0, 0, 30]}\n"
+      "timeline:\n  - {at_s: 0, arm: true}\n  - {at_s: 10, goto: {position_m: [4, -1, 10]}}\n"
+      "expect:\n  - {metric: crashed, equals: false}\n"
+      "  - {metric: max_position_error_m, window_s: [0, 10], below: 0.3}\n";
+  const Flight f = fly(dir, "air", text);
+  EXPECT_EQ(f.report.exit_code, 0) << f.summary["expectations"].dump(1);
+  EXPECT_TRUE(f.scenario.start_flying);
+  // Hover speed: all four iris rotors share m g, so Omega = sqrt(m g / (4 kf)) when the
+  // command map does not clamp (cr sigma + Omega_b).
+  const VehicleConfig& v = f.scenario.vehicle;
+  const double hover = std::sqrt(v.mass_kg * f.scenario.world.gravity_mps2 / (4 * v.rotors[0].motor.kf_Ns2));
+  for (double w : f.scenario.initial_omega_radps) EXPECT_NEAR(w, hover, 1e-6 * hover);
+  const std::vector<Event> arms = eventsOf(f.events(), "arm");
+  ASSERT_EQ(arms.size(), 1u);  // the timeline's arm at 0 s finds it armed already
+  EXPECT_EQ(arms[0].t_s, 0);
+  EXPECT_TRUE(contains(arms[0].detail, "flying at the start: holding 2 -1 10")) << arms[0].detail;
+  EXPECT_TRUE(eventsOf(f.events(), "warning").empty());
+  const Csv log = f.log();
+  EXPECT_NEAR(log.at(log.rows.size() - 1, "pos_x_m"), 4, 0.3);
+  EXPECT_NEAR(log.at(log.rows.size() - 1, "pos_z_m"), 10, 0.3);
+}
+
+TEST(FlightInAirStart, OptingOutDropsAndWarnsThatTheEstimatorCalibratesWhileMoving) {
+  TempDir dir;
+  const Flight f = fly(dir, "drop",
+                       "name: drop\nvehicle: iris\nduration_s: 3\n"
+                       "initial: {position_m: [0, 0, 10], flying: false}\n"
+                       "timeline:\n  - {at_s: 0, arm: true}\n");
+  EXPECT_FALSE(f.scenario.start_flying);
+  const std::vector<Event> warnings = eventsOf(f.events(), "warning");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_TRUE(contains(warnings[0].detail, "the estimator calibrates at rest but the vehicle moves")) << warnings[0].detail;
+  // It warns once it has fallen 2 cm: g t^2 / 2 = 0.02 m at t = 64 ms.
+  EXPECT_NEAR(warnings[0].t_s, std::sqrt(2 * 0.02 / f.scenario.world.gravity_mps2), 0.002);
+  EXPECT_TRUE(f.report.crashed);
+}
+
+TEST(FlightInAirStart, FlyingNeedsAControllerAndTheAir) {
+  TempDir dir;
+  const auto err = [&](const std::string& initial, const std::string& controller) {
+    const fs::path file = dir.path() / "bad.yaml";
+    writeFile(file, "name: bad\nvehicle: iris\nduration_s: 1\ncontroller: {type: " + controller + "}\ninitial: " +
+                        initial + "\n");
+    try {
+      loadScenario(file.string());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_TRUE(contains(err("{position_m: [0, 0, 5], flying: true}", "open_loop"),
+                       "initial.flying: a vehicle flies at the start only with a flight controller, not open_loop"));
+  EXPECT_TRUE(contains(err("{flying: true}", "cascaded"), "initial.flying: the vehicle starts on the ground"));
+  // Open loop in the air is a drop, as before.
+  EXPECT_EQ(err("{position_m: [0, 0, 5]}", "open_loop"), "accepted");
+}
+
+// A landing's impact is its first touchdown; a touchdown soon after leaving the ground is a
+// bounce. Before, landing_speed_mps reported the last bounce (0.047 m/s for a 0.485 m/s
+// touchdown of the demo with seed 6).
+TEST(FlightLanding, TheLandingSpeedIsTheFirstImpactAndBouncesAreCounted) {
+  TempDir dir;
+  // An iris dropped from 0.3 m (box bottom 0.245 m above the ground), motors off, onto a
+  // ground with restitution 0.5: it hits at no more than sqrt(2 g h) = 2.19 m/s (Bullet's
+  // restitution starts acting inside its contact margin, a little before the contact is
+  // seen: 1.88 m/s here) and bounces, each bounce slower than the impact.
+  const Flight f = fly(dir, "bounce",
+                       "name: bounce\nvehicle: iris\nduration_s: 2\ncontroller: {type: open_loop}\n"
+                       "world: {restitution: 0.5}\ninitial: {position_m: [0, 0, 0.3]}\n");
+  const double h = 0.3 - f.scenario.vehicle.collision.bottom_m();
+  const double v_free = std::sqrt(2 * f.scenario.world.gravity_mps2 * h);
+  const std::vector<Event> events = f.events();
+  const std::vector<Event> touchdowns = eventsOf(events, "touchdown"), bounces = eventsOf(events, "bounce");
+  ASSERT_EQ(touchdowns.size(), 1u);
+  ASSERT_GE(bounces.size(), 1u);
+  const double landing = f.summary["metrics"]["landing_speed_mps"].get<double>();
+  EXPECT_EQ(touchdowns[0].detail, "at " + fmt(landing) + " m/s");
+  EXPECT_LE(landing, v_free);
+  EXPECT_GT(landing, 0.8 * v_free);
+  for (const Event& b : bounces) {
+    EXPECT_GT(b.t_s, touchdowns[0].t_s);
+    EXPECT_LT(std::stod(b.detail.substr(3)), landing);
+  }
+  EXPECT_EQ(f.summary["metrics"]["landing_bounces"].get<double>(), static_cast<double>(bounces.size()));
+  EXPECT_FALSE(f.report.crashed);
+}
+
+// The sensor columns are nan until the sensor has produced a sample (the GPS: while it has no
+// fix), not 0: a latitude plot no longer jumps from 0 to 37.6 deg.
+TEST(FlightLog, GpsColumnsAreNanUntilTheFirstFix) {
+  TempDir dir;
+  const Flight f = fly(dir, "gps", "name: gps\nvehicle: iris\nduration_s: 1\n");
+  const Csv log = f.log();
+  const double latency_s = f.scenario.sensors.gps.latency_s;
+  ASSERT_GT(latency_s, 0);
+  bool seen_fix = false;
+  for (size_t i = 0; i < log.rows.size(); ++i) {
+    const double t = log.at(i, "t_s"), lat = log.at(i, "gps_lat_deg");
+    if (t < latency_s - 1e-9) {
+      EXPECT_TRUE(std::isnan(lat)) << "t = " << t;
+    }
+    if (!std::isnan(lat)) {
+      seen_fix = true;
+      EXPECT_NEAR(lat, f.scenario.home.lat_deg, 1e-4);
+    }
+    EXPECT_FALSE(seen_fix && std::isnan(lat)) << "a fix lost at t = " << t;
+    EXPECT_FALSE(std::isnan(log.at(i, "gyro_x_radps")));  // the IMU samples from tick 0
+  }
+  EXPECT_TRUE(seen_fix);
+}
+
+// The attitude and thrust set points are in log.csv, so the headline RMS errors can be
+// recomputed from it (to the 4 decimals the angles are written with).
+TEST(FlightLog, TheRmsRollAndPitchErrorsFollowFromTheLoggedSetPoints) {
+  TempDir dir;
+  const Flight f = fly(dir, "sp",
+                       "name: sp\nvehicle: iris\nduration_s: 12\nworld: {wind: {turbulence: light}}\n"
+                       "timeline:\n  - {at_s: 0, arm: true}\n  - {at_s: 0.5, takeoff: {altitude_m: 3}}\n"
+                       "expect:\n  - {metric: rms_roll_error_deg, window_s: [4, 12], below: 5}\n"
+                       "  - {metric: rms_pitch_error_deg, window_s: [4, 12], below: 5}\n");
+  const Csv log = f.log();
+  for (const std::string axis : {"roll", "pitch"}) {
+    double sum = 0;
+    int n = 0;
+    for (size_t i = 0; i < log.rows.size(); ++i) {
+      const double t = log.at(i, "t_s");
+      if (t < 4 - 1e-9 || t > 12 + 1e-9) continue;
+      const double e = std::remainder(log.at(i, axis + "_deg") - log.at(i, "sp_" + axis + "_deg"), 360.0);
+      sum += e * e;
+      ++n;
+    }
+    const int k = axis == "roll" ? 0 : 1;
+    EXPECT_NEAR(std::sqrt(sum / n), f.summary["expectations"][k]["actual"].get<double>(), 2e-4) << axis;
+  }
+  // The collective thrust in hover is m g (+-10 % with the turbulence), the yaw rate small.
+  const double mg = f.scenario.vehicle.mass_kg * f.scenario.world.gravity_mps2;
+  const size_t last = log.rows.size() - 1;
+  EXPECT_NEAR(log.at(last, "sp_thrust_N"), mg, 0.1 * mg);
+  EXPECT_LT(std::abs(log.at(last, "sp_yaw_rate_radps")), 0.2);
+  // Disarmed at the start: the attitude set point repeats the truth, no thrust commanded.
+  EXPECT_EQ(log.at(0, "sp_roll_deg"), log.at(0, "roll_deg"));
+  EXPECT_TRUE(std::isnan(log.at(0, "sp_thrust_N")));
 }
 
 }  // namespace

@@ -418,5 +418,19 @@ TEST(ExpectMessage, InfiniteValueHasNoBy) {
   EXPECT_EQ(out[0].message, "settle_time_s = inf, not below 5");
 }
 
+TEST(MetricLanding, TheLandingSpeedIsTheFirstTouchdownOfTheLastLandingAndBouncesCount) {
+  FlightRecord r;
+  // A landing at 20 s (0.5 m/s) with two bounces, then a second landing at 40 s (0.3 m/s).
+  r.touchdowns = {{20.0, 0.5, 0.5, false}, {20.2, 0.1, 0.1, true}, {20.3, 0.02, 0.02, true}, {40.0, 0.3, 0.3, false}};
+  EXPECT_DOUBLE_EQ(computeMetric("landing_speed_mps", r, std::nullopt), 0.3);
+  EXPECT_DOUBLE_EQ(computeMetric("landing_bounces", r, std::nullopt), 0);
+  EXPECT_DOUBLE_EQ(computeMetric("landing_speed_mps", r, window(10, 30)), 0.5);
+  EXPECT_DOUBLE_EQ(computeMetric("landing_bounces", r, window(10, 30)), 2);
+  // A window with only bounces in it has no landing.
+  EXPECT_TRUE(std::isnan(computeMetric("landing_speed_mps", r, window(20.1, 30))));
+  // The time to ground is to the first landing, not to a bounce.
+  EXPECT_DOUBLE_EQ(computeMetric("time_to_ground_s", r, window(20.1, 50)), 40.0 - 20.1);
+}
+
 }  // namespace
 }  // namespace quadsim
