@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Plots of a quadsim run: tools/plot.py RUN_DIR [--out DIR]
 
-Reads RUN_DIR/log.csv and RUN_DIR/events.csv (DESIGN.md section 5) and writes PNGs with
-matplotlib (Debian's python3-matplotlib; run it with /usr/bin/python3 so a pyenv python
-without matplotlib does not shadow it):
+Reads RUN_DIR/log.csv, RUN_DIR/events.csv and RUN_DIR/summary.json (README "Outputs of
+quadsim run") and writes PNGs with matplotlib (Debian's python3-matplotlib; run it with
+/usr/bin/python3 so a pyenv python without matplotlib does not shadow it):
 
   altitude.png  true, estimated and set-point altitude
   attitude.png  roll, pitch, yaw (true and estimated) and the yaw set point
@@ -11,11 +11,15 @@ without matplotlib does not shadow it):
   motors.png    rotor speeds and throttle commands per channel
 
 Fault activations (fault_on .. fault_off events) are shaded on every time plot, crashes
-and snapshots marked with a line. Exit 2 when the folder holds no log.csv.
+and snapshots marked with a line (one legend entry per kind). Columns a log does not have
+(older logs) are left out. Exit 2 when the folder holds no log.csv.
+
+Importable: figures(load_run(RUN_DIR)) gives the matplotlib figures without writing them.
 """
 
 import argparse
 import csv
+import json
 import math
 import os
 import sys
@@ -24,6 +28,20 @@ import matplotlib
 
 matplotlib.use("Agg")  # no display
 import matplotlib.pyplot as plt  # noqa: E402
+
+class Run:
+    """One run folder: log columns by name, events as (t_s, kind, detail), summary.json."""
+
+    def __init__(self, log, events, summary):
+        self.log = log
+        self.events = events
+        self.summary = summary
+        self.t = log.get("t_s", [])
+        self.spans = fault_spans(events, self.t[-1] if self.t else 0)
+
+    def has(self, name):
+        """True when the log has the column and at least one sample in it is a number."""
+        return name in self.log and any(not math.isnan(v) for v in self.log[name])
 
 
 def read_log(path):
@@ -48,6 +66,21 @@ def read_events(path):
     return [(float(r[0]), r[1], r[2] if len(r) > 2 else "") for r in rows[1:] if len(r) >= 2]
 
 
+def read_summary(path):
+    """summary.json as a dict; {} when it is missing or unreadable (a run cut short)."""
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
+def load_run(run_dir):
+    return Run(read_log(os.path.join(run_dir, "log.csv")),
+               read_events(os.path.join(run_dir, "events.csv")),
+               read_summary(os.path.join(run_dir, "summary.json")))
+
+
 def fault_key(detail):
     """The fault's own description: events.csv details add " (id ..., reason)"."""
     return detail.split(" (")[0]
@@ -70,87 +103,93 @@ def fault_spans(events, t_end):
     return spans
 
 
-def mark(ax, spans, events):
-    for i, (t0, t1, label) in enumerate(spans):
+# Event kinds drawn as vertical lines: kind -> (legend label, line style).
+MARKED_EVENTS = {
+    "crash": ("crash", dict(color="black", linestyle="--", linewidth=1)),
+    "motor_failure_detected": ("failure detected", dict(color="tab:red", linestyle=":", linewidth=1)),
+    "snapshot": ("snapshot", dict(color="tab:gray", linestyle=":", linewidth=1)),
+}
+
+
+def mark(ax, run):
+    """Shades fault activations and draws the marked events; only the first line of each
+    kind carries a label, so a legend lists each kind once however many there are."""
+    for i, (t0, t1, label) in enumerate(run.spans):
         ax.axvspan(t0, max(t1, t0 + 1e-3), color="tab:red", alpha=0.12,
                    label="fault: " + label if i == 0 else None)
-    for t, kind, _ in events:
-        if kind == "crash":
-            ax.axvline(t, color="black", linestyle="--", linewidth=1, label="crash")
-        elif kind == "motor_failure_detected":
-            ax.axvline(t, color="tab:red", linestyle=":", linewidth=1, label="failure detected")
-        elif kind == "snapshot":
-            ax.axvline(t, color="tab:gray", linestyle=":", linewidth=1, label="snapshot")
+    labelled = set()
+    for t, kind, _ in run.events:
+        if kind in MARKED_EVENTS:
+            label, style = MARKED_EVENTS[kind]
+            ax.axvline(t, label=None if kind in labelled else label, **style)
+            labelled.add(kind)
 
 
-def finish(fig, path):
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+def legend(ax, *more_axes, **kwargs):
+    """A legend on `ax` with one entry per distinct label (the first artist that carries
+    it) among the artists of `ax` and `more_axes` (panels that share the legend)."""
+    by_label = {}
+    for a in (ax,) + more_axes:
+        for handle, label in zip(*a.get_legend_handles_labels()):
+            by_label.setdefault(label, handle)
+    if by_label:
+        ax.legend(list(by_label.values()), list(by_label.keys()), **kwargs)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("run_dir")
-    ap.add_argument("--out", help="folder for the PNGs (default: RUN_DIR/plots)")
-    args = ap.parse_args()
-    log_path = os.path.join(args.run_dir, "log.csv")
-    if not os.path.exists(log_path):
-        print("plot.py: %s: no log.csv (is it a quadsim run folder?)" % args.run_dir, file=sys.stderr)
-        return 2
-    log = read_log(log_path)
-    events = read_events(os.path.join(args.run_dir, "events.csv"))
-    t = log["t_s"]
-    spans = fault_spans(events, t[-1] if t else 0)
-    out = args.out or os.path.join(args.run_dir, "plots")
-    os.makedirs(out, exist_ok=True)
-
-    def has(name):
-        return name in log and any(not math.isnan(v) for v in log[name])
-
+def altitude_figure(run):
+    log, t = run.log, run.t
     fig, ax = plt.subplots(figsize=(8, 3.5))
-    ax.plot(t, log["pos_z_m"], label="true")
-    if has("est_pos_z_m"):
-        ax.plot(t, log["est_pos_z_m"], label="estimate", linewidth=0.8)
-    if has("sp_pos_z_m"):
+    ax.plot(t, log["pos_z_m"], label="true", color="tab:blue")
+    if run.has("est_pos_z_m"):
+        ax.plot(t, log["est_pos_z_m"], label="estimate", linewidth=0.8, color="tab:orange")
+    if run.has("sp_pos_z_m"):
         ax.plot(t, log["sp_pos_z_m"], label="set point", linestyle="--", color="gray")
-    mark(ax, spans, events)
+    mark(ax, run)
     ax.set(xlabel="t [s]", ylabel="altitude [m]", title="Altitude")
-    ax.legend(loc="best", fontsize=8)
+    legend(ax, loc="best", fontsize=8)
     ax.grid(alpha=0.3)
-    finish(fig, os.path.join(out, "altitude.png"))
+    return fig
 
+
+def attitude_figure(run):
+    log, t = run.log, run.t
     fig, axes = plt.subplots(3, 1, figsize=(8, 6.5), sharex=True)
     for ax, name in zip(axes, ("roll", "pitch", "yaw")):
         ax.plot(t, log[name + "_deg"], label="true")
-        if has("est_%s_deg" % name):
+        if run.has("est_%s_deg" % name):
             ax.plot(t, log["est_%s_deg" % name], label="estimate", linewidth=0.8)
-        if name == "yaw" and has("sp_yaw_deg"):
+        if name == "yaw" and run.has("sp_yaw_deg"):
             ax.plot(t, log["sp_yaw_deg"], label="set point", linestyle="--", color="gray")
-        mark(ax, spans, events)
+        mark(ax, run)
         ax.set_ylabel(name + " [deg]")
         ax.grid(alpha=0.3)
     axes[0].set_title("Attitude (roll and pitch set points follow from the position loop)")
     axes[-1].set_xlabel("t [s]")
-    axes[0].legend(loc="best", fontsize=8)
-    finish(fig, os.path.join(out, "attitude.png"))
+    legend(axes[0], *axes[1:], loc="best", fontsize=8)  # the panels share one
+    return fig
 
+
+def position_figure(run):
+    log, t = run.log, run.t
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 3.8), gridspec_kw={"width_ratios": [2, 1]})
     for axis, colour in (("x", "tab:blue"), ("y", "tab:orange")):
         a1.plot(t, log["pos_%s_m" % axis], color=colour, label=axis)
-        if has("sp_pos_%s_m" % axis):
+        if run.has("sp_pos_%s_m" % axis):
             a1.plot(t, log["sp_pos_%s_m" % axis], color=colour, linestyle="--", linewidth=0.8,
                     label=axis + " set point")
-    mark(a1, spans, events)
+    mark(a1, run)
     a1.set(xlabel="t [s]", ylabel="position [m] (ENU)", title="Position")
-    a1.legend(loc="best", fontsize=8)
+    legend(a1, loc="best", fontsize=8)
     a1.grid(alpha=0.3)
-    a2.plot(log["pos_x_m"], log["pos_y_m"], linewidth=0.8)
+    a2.plot(log["pos_x_m"], log["pos_y_m"], linewidth=0.8, color="tab:blue", label="true")
     a2.set(xlabel="x east [m]", ylabel="y north [m]", title="Ground track")
     a2.set_aspect("equal", adjustable="datalim")
     a2.grid(alpha=0.3)
-    finish(fig, os.path.join(out, "position.png"))
+    return fig
 
+
+def motors_figure(run):
+    log, t = run.log, run.t
     n = 0
     while "omega%d_radps" % n in log:
         n += 1
@@ -159,12 +198,39 @@ def main():
         a1.plot(t, log["omega%d_radps" % i], linewidth=0.8, label="rotor %d" % i)
         a2.plot(t, log["cmd%d" % i], linewidth=0.8, label="rotor %d" % i)
     for ax in (a1, a2):
-        mark(ax, spans, events)
+        mark(ax, run)
         ax.grid(alpha=0.3)
     a1.set(ylabel="speed [rad/s]", title="Motors")
     a2.set(xlabel="t [s]", ylabel="command (throttle)")
-    a1.legend(loc="best", fontsize=8, ncol=2)
-    finish(fig, os.path.join(out, "motors.png"))
+    legend(a1, loc="best", fontsize=8, ncol=2)
+    return fig
+
+
+def figures(run):
+    """The plots of a run, by output file name."""
+    return {
+        "altitude.png": altitude_figure(run),
+        "attitude.png": attitude_figure(run),
+        "position.png": position_figure(run),
+        "motors.png": motors_figure(run),
+    }
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("run_dir")
+    ap.add_argument("--out", help="folder for the PNGs (default: RUN_DIR/plots)")
+    args = ap.parse_args(argv)
+    if not os.path.exists(os.path.join(args.run_dir, "log.csv")):
+        print("plot.py: %s: no log.csv (is it a quadsim run folder?)" % args.run_dir, file=sys.stderr)
+        return 2
+    run = load_run(args.run_dir)
+    out = args.out or os.path.join(args.run_dir, "plots")
+    os.makedirs(out, exist_ok=True)
+    for name, fig in figures(run).items():
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, name), dpi=90)
+        plt.close(fig)
     print("plots -> %s" % out)
     return 0
 
