@@ -8,7 +8,7 @@ quadsim run") and writes PNGs with matplotlib (Debian's python3-matplotlib; run 
   altitude.png  true, estimated and set-point altitude
   attitude.png  roll, pitch, yaw (true and estimated) and the yaw set point
   position.png  x and y against their set points, and the ground track
-  motors.png    rotor speeds and throttle commands per channel
+  motors.png    speed and throttle command of each rotor, one row per rotor
 
 Fault activations (fault_on .. fault_off events) are shaded on every time plot, crashes
 and snapshots marked with a line (one legend entry per kind). Columns a log does not have
@@ -28,6 +28,10 @@ import matplotlib
 
 matplotlib.use("Agg")  # no display
 import matplotlib.pyplot as plt  # noqa: E402
+
+# Colours of the rotor rows; the speed and command of one rotor share a colour.
+ROTOR_COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+
 
 class Run:
     """One run folder: log columns by name, events as (t_s, kind, detail), summary.json."""
@@ -189,20 +193,37 @@ def position_figure(run):
 
 
 def motors_figure(run):
+    """One row per rotor (speed left, command right), every row on the same axes scale.
+    Drawn on one axes, the rotors of a healthy flight coincide and the last one drawn hides
+    the others; offsetting them would misstate the speeds read off the axis. Each row also
+    draws the mean of all rotors in grey, so a rotor that differs (a failed, saturated or
+    yaw-trimming one) stands out from it and the rows stay comparable."""
     log, t = run.log, run.t
     n = 0
     while "omega%d_radps" % n in log:
         n += 1
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
-    for i in range(n):
-        a1.plot(t, log["omega%d_radps" % i], linewidth=0.8, label="rotor %d" % i)
-        a2.plot(t, log["cmd%d" % i], linewidth=0.8, label="rotor %d" % i)
-    for ax in (a1, a2):
-        mark(ax, run)
-        ax.grid(alpha=0.3)
-    a1.set(ylabel="speed [rad/s]", title="Motors")
-    a2.set(xlabel="t [s]", ylabel="command (throttle)")
-    legend(a1, loc="best", fontsize=8, ncol=2)
+    n_rows = max(n, 1)
+    fig, axes = plt.subplots(n_rows, 2, figsize=(10, 1.2 + 1.4 * n_rows), sharex=True,
+                             sharey="col", squeeze=False)
+    for column, (key, unit) in enumerate((("omega%d_radps", "speed [rad/s]"),
+                                          ("cmd%d", "command (throttle)"))):
+        names = [key % i for i in range(n) if key % i in log]
+        mean = [sum(vs) / len(vs) for vs in zip(*(log[c] for c in names))] if names else []
+        for i in range(n):
+            ax = axes[i, column]
+            if mean:
+                ax.plot(t, mean, color="gray", linewidth=2.0, alpha=0.5,
+                        label="mean of all %d rotors" % n)
+            if key % i in log:
+                ax.plot(t, log[key % i], color=ROTOR_COLOURS[i % len(ROTOR_COLOURS)],
+                        linewidth=0.8, label="rotor %d" % i)
+            mark(ax, run)
+            ax.grid(alpha=0.3)
+            ax.set_ylabel("rotor %d" % i if column == 0 else "")
+        axes[0, column].set_title(unit)
+        axes[-1, column].set_xlabel("t [s]")
+    fig.suptitle("Motors (one row per rotor; grey: mean of all rotors)")
+    legend(axes[0, 0], loc="best", fontsize=7)
     return fig
 
 
