@@ -6,7 +6,8 @@ quadsim run") and writes PNGs with matplotlib (Debian's python3-matplotlib; run 
 /usr/bin/python3 so a pyenv python without matplotlib does not shadow it):
 
   altitude.png  true, estimated and set-point altitude
-  attitude.png  roll, pitch, yaw (true and estimated) and the yaw set point
+  attitude.png  roll, pitch, yaw (true and estimated) against their set points; when the
+                log has them, the yaw-rate set point and the commanded collective thrust
   position.png  x and y against their set points, and the ground track
   motors.png    speed and throttle command of each rotor, one row per rotor
 
@@ -129,13 +130,19 @@ def mark(ax, run):
             labelled.add(kind)
 
 
-def legend(ax, *more_axes, **kwargs):
+def is_marker_label(label):
+    return label.startswith("fault: ") or label in (l for l, _ in MARKED_EVENTS.values())
+
+
+def legend(ax, *more_axes, markers=True, **kwargs):
     """A legend on `ax` with one entry per distinct label (the first artist that carries
-    it) among the artists of `ax` and `more_axes` (panels that share the legend)."""
+    it) among the artists of `ax` and `more_axes` (panels that share the legend); without
+    the fault and event markers when `markers` is False (another panel lists them)."""
     by_label = {}
     for a in (ax,) + more_axes:
         for handle, label in zip(*a.get_legend_handles_labels()):
-            by_label.setdefault(label, handle)
+            if markers or not is_marker_label(label):
+                by_label.setdefault(label, handle)
     if by_label:
         ax.legend(list(by_label.values()), list(by_label.keys()), **kwargs)
 
@@ -157,19 +164,45 @@ def altitude_figure(run):
 
 def attitude_figure(run):
     log, t = run.log, run.t
-    fig, axes = plt.subplots(3, 1, figsize=(8, 6.5), sharex=True)
-    for ax, name in zip(axes, ("roll", "pitch", "yaw")):
-        ax.plot(t, log[name + "_deg"], label="true")
-        if run.has("est_%s_deg" % name):
-            ax.plot(t, log["est_%s_deg" % name], label="estimate", linewidth=0.8)
-        if name == "yaw" and run.has("sp_yaw_deg"):
-            ax.plot(t, log["sp_yaw_deg"], label="set point", linestyle="--", color="gray")
+    # The controller's set point columns (sp_roll_deg, ...) came later: older logs have
+    # neither them nor their panels.
+    commanded = run.has("sp_roll_deg") or run.has("sp_pitch_deg")
+    panels = ["roll", "pitch", "yaw"]
+    if run.has("sp_yaw_rate_radps"):
+        panels.append("yaw rate")
+    if run.has("sp_thrust_N"):
+        panels.append("thrust")
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True,
+                             squeeze=False)
+    axes = axes[:, 0]
+    for ax, name in zip(axes, panels):
+        if name == "yaw rate":
+            # r, the body z rate: the yaw rate a rate loop tracks (the Euler yaw rate differs
+            # from it by the tilt, a few per cent at 15 deg).
+            ax.plot(t, log["r_radps"], label="true r (body z)")
+            ax.plot(t, log["sp_yaw_rate_radps"], label="set point", linestyle="--", color="gray")
+            ax.set_ylabel("yaw rate [rad/s]")
+        elif name == "thrust":
+            ax.plot(t, log["sp_thrust_N"], label="commanded collective thrust", color="tab:purple")
+            ax.set_ylabel("thrust [N]")
+        else:
+            ax.plot(t, log[name + "_deg"], label="true")
+            if run.has("est_%s_deg" % name):
+                ax.plot(t, log["est_%s_deg" % name], label="estimate", linewidth=0.8)
+            if run.has("sp_%s_deg" % name):
+                ax.plot(t, log["sp_%s_deg" % name], label="set point", linestyle="--",
+                        color="gray")
+            ax.set_ylabel(name + " [deg]")
         mark(ax, run)
-        ax.set_ylabel(name + " [deg]")
         ax.grid(alpha=0.3)
-    axes[0].set_title("Attitude (roll and pitch set points follow from the position loop)")
+        if name in ("yaw rate", "thrust"):
+            legend(ax, loc="best", fontsize=8, markers=False)  # the top panel lists them
+    if commanded:
+        axes[0].set_title("Attitude against the controller's set point")
+    else:
+        axes[0].set_title("Attitude (roll and pitch set points follow from the position loop)")
     axes[-1].set_xlabel("t [s]")
-    legend(axes[0], *axes[1:], loc="best", fontsize=8)  # the panels share one
+    legend(axes[0], *axes[1:3], loc="best", fontsize=8)  # the angle panels share one
     return fig
 
 
