@@ -5,15 +5,16 @@ Reads RUN_DIR/log.csv, RUN_DIR/events.csv and RUN_DIR/summary.json (README "Outp
 quadsim run") and writes PNGs with matplotlib (Debian's python3-matplotlib; run it with
 /usr/bin/python3 so a pyenv python without matplotlib does not shadow it):
 
-  altitude.png  true, estimated and set-point altitude
+  altitude.png  true, estimated and set-point altitude; the GPS altitude above home
   attitude.png  roll, pitch, yaw (true and estimated) against their set points; when the
                 log has them, the yaw-rate set point and the commanded collective thrust
-  position.png  x and y against their set points, and the ground track
+  position.png  x and y against their set points, and the ground track with the GPS fixes
   motors.png    speed and throttle command of each rotor, one row per rotor
 
 Fault activations (fault_on .. fault_off events) are shaded on every time plot, crashes
 and snapshots marked with a line (one legend entry per kind). Columns a log does not have
-(older logs) are left out. Exit 2 when the folder holds no log.csv.
+(older logs) are left out; `nan` samples (no GPS fix yet, no estimator) are gaps, not
+zeros. Exit 2 when the folder holds no log.csv.
 
 Importable: figures(load_run(RUN_DIR)) gives the matplotlib figures without writing them.
 """
@@ -29,6 +30,10 @@ import matplotlib
 
 matplotlib.use("Agg")  # no display
 import matplotlib.pyplot as plt  # noqa: E402
+
+# WGS-84 (as engine/geodetic.h), for the GPS fixes in the home's east-north frame.
+WGS84_A_M = 6378137.0
+WGS84_E2 = (1.0 / 298.257223563) * (2 - 1.0 / 298.257223563)
 
 # Colours of the rotor rows; the speed and command of one rotor share a colour.
 ROTOR_COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -147,9 +152,36 @@ def legend(ax, *more_axes, markers=True, **kwargs):
         ax.legend(list(by_label.values()), list(by_label.keys()), **kwargs)
 
 
+def gps_fix(run, name):
+    """A GPS column with the rows before the first fix as nan. Logs from before the nan
+    convention wrote lat = lon = 0 there (a real fix at 0 N 0 E does not happen)."""
+    lat, lon, col = run.log["gps_lat_deg"], run.log["gps_lon_deg"], run.log[name]
+    return [math.nan if (la == 0 and lo == 0) else v for la, lo, v in zip(lat, lon, col)]
+
+
+def gps_east_north(run):
+    """GPS fixes as east, north metres from the run's home: the local tangent plane with the
+    WGS-84 radii of curvature at home (second-order error d^2 / R, 0.2 m at 1 km). None when
+    the log has no GPS or summary.json no home."""
+    home = run.summary.get("home")
+    if not home or not run.has("gps_lat_deg") or not run.has("gps_lon_deg"):
+        return None
+    lat0 = math.radians(home["lat_deg"])
+    w = math.sqrt(1 - WGS84_E2 * math.sin(lat0) ** 2)
+    r_north_m = WGS84_A_M * (1 - WGS84_E2) / w ** 3 + home["alt_m"]   # meridian radius M + h
+    r_east_m = (WGS84_A_M / w + home["alt_m"]) * math.cos(lat0)       # (N + h) cos(lat)
+    east = [math.radians(lo - home["lon_deg"]) * r_east_m for lo in gps_fix(run, "gps_lon_deg")]
+    north = [math.radians(la - home["lat_deg"]) * r_north_m for la in gps_fix(run, "gps_lat_deg")]
+    return east, north
+
+
 def altitude_figure(run):
     log, t = run.log, run.t
     fig, ax = plt.subplots(figsize=(8, 3.5))
+    home = run.summary.get("home")
+    if home and run.has("gps_alt_m"):
+        gps_z_m = [v - home["alt_m"] for v in gps_fix(run, "gps_alt_m")]
+        ax.plot(t, gps_z_m, label="GPS", linewidth=0.6, color="tab:green", alpha=0.6, zorder=1)
     ax.plot(t, log["pos_z_m"], label="true", color="tab:blue")
     if run.has("est_pos_z_m"):
         ax.plot(t, log["est_pos_z_m"], label="estimate", linewidth=0.8, color="tab:orange")
@@ -218,10 +250,16 @@ def position_figure(run):
     a1.set(xlabel="t [s]", ylabel="position [m] (ENU)", title="Position")
     legend(a1, loc="best", fontsize=8)
     a1.grid(alpha=0.3)
+    gps = gps_east_north(run)
+    if gps is not None:
+        a2.plot(gps[0], gps[1], linestyle="none", marker=".", markersize=1.5, color="tab:green",
+                alpha=0.5, label="GPS")
     a2.plot(log["pos_x_m"], log["pos_y_m"], linewidth=0.8, color="tab:blue", label="true")
     a2.set(xlabel="x east [m]", ylabel="y north [m]", title="Ground track")
     a2.set_aspect("equal", adjustable="datalim")
     a2.grid(alpha=0.3)
+    if gps is not None:
+        legend(a2, loc="best", fontsize=8)
     return fig
 
 
