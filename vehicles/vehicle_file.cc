@@ -127,14 +127,16 @@ CollisionConfig readCollision(const ConfigNode& n) {
 }  // namespace
 
 VehicleFile parseVehicleFile(const ConfigNode& root) {
-  root.expectMap({"name", "source", "mass_kg", "inertia_kgm2", "collision", "drag_linear_Nspm",
-                  "drag_quadratic_Nspm2", "crash", "motor", "rotors", "model", "sensors"});
+  root.expectMap({"name", "description", "source", "mass_kg", "inertia_kgm2", "collision",
+                  "drag_linear_Nspm", "drag_quadratic_Nspm2", "crash", "motor", "rotors", "model",
+                  "sensors"});
   VehicleFile out;
   VehicleConfig& v = out.vehicle;
   v.file = root.file();
   v.name = root.require("name").asString();
   if (v.name.empty()) root.require("name").fail("must not be empty");
   v.source = root.require("source").asString();
+  vehicleDescription(root);  // validated here so that check and run reject what list would
   v.mass_kg = root.require("mass_kg").positive();
   v.inertia_kgm2 = readInertia(root.require("inertia_kgm2"));
   v.collision = readCollision(root.require("collision"));
@@ -213,6 +215,18 @@ VehicleFile parseVehicleFile(const ConfigNode& root) {
     v.rotors.push_back(rc);
   }
   return out;
+}
+
+std::string vehicleDescription(const ConfigNode& root) {
+  if (!root.has("description")) return "";
+  const ConfigNode d = root.get("description");
+  const std::string text = d.asString();
+  if (text.find_first_not_of(" \t") == std::string::npos)
+    d.fail("must not be empty: one sentence saying what the vehicle is and where its numbers "
+           "come from");
+  if (text.find('\n') != std::string::npos)
+    d.fail("must be one line (quadsim list vehicles shows it on one)");
+  return text;
 }
 
 VehicleConfig parseVehicle(const ConfigNode& root) { return parseVehicleFile(root).vehicle; }

@@ -26,6 +26,12 @@ VehicleFile parseVehicleFile(const ConfigNode& root);
 VehicleConfig loadVehicleFile(const std::string& path);
 VehicleConfig parseVehicle(const ConfigNode& root);
 
+/// The document's `description:`, the one sentence `quadsim list vehicles` shows (what the
+/// vehicle is and where its numbers come from); "" when there is none (optional in a user's
+/// file, present in every shipped one). parseVehicle validates it too; it is read apart
+/// because VehicleConfig (engine/) is what flies and the description only informs.
+std::string vehicleDescription(const ConfigNode& root);
+
 /// Finds a vehicle named in a scenario: a name from `<data>/vehicles/` (`iris`), or a path
 /// (contains '/' or ends in .yaml) relative to `base_dir`. Throws InputError at `where`
 /// naming the known vehicles when there is no such file.

@@ -219,13 +219,32 @@ TEST(VehicleParse, FullInertiaAndCylinder) {
   EXPECT_DOUBLE_EQ(v.collision.bottom_m(), 0.03);
 }
 
+TEST(VehicleParse, DescriptionIsOptional) {
+  EXPECT_EQ(vehicleDescription(ConfigNode::parse(vehicleText({}), "vehicles/x.yaml")), "");
+  const std::string text = vehicleText({}, {"description: \"Test quadrotor, 1.5 kg, made up\""});
+  EXPECT_NO_THROW(parseText(text));
+  EXPECT_EQ(vehicleDescription(ConfigNode::parse(text, "vehicles/x.yaml")),
+            "Test quadrotor, 1.5 kg, made up");
+}
+
 // ---------------------------------------------------------------------------- bad input
 
 TEST(VehicleBadInput, UnknownTopLevelKey) {
   EXPECT_EQ(vehicleError(vehicleText({}, {"colour: red"})),
-            "vehicles/x.yaml:23: colour: unknown key (allowed: name, source, mass_kg, "
+            "vehicles/x.yaml:23: colour: unknown key (allowed: name, description, source, mass_kg, "
             "inertia_kgm2, collision, drag_linear_Nspm, drag_quadratic_Nspm2, crash, motor, "
             "rotors, model, sensors)");
+}
+
+TEST(VehicleBadInput, DescriptionMustBeOneNonEmptyLine) {
+  EXPECT_EQ(vehicleError(vehicleText({}, {"description: \"  \""})),
+            "vehicles/x.yaml:23: description: must not be empty: one sentence saying what the "
+            "vehicle is and where its numbers come from");
+  EXPECT_EQ(vehicleError(vehicleText({}, {"description: |", "  line one", "  line two"})),
+            "vehicles/x.yaml:23: description: must be one line (quadsim list vehicles shows it on "
+            "one)");
+  EXPECT_EQ(vehicleError(vehicleText({}, {"description: {text: a quadrotor}"})),
+            "vehicles/x.yaml:23: description: expected a string, got a map");
 }
 
 TEST(VehicleBadInput, UnknownRotorKey) {
