@@ -1,6 +1,7 @@
 # Bitcraze Crazyflie 2.x, from the system identification of Förster (2015) as used by
 # gym-pybullet-drones (assets/cf2x.urdf). Values not given there are marked "assumed".
 name: crazyflie
+description: "Bitcraze Crazyflie 2.x nano quadrotor, from Förster's 2015 system identification (motor lag and crash limits assumed)"
 source: "Foerster 2015 Crazyflie 2.0 system identification, via gym-pybullet-drones assets/cf2x.urdf"
 mass_kg: 0.027
 inertia_kgm2: {xx: 1.4e-5, yy: 1.4e-5, zz: 2.17e-5}

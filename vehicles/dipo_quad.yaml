@@ -1,17 +1,19 @@
-# The quadrotor of the Diponegoro pilot-in-the-loop and xPC real-time rigs (seed
-# documents 001 and 002). Published: mass, inertia, arm, + frame with motors front, right,
-# rear, left; front and rear clockwise, right and left counter-clockwise; the linear
-# thrust model F_i = a v_i + b, M_i = c v_i + d of document 001, and the input map
+# The quadrotor of the Diponegoro pilot-in-the-loop simulator and xPC Target real-time
+# simulator, both published. Published: mass, inertia, arm, + frame with motors front,
+# right, rear, left; front and rear clockwise, right and left counter-clockwise; the linear
+# thrust model F_i = a v_i + b, M_i = c v_i + d of the pilot-in-the-loop paper, and the
+# input map
 #   U2 = l (F4 - F2), U3 = l (F3 - F1), U4 = M1 + M3 - M2 - M4,
 # which body FLU reproduces with the channel order below. The coefficients a..d, the motor
 # time constant, the rotor inertia J_TP and the collision box are not published: assumed
 # (marked) for a thrust-to-weight ratio of 2 and a torque/thrust ratio of 0.016 m.
 name: dipo_quad
-source: "Diponegoro pilot-in-the-loop / xPC quadrotor, seed documents 001 and 002 (shared reference vehicles.md)"
+description: "Quadrotor of the published Diponegoro pilot-in-the-loop and xPC simulators (thrust coefficients assumed)"
+source: "the published Diponegoro pilot-in-the-loop simulator (mass, inertia, arm, linear thrust model, input map) and xPC Target real-time simulator (no drag modelled) (as transcribed in the project's reference notes, vehicles.md)"
 mass_kg: 1.8
 inertia_kgm2: {xx: 0.0397, yy: 0.0397, zz: 0.0594}
 collision: {box_m: [0.6, 0.6, 0.12]}          # assumed
-drag_linear_Nspm: [0, 0, 0]                   # the rigs model no drag (document 002)
+drag_linear_Nspm: [0, 0, 0]                   # the rigs model no drag (the xPC paper)
 crash: {impact_speed_mps: 3.0, tilt_deg: 80}  # assumed
 motor:
   thrust_model: linear

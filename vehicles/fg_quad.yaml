@@ -1,12 +1,14 @@
-# The quadrotor of the FlightGear + JSBSim hardware-in-the-loop rig (seed document 000).
-# Published: mass, arm, inertia, linear drag, torque/thrust ratio and the + frame torque map
+# The quadrotor of a published FlightGear + JSBSim hardware-in-the-loop rig (the demo and
+# the README's comparison table repeat its experiment). Published: mass, arm, inertia,
+# linear drag, torque/thrust ratio and the + frame torque map
 #   tau_phi = l (F2 - F4), tau_theta = l (F3 - F1), tau_psi = kappa (F1 - F2 + F3 - F4).
 # Channels 0..3 are its motors 1..4: 1 front, 2 left, 3 rear, 4 right; 1 and 3 turn cw
 # (their reactive torque is +z), 2 and 4 ccw. With body FLU this reproduces the map above.
 # Not published: k_f, motor time constants, maximum speed, rotor inertia, collision box,
 # crash limits; those are assumed (marked) for a thrust-to-weight ratio of 2.
 name: fg_quad
-source: "FlightGear HIL quadrotor, seed document 000 (shared reference vehicles.md)"
+description: "Quadrotor of a published FlightGear + JSBSim hardware-in-the-loop rig (motor constants assumed)"
+source: "the published FlightGear + JSBSim hardware-in-the-loop quadrotor rig: mass, arm, inertia, drag, torque/thrust ratio and + frame torque map (as transcribed in the project's reference notes, vehicles.md)"
 mass_kg: 1.2
 inertia_kgm2: {xx: 0.05, yy: 0.05, zz: 0.1}
 collision: {box_m: [0.5, 0.5, 0.1]}          # assumed

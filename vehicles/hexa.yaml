@@ -3,6 +3,7 @@
 # that a six-rotor frame flies with no new code: the mixer comes from the rotor geometry.
 # Assumed (no published airframe): mass, inertia, arm length 0.275 m, collision box.
 name: hexa
+description: "Hexarotor made up for quadsim from the iris motors and propellers (frame, mass and inertia assumed)"
 source: "iris motor/propeller from PX4 iris Gazebo model; frame, mass and inertia assumed"
 mass_kg: 2.0                                       # assumed
 inertia_kgm2: {xx: 0.045, yy: 0.045, zz: 0.085}   # assumed

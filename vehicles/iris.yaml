@@ -2,6 +2,7 @@
 # (PX4-SITL_gazebo-classic, models/iris/iris.sdf.jinja).
 # Every number below is from that model unless marked "assumed".
 name: iris
+description: "3DR Iris quadrotor with the parameters of PX4's Gazebo simulation model (drag and crash limits assumed)"
 source: "PX4-SITL_gazebo-classic models/iris/iris.sdf.jinja (base link mass and inertia, rotor poses, motor constants)"
 mass_kg: 1.5                      # base link; Gazebo adds 0.045 kg of sensor/rotor links, left out
 inertia_kgm2: {xx: 0.029125, yy: 0.029125, zz: 0.055225}

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/core/errors.h"
+#include "tests/test_support.h"
 
 namespace quadsim {
 namespace {
@@ -51,6 +52,20 @@ TEST(VehicleShipped, EveryFileInVehiclesLoads) {
     }
   }
   EXPECT_GE(names.size(), 4u);
+}
+
+TEST(VehicleShipped, EveryFileDescribesItselfWithoutJargon) {
+  for (const auto& entry : fs::directory_iterator(fs::path(QUADSIM_SOURCE_DIR) / "vehicles")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const ConfigNode root = ConfigNode::loadFile(entry.path().string());
+    const std::string text = vehicleDescription(root);
+    EXPECT_GE(text.size(), 20u) << "one sentence for quadsim list vehicles: \"" << text << "\"";
+    // Internal names of the reference papers mean nothing to a user: say what they are.
+    const std::string file = test::readFile(entry.path());
+    EXPECT_EQ(file.find("seed document"), std::string::npos);
+    EXPECT_EQ(file.find("document 00"), std::string::npos);
+  }
 }
 
 TEST(VehicleShipped, ListVehiclesNamesTheShippedFour) {
