@@ -1,6 +1,8 @@
 // quadsim: the command-line front end. Exit codes (DESIGN.md §5): 0 ok, 1 an expectation
 // failed, 2 bad input, 3 runtime failure.
 #include <boost/program_options.hpp>
+#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
@@ -185,27 +187,47 @@ int checkVerb(const std::vector<std::string>& args) {
   return rc;
 }
 
+// One aligned row per shipped vehicle: the name a scenario uses, the mass and the file's
+// description (its source when it has none).
+void printVehicles() {
+  std::vector<std::array<std::string, 3>> rows;
+  for (const std::string& name : listVehicles()) {
+    const std::string path = (fs::path(dataDir()) / "vehicles" / (name + ".yaml")).string();
+    try {
+      const ConfigNode root = ConfigNode::loadFile(path);
+      const VehicleConfig v = parseVehicle(root);
+      std::string text = vehicleDescription(root);
+      if (text.empty()) text = "(no description; source: " + v.source + ")";
+      char mass[32];
+      std::snprintf(mass, sizeof mass, "%g kg", v.mass_kg);
+      rows.push_back({name, mass, text});
+    } catch (const InputError& e) {
+      rows.push_back({name, "", std::string("(invalid: ") + e.what() + ")"});
+    }
+  }
+  size_t name_width = 0, mass_width = 0;
+  for (const auto& r : rows) {
+    name_width = std::max(name_width, r[0].size());
+    mass_width = std::max(mass_width, r[1].size());
+  }
+  for (const auto& r : rows) {
+    std::printf("%-*s  %*s  %s\n", static_cast<int>(name_width), r[0].c_str(),
+                static_cast<int>(mass_width), r[1].c_str(), r[2].c_str());
+  }
+}
+
 int listVerb(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: quadsim list vehicles|scenarios|campaigns\n\n"
-      "Lists the vehicles (by the name a scenario uses), the scenario files or the campaign\n"
-      "plans (scenarios/campaigns/, for quadsim campaign) shipped in the data folder\n"
-      "($QUADSIM_DATA_DIR, default: the source tree).\n\noptions");
+      "Lists the vehicles (the name a scenario uses, mass and description), the scenario\n"
+      "files or the campaign plans (scenarios/campaigns/, for quadsim campaign) shipped in\n"
+      "the data folder ($QUADSIM_DATA_DIR, default: the source tree).\n\noptions");
   opts.add_options()("help,h", "show this help");
   const Parsed p = parseVerb(args, opts, "what", 1);
   if (p.help) return kExitOk;
   const std::string what = p.vm.count("what") ? p.vm["what"].as<std::string>() : "";
   if (what == "vehicles") {
-    for (const std::string& name : listVehicles()) {
-      const std::string path = (fs::path(dataDir()) / "vehicles" / (name + ".yaml")).string();
-      try {
-        const VehicleConfig v = loadVehicleFile(path);
-        std::printf("%-12s %zu rotors, %.3f kg  %s\n", name.c_str(), v.rotors.size(), v.mass_kg,
-                    v.source.c_str());
-      } catch (const InputError& e) {
-        std::printf("%-12s (invalid: %s)\n", name.c_str(), e.what());
-      }
-    }
+    printVehicles();
     return kExitOk;
   }
   if (what == "scenarios" || what == "campaigns") {

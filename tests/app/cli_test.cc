@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include "tests/test_support.h"
+#include "vehicles/vehicle_file.h"
 #include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -264,15 +266,82 @@ TEST(CliCheck, NoFilesExitsTwo) {
 
 // ---------------------------------------------------------------------------- list
 
-TEST(CliList, VehiclesListsTheShippedFour) {
+// The column where a `list vehicles` row's description starts: after the name and the
+// mass, each followed by two spaces ("iris  1.5 kg  3DR Iris ...").
+size_t descriptionColumn(const std::string& line) {
+  const size_t kg = line.find(" kg  ");
+  return kg == std::string::npos ? std::string::npos : kg + 5;
+}
+
+TEST(CliList, VehiclesListsNameMassAndDescription) {
   const Result r = quadsim({"list", "vehicles"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  std::vector<std::string> names;
+  std::map<std::string, std::string> rows;  // name -> its line
   std::stringstream lines(r.out);
-  for (std::string line; std::getline(lines, line);) names.push_back(line.substr(0, line.find(' ')));
-  for (const char* v : {"iris", "crazyflie", "fg_quad", "dipo_quad"})
-    EXPECT_NE(std::find(names.begin(), names.end(), v), names.end()) << v << " missing:\n" << r.out;
+  for (std::string line; std::getline(lines, line);) rows[line.substr(0, line.find(' '))] = line;
+  const std::map<std::string, std::string> masses = {
+      {"crazyflie", "0.027 kg"}, {"dipo_quad", "1.8 kg"}, {"fg_quad", "1.2 kg"},
+      {"hexa", "2 kg"}, {"iris", "1.5 kg"}};
+  for (const auto& [name, mass] : masses) {
+    SCOPED_TRACE(name);
+    ASSERT_EQ(rows.count(name), 1u) << r.out;
+    const std::string& line = rows[name];
+    EXPECT_TRUE(contains(line, "  " + mass + "  ")) << line;
+    // The description is the file's, word for word, in one column for every vehicle.
+    const std::string text = vehicleDescription(ConfigNode::loadFile(
+        (fs::path(QUADSIM_SOURCE_DIR) / "vehicles" / (name + ".yaml")).string()));
+    EXPECT_FALSE(text.empty());
+    EXPECT_EQ(descriptionColumn(line), descriptionColumn(rows["crazyflie"])) << r.out;
+    EXPECT_EQ(line.substr(descriptionColumn(line)), text);
+  }
+  EXPECT_TRUE(contains(rows["iris"], "3DR Iris quadrotor")) << r.out;
   EXPECT_FALSE(contains(r.out, "invalid")) << r.out;
+  EXPECT_FALSE(contains(r.out, "seed document")) << r.out;
+}
+
+// Sets an environment variable for this test process (and the quadsim it starts) only.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() { unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
+
+TEST(CliList, VehiclesWithoutDescriptionShowTheirSourceAndBadOnesTheProblem) {
+  // GIVEN a data folder with a user's vehicle without description: (optional), a long
+  // name, and an invalid file WHEN listed THEN the columns still line up.
+  TempDir data;
+  fs::create_directories(data.path() / "vehicles");
+  std::string iris = readFile(fs::path(QUADSIM_SOURCE_DIR) / "vehicles" / "iris.yaml");
+  std::string mine;
+  std::stringstream lines(iris);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("description:", 0) == 0) continue;
+    if (line.rfind("name:", 0) == 0) line = "name: my_long_vehicle_name";
+    if (line.rfind("source:", 0) == 0) line = "source: \"my bench tests\"";
+    if (line.rfind("model:", 0) == 0) continue;  // its asset is in the source tree only
+    mine += line + "\n";
+  }
+  writeFile(data.path() / "vehicles" / "my_long_vehicle_name.yaml", mine);
+  const std::string broken = "name: broken\ndescription: \"\"\n" + mine.substr(mine.find("source:"));
+  writeFile(data.path() / "vehicles" / "broken.yaml", broken);
+  const ScopedEnv env("QUADSIM_DATA_DIR", data.path().string());
+  const Result r = quadsim({"list", "vehicles"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // The problem starts in the description column: the 20-character name, two spaces, the
+  // 6-character mass column ("1.5 kg") left blank, two spaces.
+  EXPECT_EQ(r.out,
+            "broken" + std::string(14 + 2 + 6 + 2, ' ') + "(invalid: " +
+                data.str("vehicles/broken.yaml") +
+                ":2: description: must not be empty: one sentence saying what the vehicle is "
+                "and where its numbers come from)\n"
+            "my_long_vehicle_name  1.5 kg  (no description; source: my bench tests)\n");
 }
 
 TEST(CliList, ScenariosListsTheHopAndNoCampaignPlan) {
