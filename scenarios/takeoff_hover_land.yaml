@@ -1,4 +1,4 @@
-# The FlightGear + JSBSim HIL experiment (seed document 000), on its quadrotor: take off to
+# The published FlightGear + JSBSim HIL rig's experiment, on its quadrotor: take off to
 # 10 m, hover 100 s in light Dryden turbulence with sensor noise on, flying on the
 # estimator (not the truth), then land. The rig published RMS roll 0.8 deg, pitch 0.7 deg,
 # yaw 1.2 deg and position hold 0.3 m for the hover, within +-0.5 m under disturbances.

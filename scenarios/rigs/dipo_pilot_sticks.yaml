@@ -1,4 +1,4 @@
-# The Diponegoro pilot-in-the-loop stick test (seed document 001) on dipo_quad with its
+# The published Diponegoro pilot-in-the-loop simulator's stick test, on dipo_quad with its
 # decentralized PD controller: the throttle stick at 27 deg holds the vehicle at 2 m; roll
 # and pitch sticks of 32.5 deg (half of +-65 deg) command 10 deg of attitude. The stick
 # mapping is quadsim's model of the rig: +-65 deg -> +-20 deg, throttle 27 deg -> 2 m.

@@ -1,4 +1,4 @@
-# The xPC Target real-time simulator (seed document 002): dipo_quad under the decentralized
+# The published Diponegoro xPC Target real-time simulator: dipo_quad under the decentralized
 # PD controller (vertical rate, roll, pitch, yaw; Ziegler-Nichols gains; 0.01 s sample time)
 # holds 2 m; a pitch stick pulse accelerates it forward, and since the rig modelled no
 # drag (dipo_quad has none) it keeps its velocity after the stick returns to centre.
