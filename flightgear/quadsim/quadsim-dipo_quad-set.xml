@@ -5,7 +5,7 @@
   <sim>
     <description>quadsim dipo_quad (4 rotors)</description>
     <long-description>The quadsim vehicle dipo_quad, flown by quadsim and shown here from its
-      native-fdm packets (position, attitude, rotor rpm). Vehicle data: Diponegoro pilot-in-the-loop / xPC quadrotor, seed documents 001 and 002 (shared reference vehicles.md)</long-description>
+      native-fdm packets (position, attitude, rotor rpm). Vehicle data: the published Diponegoro pilot-in-the-loop simulator (mass, inertia, arm, linear thrust model, input map) and xPC Target real-time simulator (no drag modelled) (as transcribed in the project's reference notes, vehicles.md)</long-description>
     <author>quadsim</author>
     <status>development</status>
     <minimum-fg-version>2020.3</minimum-fg-version>

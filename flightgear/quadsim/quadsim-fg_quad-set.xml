@@ -5,7 +5,7 @@
   <sim>
     <description>quadsim fg_quad (4 rotors)</description>
     <long-description>The quadsim vehicle fg_quad, flown by quadsim and shown here from its
-      native-fdm packets (position, attitude, rotor rpm). Vehicle data: FlightGear HIL quadrotor, seed document 000 (shared reference vehicles.md)</long-description>
+      native-fdm packets (position, attitude, rotor rpm). Vehicle data: the published FlightGear + JSBSim hardware-in-the-loop quadrotor rig: mass, arm, inertia, drag, torque/thrust ratio and + frame torque map (as transcribed in the project's reference notes, vehicles.md)</long-description>
     <author>quadsim</author>
     <status>development</status>
     <minimum-fg-version>2020.3</minimum-fg-version>
