@@ -4,9 +4,11 @@ add_subdirectory(scenario)
 add_library(quadsim_app
   campaign.cc
   campaign_plan.cc
+  interrupt.cc
   progress.cc
   progress_bar.cc
   replay.cc
+  run_folder.cc
   runner.cc
   tick_hooks.cc
 )

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/campaign.h"
+#include "app/interrupt.h"
 #include "app/progress_bar.h"
 #include "app/replay.h"
 #include "app/runner.h"
@@ -48,7 +49,8 @@ const char* kUsage =
     "  render LOG.csv    numbered PNG frames of a flight log (and a video with ffmpeg)\n"
     "\n"
     "`quadsim VERB --help` describes a verb. Exit codes: 0 ok, 1 an expectation failed,\n"
-    "2 bad input (the message names file, line and key), 3 runtime failure.\n";
+    "2 bad input (the message names file, line and key), 3 runtime failure, 130/143 a run\n"
+    "stopped by SIGINT/SIGTERM (its outputs written).\n";
 
 struct Parsed {
   po::variables_map vm;
@@ -90,8 +92,12 @@ int runVerb(const std::vector<std::string>& args) {
       "usage: quadsim run SCENARIO [options]\n\n"
       "Flies SCENARIO headless as fast as the CPU allows and writes log.csv (100 Hz by\n"
       "default), events.csv and summary.json into the output folder; each file appears\n"
-      "complete or not at all. Exits 1 when an expectation of the scenario fails (each\n"
-      "failure is printed with its actual value), 2 on bad input, 3 on a runtime failure.\n"
+      "complete or not at all. Outputs of an earlier run in the folder (its files, its\n"
+      "snapshots, plots/) are removed first; nothing else there is touched. Exits 1 when an\n"
+      "expectation of the scenario fails (each failure is printed with its actual value), 2\n"
+      "on bad input, 3 on a runtime failure. Ctrl-C (SIGINT) or SIGTERM ends the run after\n"
+      "the current tick with every output written (status interrupted) and exits 130 or 143;\n"
+      "a second signal stops it at once.\n"
       "\noptions");
   opts.add_options()("help,h", "show this help")(
       "out,o", po::value<std::string>(), "output folder (default: runs/<scenario name>)")(
@@ -104,7 +110,8 @@ int runVerb(const std::vector<std::string>& args) {
       "flightgear", po::value<std::string>(),
       "stream FlightGear native-fdm packets to host:port (30 Hz unless the scenario's outputs say)")(
       "joystick", po::value<std::string>(),
-      "with --realtime: a pilot's joystick (/dev/input/jsN) drives the sticks; axes in `pilot:`");
+      "with --realtime: a pilot's joystick (/dev/input/jsN) drives the sticks; axes in `pilot:`")(
+      "no-expect", "fly without verdicts: the expectations are not checked (exit 0 unless a runtime failure)");
   const Parsed p = parseVerb(args, opts, "scenario", 1);
   if (p.help) return kExitOk;
   if (!p.vm.count("scenario")) {
@@ -134,6 +141,8 @@ int runVerb(const std::vector<std::string>& args) {
   }
   if (p.vm.count("flightgear")) ro.realtime.flightgear = p.vm["flightgear"].as<std::string>();
   if (p.vm.count("joystick")) ro.realtime.joystick = p.vm["joystick"].as<std::string>();
+  ro.expectations = p.vm.count("no-expect") == 0;
+  ro.interrupt = &watchInterrupts();
   const RunReport r = runScenario(sc, ro);
   if (r.pacing && !quiet) printPacing(*r.pacing, r.real_time_factor);
   if (r.exit_code == kExitExpectation) {

@@ -1,13 +1,17 @@
 #include "app/runner.h"
 
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "app/interrupt.h"
 #include "app/progress.h"
+#include "app/run_folder.h"
 #include "app/scenario/flight_software.h"
 #include "engine/core/errors.h"
+#include "engine/core/format.h"
 #include "engine/core/euler.h"
 #include "engine/core/tick_period.h"
 #include "engine/sim/recorders.h"
@@ -188,7 +192,9 @@ nlohmann::json metricsJson(const std::vector<MetricQuery>& queries, const std::v
 // The expectations, each an event and an entry of summary.json; failures go to the report.
 nlohmann::json checkAll(const ScenarioConfig& sc, const std::vector<double>& actual, Simulation& sim, RunReport* report) {
   nlohmann::json expectations = nlohmann::json::array();
-  for (const ExpectationResult& r : checkExpectations(sc.expectations, actual)) {
+  // The planned end (a crash that ends the run early is part of what it judges).
+  const double planned_end_s = static_cast<double>(sc.totalTicks()) / sc.world.rate_hz;
+  for (const ExpectationResult& r : checkExpectations(sc.expectations, actual, planned_end_s)) {
     const Expectation& e = *r.expectation;
     nlohmann::json j = {{"metric", e.metric},
                         {"expected", e.text},
@@ -227,7 +233,11 @@ nlohmann::json crashJson(const std::optional<CrashRecord>& crash) {
 
 nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunReport& report, size_t events,
                            nlohmann::json metrics, nlohmann::json expectations) {
-  const char* status = report.exit_code == 0 ? "ok" : (report.exit_code == 1 ? "failed" : "error");
+  const bool interrupted = !run.sim.status().stopped.empty() && !run.sim.status().failed;
+  const char* status = report.exit_code == 0   ? "ok"
+                       : report.exit_code == 1 ? "failed"
+                       : interrupted           ? "interrupted"
+                                               : "error";
   nlohmann::json summary = {
       {"scenario", sc.name},
       {"scenario_file", sc.file},
@@ -253,6 +263,7 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
       {"final_state", finalState(run.sim.vehicle(0).body())},
   };
   if (report.exit_code == 3) summary["error"] = report.error;
+  if (interrupted) summary["interrupted"] = {{"reason", report.error}, {"at_s", report.sim_time_s}};
   summary["home"] = {{"lat_deg", sc.home.lat_deg}, {"lon_deg", sc.home.lon_deg}, {"alt_m", sc.home.alt_m}};
   run.hooks.addSummary(&summary);
   if (run.external) summary["link"] = run.external->counters().toJson();
@@ -271,7 +282,14 @@ double fly(Run& run, const ScenarioConfig& sc, const RunOptions& options, LogWri
   if (options.progress) sim.addObserver(&run.progress.emplace(sc.name, sc.duration_s));
   run.hooks.start();
   const auto wall_start = std::chrono::steady_clock::now();
-  sim.run();
+  sim.begin();
+  while (sim.step()) {
+    if (options.interrupt && options.interrupt->load(std::memory_order_relaxed) != 0) {
+      sim.stop(std::string("interrupted by SIG") + sigabbrev_np(options.interrupt->load()) + " at t = " +
+               formatNumber(sim.time_s()) + " s");
+      break;
+    }
+  }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (run.progress) run.progress->finish();
   sim.finish();
@@ -284,6 +302,7 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   Run run(sc, options);
   fs::create_directories(options.out_dir);
   const fs::path dir(options.out_dir);
+  clearEarlierRun(dir);
   LogWriter log((dir / "log.csv").string(), run.sim, sc.ticksPerLogRow(), run.faults.flagNames().empty() ? nullptr : &run.faults,
                 run.hooks.pilotActive() || hasSticks(sc));
   EventWriter events((dir / "events.csv").string());
@@ -296,6 +315,9 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   if (sim.status().failed) {
     report.exit_code = 3;
     report.error = sim.status().error;
+  } else if (!sim.status().stopped.empty()) {
+    report.exit_code = interruptedExitCode(options.interrupt->load());
+    report.error = sim.status().stopped;
   }
   report.ticks = sim.tick();
   report.sim_time_s = sim.time_s();
@@ -308,13 +330,17 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   const size_t n_expected = sc.expectations.size();
   nlohmann::json metric_values = metricsJson(queries, values, n_expected);
   nlohmann::json expectations = nlohmann::json::array();
-  if (report.exit_code == 0)
+  if (report.exit_code == 0 && options.expectations)
     expectations = checkAll(sc, std::vector<double>(values.begin(), values.begin() + n_expected), sim, &report);
-  sim.event("end", report.exit_code == 3 ? report.error : (report.exit_code == 1 ? "expectation failed" : "ok"));
+  sim.event("end", report.exit_code == 0 ? "ok" : report.exit_code == 1 ? "expectation failed" : report.error);
 
   OutputFile summary_file((dir / "summary.json").string());
-  summary_file.write(summaryJson(sc, run, report, events.count(), std::move(metric_values), std::move(expectations))
-                         .dump(2) + "\n");
+  nlohmann::json summary = summaryJson(sc, run, report, events.count(), std::move(metric_values), std::move(expectations));
+  if (!options.expectations) summary["expectations_skipped"] = true;
+  std::vector<std::string> snapshot_files;
+  for (const SnapshotSpec& s : sc.snapshots) snapshot_files.push_back(s.file);
+  summary["outputs"] = runOutputs(snapshot_files);
+  summary_file.write(summary.dump(2) + "\n");
   // summary.json goes last: its presence says the other files are complete.
   log.commit();
   events.commit();

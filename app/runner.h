@@ -2,6 +2,7 @@
 // plugs into it from the scenario, flies it, then computes the metrics and the verdict.
 #pragma once
 
+#include <atomic>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,12 +16,18 @@ namespace quadsim {
 struct RunOptions {
   std::string out_dir;    // created if missing, once the run is set up
   bool progress = false;  // a single updating line on stderr
+  bool expectations = true;  // false: fly without verdicts (--no-expect)
+  // When set, a non-zero value (a signal's number) stops the run after the current tick; the
+  // outputs are written with status "interrupted" (app/interrupt.h).
+  const std::atomic<int>* interrupt = nullptr;
   PhaseTimes* phases = nullptr;  // when set, the runner times each phase (costs ~0.2 us/tick)
   RealtimeOptions realtime = {};  // pacing, FlightGear stream, joystick (app/tick_hooks.h)
 };
 
 struct RunReport {
-  int exit_code = 0;  // 0 ok, 1 an expectation failed, 3 runtime failure (diverged state)
+  // 0 ok, 1 an expectation failed, 3 runtime failure (diverged state), 128 + N stopped by
+  // signal N (130 SIGINT, 143 SIGTERM)
+  int exit_code = 0;
   std::string error;  // why, when exit_code == 3
   std::vector<std::string> failed_expectations;  // messages, when exit_code == 1
   bool crashed = false;

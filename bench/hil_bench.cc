@@ -53,7 +53,7 @@ void flyOnce(const std::string& src, const std::string& out, const std::string& 
   quadsim::ScenarioConfig sc = quadsim::loadScenario(
       scenario, {"controller=" + link, "controller.link.peer=127.0.0.1:" + port.substr(0, port.find('\n'))});
   const std::string dir = out + "/hil-" + protocol;
-  const quadsim::RunReport r = quadsim::runScenario(sc, quadsim::RunOptions{dir, false, nullptr});
+  const quadsim::RunReport r = quadsim::runScenario(sc, quadsim::RunOptions{.out_dir = dir});
   int status = 0;
   waitpid(pid, &status, 0);
   const nlohmann::json link_j = nlohmann::json::parse(slurp(dir + "/summary.json"))["link"];

@@ -154,7 +154,7 @@ void realtimeSection(const std::string& src, const fs::path& out) {
   std::erase_if(sc.timeline, [](const quadsim::TimelineEntry& e) {
     return e.kind == quadsim::TimelineEntry::Kind::kSnapshot;
   });
-  quadsim::RunOptions o{(out / "realtime").string(), false, nullptr};
+  quadsim::RunOptions o{.out_dir = (out / "realtime").string()};
   o.realtime.realtime = true;
   const quadsim::RunReport r = quadsim::runScenario(sc, o);
   const quadsim::PacingStats& p = *r.pacing;
@@ -247,7 +247,7 @@ int main() {
   const quadsim::ScenarioConfig sc = quadsim::loadScenario(scenario_file);
   quadsim::RunReport report;
   const double run_s = medianSeconds(5, [&] {
-    report = quadsim::runScenario(sc, quadsim::RunOptions{out.string(), false, nullptr});
+    report = quadsim::runScenario(sc, quadsim::RunOptions{.out_dir = out.string()});
   });
   const double per_tick = run_s / static_cast<double>(report.ticks);
 
@@ -264,7 +264,7 @@ int main() {
   for (int i = 0; i < 5; ++i) {
     const double bare_i = bareBulletStep_s(false, 20000);
     const double demo_i = medianSeconds(1, [&] {
-      demo_report = quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, nullptr});
+      demo_report = quadsim::runScenario(demo, quadsim::RunOptions{.out_dir = out.string()});
     });
     bare_again = std::min(bare_again, bare_i);
     demo_s = std::min(demo_s, demo_i);
@@ -287,7 +287,7 @@ int main() {
   std::printf("  run by run against the bare step before it: median %.2fx (%.2f to %.2f)\n",
               pair_ratios[pair_ratios.size() / 2], pair_ratios.front(), pair_ratios.back());
   quadsim::PhaseTimes ph;
-  quadsim::runScenario(demo, quadsim::RunOptions{out.string(), false, &ph});
+  quadsim::runScenario(demo, quadsim::RunOptions{.out_dir = out.string(), .phases = &ph});
   const double n = static_cast<double>(demo_report.ticks);
   std::printf("  per tick by phase (timed run, clock reads included):\n"
               "    physics %.3f  wind %.3f  sensors %.3f  estimator %.3f  controller %.3f  logging %.3f us\n\n",

@@ -317,7 +317,7 @@ std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>&
 }
 
 std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
-                                                 const std::vector<double>& actual) {
+                                                 const std::vector<double>& actual, double run_end_s) {
   QUADSIM_DEMAND(actual.size() == expectations.size());
   std::vector<ExpectationResult> out;
   for (size_t i = 0; i < expectations.size(); ++i) {
@@ -348,7 +348,13 @@ std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>&
     std::ostringstream msg;
     msg << e.metric;
     if (e.window_s) msg << " over [" << e.window_s->first << ", " << e.window_s->second << "] s";
-    if (std::isnan(a)) {
+    if (e.window_s && e.window_s->second > run_end_s + 1e-9) {
+      // A shortened run (--set duration_s, a crash that ends it) does not judge what it did
+      // not fly: the expectation fails, saying why.
+      r.passed = false;
+      msg << " is not judged: the run ended at " << run_end_s << " s, before the window's end (expected "
+          << e.text << "; fly the whole window, or run with --no-expect)";
+    } else if (std::isnan(a)) {
       r.passed = false;
       msg << " has no value (nothing in the window to measure), expected " << e.text;
     } else if (isBooleanMetric(e.metric)) {

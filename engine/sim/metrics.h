@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -134,9 +135,12 @@ struct ExpectationResult {
   std::string message;  // "rms_position_error_m = 0.42, not below 0.3 (by 0.12)"
 };
 
-/// Each expectation against its metric's value (`actual[i]` for expectations[i]).
+/// Each expectation against its metric's value (`actual[i]` for expectations[i]). One whose
+/// window ends after `run_end_s` (the run was planned shorter than the window) fails as not
+/// judged.
 std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
-                                                 const std::vector<double>& actual);
+                                                 const std::vector<double>& actual,
+                                                 double run_end_s = std::numeric_limits<double>::infinity());
 /// The same with the values computed from a recorded flight.
 std::vector<ExpectationResult> checkExpectations(const std::vector<Expectation>& expectations,
                                                  const FlightRecord& record);

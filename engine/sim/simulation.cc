@@ -409,6 +409,13 @@ void Simulation::emit(double t_s, std::string_view kind, std::string_view detail
   for (Observer* o : observers_) o->event(t_s, kind, detail);
 }
 
+void Simulation::stop(const std::string& why) {
+  if (status_.over) return;
+  status_.over = true;
+  status_.stopped = why;
+  event("stopped", why);
+}
+
 // The run ends here; this failure is the one reported (exit 3).
 void Simulation::fail(const std::string& error) {
   status_.over = true;

@@ -145,6 +145,7 @@ struct SimulationStatus {
   bool over = false;
   bool failed = false;  // a runtime failure: exit 3 (the run may have gone on: a snapshot)
   std::string error;    // the first failure
+  std::string stopped;  // why stop() ended the run early (empty: it was not stopped)
 };
 
 class Simulation {
@@ -173,6 +174,9 @@ class Simulation {
   void run();
   /// After the run: tells every controller it is over (a HIL peer gets its goodbye).
   void finish();
+
+  /// Ends the run after the current tick (an interrupt): the event `stopped`, with `why`.
+  void stop(const std::string& why);
 
   /// An event at the current time (the end-of-run events of the caller).
   void event(std::string_view kind, std::string_view detail);
