@@ -21,12 +21,20 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 # Debian's float64 CMake config names a library the package does not ship: use pkg-config.
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# The prefix is ours so that the target the exported engine names, PkgConfig::quadsim_bullet,
+# cannot be taken for a consumer's own (single-precision) Bullet (cmake/quadsimConfig.cmake.in).
+pkg_check_modules(quadsim_bullet REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(GTest REQUIRED)
+
+# Where `cmake --install build --prefix P` puts things (docs/install.md): the engine's headers
+# in P/include/quadsim and its CMake package in P/lib/cmake/quadsim.
+include(GNUInstallDirs)
+set(QUADSIM_INSTALL_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}/quadsim")
+set(QUADSIM_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/quadsim")
 
 # Where the binaries find vehicles/ and scenarios/ unless QUADSIM_DATA_DIR says otherwise.
 set(QUADSIM_DATA_DIR "${CMAKE_SOURCE_DIR}")
@@ -42,3 +50,15 @@ add_subdirectory(app)
 add_subdirectory(tests)
 add_subdirectory(bench)
 add_subdirectory(fc)
+
+# The CMake package: find_package(quadsim) gives quadsim::engine and its layers.
+include(CMakePackageConfigHelpers)
+install(EXPORT quadsimTargets NAMESPACE quadsim:: DESTINATION ${QUADSIM_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/quadsimConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/quadsimConfig.cmake" INSTALL_DESTINATION ${QUADSIM_INSTALL_CMAKEDIR})
+# 0.x: a minor version may change the interface.
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/quadsimConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/quadsimConfig.cmake"
+              "${PROJECT_BINARY_DIR}/quadsimConfigVersion.cmake"
+        DESTINATION ${QUADSIM_INSTALL_CMAKEDIR})
