@@ -30,11 +30,18 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(GTest REQUIRED)
 
-# Where `cmake --install build --prefix P` puts things (docs/install.md): the engine's headers
+# Where `cmake --install build --prefix P` puts things (docs/install.md): programs in
+# P/bin, the render plugin in P/lib/quadsim, the data in P/share/quadsim, the engine's headers
 # in P/include/quadsim and its CMake package in P/lib/cmake/quadsim.
 include(GNUInstallDirs)
 set(QUADSIM_INSTALL_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}/quadsim")
+set(QUADSIM_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/quadsim")
+set(QUADSIM_INSTALL_PLUGINDIR "${CMAKE_INSTALL_LIBDIR}/quadsim")
 set(QUADSIM_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/quadsim")
+# The installed programs find the plugin relative to their own folder, so the prefix can
+# still change at install time (--prefix) or the tree be moved as a whole.
+file(RELATIVE_PATH QUADSIM_PLUGIN_FROM_BINDIR
+     "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/quadsim")
 
 # Where the binaries find vehicles/ and scenarios/ unless QUADSIM_DATA_DIR says otherwise.
 set(QUADSIM_DATA_DIR "${CMAKE_SOURCE_DIR}")
@@ -50,6 +57,14 @@ add_subdirectory(app)
 add_subdirectory(tests)
 add_subdirectory(bench)
 add_subdirectory(fc)
+
+# The shipped data: vehicle and scenario files, models, the FlightGear aircraft, the plot script.
+install(DIRECTORY vehicles/ DESTINATION ${QUADSIM_INSTALL_DATADIR}/vehicles
+        FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY scenarios/ DESTINATION ${QUADSIM_INSTALL_DATADIR}/scenarios
+        FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY assets flightgear DESTINATION ${QUADSIM_INSTALL_DATADIR})
+install(PROGRAMS tools/plot.py DESTINATION ${QUADSIM_INSTALL_DATADIR}/tools)
 
 # The CMake package: find_package(quadsim) gives quadsim::engine and its layers.
 include(CMakePackageConfigHelpers)

@@ -18,3 +18,4 @@ target_link_libraries(quadsim_app
 
 add_executable(quadsim main.cc)
 target_link_libraries(quadsim PRIVATE quadsim_app Boost::program_options quadsim_warnings)
+install(TARGETS quadsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -36,10 +36,12 @@ target_link_libraries(quadsim_render_plugin PRIVATE quadsim_render quadsim_warni
 target_link_options(quadsim_render_plugin PRIVATE -Wl,--exclude-libs,ALL)
 set_target_properties(quadsim_render_plugin PROPERTIES OUTPUT_NAME quadsim_render PREFIX lib
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+install(TARGETS quadsim_render_plugin LIBRARY DESTINATION ${QUADSIM_INSTALL_PLUGINDIR})
 
 add_library(quadsim_render_loader plugin_loader.cc)
 target_link_libraries(quadsim_render_loader PUBLIC quadsim_render_spec PRIVATE ${CMAKE_DL_LIBS} quadsim_warnings)
 target_compile_definitions(quadsim_render_loader PRIVATE
-  QUADSIM_RENDER_PLUGIN_BUILT="$<TARGET_FILE:quadsim_render_plugin>")
+  QUADSIM_RENDER_PLUGIN_BUILT="$<TARGET_FILE:quadsim_render_plugin>"
+  QUADSIM_RENDER_PLUGIN_FROM_EXE="${QUADSIM_PLUGIN_FROM_BINDIR}")
 # Whatever links the loader (quadsim, the tests that run scenarios) gets the plugin built.
 add_dependencies(quadsim_render_loader quadsim_render_plugin)

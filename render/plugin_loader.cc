@@ -23,6 +23,9 @@ std::vector<std::string> candidates() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) paths.push_back((exe.parent_path() / kPluginFile).string());
+  // Installed: <prefix>/bin/quadsim opens <prefix>/lib/quadsim/ (top CMakeLists.txt).
+  const fs::path installed = exe.parent_path() / QUADSIM_RENDER_PLUGIN_FROM_EXE / kPluginFile;
+  if (!ec) paths.push_back(installed.lexically_normal().string());
   paths.emplace_back(QUADSIM_RENDER_PLUGIN_BUILT);  // the build tree's copy
   return paths;
 }
