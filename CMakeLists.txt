@@ -38,12 +38,15 @@ set(QUADSIM_INSTALL_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}/quadsim")
 set(QUADSIM_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/quadsim")
 set(QUADSIM_INSTALL_PLUGINDIR "${CMAKE_INSTALL_LIBDIR}/quadsim")
 set(QUADSIM_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/quadsim")
-# The installed programs find the plugin relative to their own folder, so the prefix can
-# still change at install time (--prefix) or the tree be moved as a whole.
+# The installed programs find the data and the plugin relative to their own folder, so the
+# prefix can still change at install time (--prefix) or the tree be moved as a whole.
+file(RELATIVE_PATH QUADSIM_DATA_FROM_BINDIR
+     "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/quadsim")
 file(RELATIVE_PATH QUADSIM_PLUGIN_FROM_BINDIR
      "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/quadsim")
 
-# Where the binaries find vehicles/ and scenarios/ unless QUADSIM_DATA_DIR says otherwise.
+# Where the binaries find vehicles/ and scenarios/ when neither QUADSIM_DATA_DIR is set nor
+# the installed data lies beside them (vehicles/vehicle_file.cc, dataDir()).
 set(QUADSIM_DATA_DIR "${CMAKE_SOURCE_DIR}")
 
 enable_testing()

@@ -92,6 +92,9 @@ int runVerb(const std::vector<std::string>& args) {
       "default), events.csv and summary.json into the output folder; each file appears\n"
       "complete or not at all. Exits 1 when an expectation of the scenario fails (each\n"
       "failure is printed with its actual value), 2 on bad input, 3 on a runtime failure.\n"
+      "Vehicles and models given by name come from the data folder: $QUADSIM_DATA_DIR, else\n"
+      "<this program's folder>/../share/quadsim (installed), else the source tree it was built\n"
+      "from (now: " + dataDir() + "); paths in a scenario are relative to the scenario file.\n"
       "\noptions");
   opts.add_options()("help,h", "show this help")(
       "out,o", po::value<std::string>(), "output folder (default: runs/<scenario name>)")(
@@ -221,7 +224,8 @@ int listVerb(const std::vector<std::string>& args) {
       "usage: quadsim list vehicles|scenarios|campaigns\n\n"
       "Lists the vehicles (the name a scenario uses, mass and description), the scenario\n"
       "files or the campaign plans (scenarios/campaigns/, for quadsim campaign) shipped in\n"
-      "the data folder ($QUADSIM_DATA_DIR, default: the source tree).\n\noptions");
+      "the data folder ($QUADSIM_DATA_DIR, else <this program's folder>/../share/quadsim,\n"
+      "else the source tree; now: " + dataDir() + ").\n\noptions");
   opts.add_options()("help,h", "show this help");
   const Parsed p = parseVerb(args, opts, "what", 1);
   if (p.help) return kExitOk;

@@ -238,6 +238,11 @@ VehicleConfig loadVehicleFile(const std::string& path) { return readVehicleFile(
 std::string dataDir() {
   if (const char* env = std::getenv("QUADSIM_DATA_DIR"); env != nullptr && *env != '\0')
     return env;
+  // Installed: <prefix>/bin/quadsim reads <prefix>/share/quadsim/ (top CMakeLists.txt).
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path installed = (exe.parent_path() / QUADSIM_DATA_FROM_EXE).lexically_normal();
+  if (!ec && fs::is_directory(installed / "vehicles", ec)) return installed.string();
   return QUADSIM_DEFAULT_DATA_DIR;
 }
 

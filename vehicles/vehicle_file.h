@@ -41,8 +41,9 @@ std::string resolveVehicleFile(const std::string& name_or_path, const std::strin
 /// Names of the vehicles shipped in `<data>/vehicles/`, sorted.
 std::vector<std::string> listVehicles();
 
-/// The folder holding vehicles/, scenarios/ and assets/: $QUADSIM_DATA_DIR, or the source
-/// tree the binaries were built from.
+/// The folder holding vehicles/, scenarios/ and assets/: $QUADSIM_DATA_DIR, else the
+/// installed data <folder of the running program>/../share/quadsim (when it holds vehicles/),
+/// else the source tree the binaries were built from.
 std::string dataDir();
 
 }  // namespace quadsim
