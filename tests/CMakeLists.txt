@@ -18,6 +18,7 @@ add_subdirectory(app)
 add_subdirectory(realtime)
 add_subdirectory(hil)
 add_subdirectory(render)
+add_subdirectory(architecture)
 
 # Every scenario file is a test case: its run must exit 0 (its expectations hold).
 # Campaign plans (campaigns/) are not scenarios: each gets a test that validates every case.
