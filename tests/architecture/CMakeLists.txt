@@ -8,4 +8,11 @@ add_test(NAME architecture/layers
   COMMAND ${QUADSIM_PYTHON3} "${tools}/check_layers.py" "${PROJECT_SOURCE_DIR}")
 add_test(NAME architecture/layers_selftest
   COMMAND ${QUADSIM_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.py")
-set_tests_properties(architecture/layers architecture/layers_selftest PROPERTIES LABELS architecture)
+add_test(NAME architecture/function_lengths
+  COMMAND ${QUADSIM_PYTHON3} "${tools}/function_lengths.py" --check --limit 120
+          --allow "${CMAKE_CURRENT_SOURCE_DIR}/long_functions.txt" "${PROJECT_SOURCE_DIR}")
+add_test(NAME architecture/function_lengths_selftest
+  COMMAND ${QUADSIM_PYTHON3} "${CMAKE_CURRENT_SOURCE_DIR}/function_lengths_test.py")
+set_tests_properties(architecture/layers architecture/layers_selftest
+  architecture/function_lengths architecture/function_lengths_selftest
+  PROPERTIES LABELS architecture)
