@@ -1,9 +1,18 @@
 # One GoogleTest executable per module folder; every test case is a ctest case (label unit).
 include(GoogleTest)
 
+# What the suites share: test_support.h (temp folders, files, the quadsim binary, CSV,
+# InputError messages) and test_vehicles.h.
+add_library(quadsim_test_support STATIC test_support.cc test_vehicles.cc)
+target_link_libraries(quadsim_test_support PUBLIC quadsim_vehicles quadsim_engine GTest::gtest
+  PRIVATE quadsim_warnings)
+target_compile_definitions(quadsim_test_support PRIVATE
+  QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  QUADSIM_BINARY="$<TARGET_FILE:quadsim>")
+
 function(quadsim_add_test_suite name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE quadsim_app quadsim_vehicles quadsim_engine
+  target_link_libraries(${name} PRIVATE quadsim_test_support quadsim_app quadsim_vehicles quadsim_engine
     GTest::gtest_main nlohmann_json::nlohmann_json quadsim_warnings)
   target_compile_definitions(${name} PRIVATE
     QUADSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,14 +1,12 @@
-// Helpers the test suites share: a temporary folder and whole-file reads and writes.
+// Helpers the test suites share (library quadsim_test_support): a temporary folder,
+// whole-file reads and writes, running the quadsim binary, splitting text and CSV, the
+// message of an InputError, and files made from a list of lines with some edited.
+// Vehicles for tests are in tests/test_vehicles.h.
 #pragma once
 
-#include <stdlib.h>
-#include <sys/wait.h>
-
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -18,15 +16,8 @@ namespace quadsim::test {
 /// test ends.
 class TempDir {
  public:
-  TempDir() {
-    std::string templ = (std::filesystem::temp_directory_path() / "quadsim_test_XXXXXX").string();
-    if (mkdtemp(templ.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = templ;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
+  TempDir();
+  ~TempDir();
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
   const std::filesystem::path& path() const { return path_; }
@@ -36,26 +27,17 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-inline std::string readFile(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+/// The whole file, "" if it cannot be read.
+std::string readFile(const std::filesystem::path& p);
 
 /// Writes `text` to `p`, creating its folder if needed.
-inline void writeFile(const std::filesystem::path& p, const std::string& text) {
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
+void writeFile(const std::filesystem::path& p, const std::string& text);
 
 /// Single-quotes an argument for /bin/sh.
-inline std::string shellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
+std::string shellQuote(const std::string& s);
+
+/// The path of `relative` in the source tree (QUADSIM_SOURCE_DIR).
+std::string sourcePath(const std::string& relative);
 
 struct Result {
   int exit_code = -1;  // 128 + signal when the program was killed
@@ -63,24 +45,43 @@ struct Result {
   std::string err;
 };
 
-#if defined(QUADSIM_BINARY) && defined(QUADSIM_SOURCE_DIR)
 /// Runs `quadsim ARGS...` with the source tree as working directory (so relative paths like
 /// scenarios/open_loop_hop.yaml name the shipped files), stdout and stderr captured.
-inline Result quadsim(const std::vector<std::string>& args) {
-  TempDir capture;
-  // Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
-  std::string cmd = "cd ";
-  cmd.append(shellQuote(QUADSIM_SOURCE_DIR)).append(" && ").append(shellQuote(QUADSIM_BINARY));
-  for (const std::string& a : args) cmd.append(" ").append(shellQuote(a));
-  cmd.append(" >").append(shellQuote(capture.str("out")));
-  cmd.append(" 2>").append(shellQuote(capture.str("err")));
-  const int status = std::system(cmd.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = readFile(capture.path() / "out");
-  r.err = readFile(capture.path() / "err");
-  return r;
+Result quadsim(const std::vector<std::string>& args);
+
+/// The lines of `text`, without their newlines.
+std::vector<std::string> splitLines(const std::string& text);
+
+/// The comma-separated fields of one line (no quoting: quadsim's numeric CSV).
+std::vector<std::string> splitCsv(const std::string& line);
+
+inline bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
 }
-#endif
+
+/// A numeric CSV file (log.csv) with its header for look-ups by column name; "nan" reads
+/// as NaN.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+
+  /// The index of column `name`; throws std::runtime_error if there is none.
+  size_t column(const std::string& name) const;
+  double at(size_t row, const std::string& name) const { return rows.at(row).at(column(name)); }
+};
+
+/// Parses CSV text whose first line is the header and every other line numbers.
+Csv parseCsv(const std::string& text);
+
+/// Runs `f` and returns the text of the InputError it throws, "(no error)" if none. Any
+/// other exception fails the test (bad input must map to exit code 2) and returns
+/// "(not an InputError: <its text>)".
+std::string inputError(const std::function<void()>& f);
+
+/// `base` one line each, with lines replaced (1-based; "" blanks one and keeps the
+/// numbering) and `extra` lines appended after the last, so that a test knows the line
+/// number of every key.
+std::string editedLines(const std::vector<std::string>& base, const std::map<int, std::string>& edits,
+                        const std::vector<std::string>& extra = {});
 
 }  // namespace quadsim::test

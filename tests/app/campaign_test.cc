@@ -29,6 +29,7 @@ using test::writeFile;
 using test::quadsim;
 using test::Result;
 using test::shellQuote;
+using test::contains;
 
 // An open-loop iris hop of 2 s: the motors go to 0.8 at timeline[0].at_s. The later the
 // start, the lower the hop, so `max_altitude_m above 1.0` passes for early starts only.
@@ -65,13 +66,10 @@ struct PlanDir {
 
 // The InputError message of parsing `plan_text` as plan.yaml next to base.yaml.
 std::string planError(const PlanDir& d) {
-  try {
+  return test::inputError([&] {
     const CampaignPlan plan = loadCampaignPlan(d.plan);
     validateCases(plan, enumerateCases(plan));
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
+  });
 }
 
 // The metric names as the unknown-metric message lists them.
@@ -79,10 +77,6 @@ std::string knownList() {
   std::string out;
   for (const std::string& m : knownMetrics()) out.append(out.empty() ? "" : ", ").append(m);
   return out;
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
 }
 
 // --- plan parsing -----------------------------------------------------------------------

@@ -23,6 +23,7 @@ using test::writeFile;
 using test::quadsim;
 using test::Result;
 using test::shellQuote;
+using test::contains;
 
 size_t countLines(const std::string& text) {
   size_t n = 0;
@@ -30,9 +31,6 @@ size_t countLines(const std::string& text) {
   return n;
 }
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 std::string firstLine(const std::string& text) { return text.substr(0, text.find('\n')); }
 

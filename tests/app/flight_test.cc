@@ -30,24 +30,10 @@ using test::writeFile;
 using test::quadsim;
 using test::Result;
 using test::shellQuote;
+using test::contains;
+using test::Csv;
+using test::splitLines;
 
-std::vector<std::string> splitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream s(text);
-  for (std::string line; std::getline(s, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream s(line);
-  for (std::string f; std::getline(s, f, ',');) fields.push_back(f);
-  return fields;
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -56,30 +42,7 @@ std::string fmt(double v) {
 }
 
 // log.csv as numbers, with its header for column look-ups.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-
-  size_t column(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    throw std::runtime_error("no column " + name);
-  }
-  double at(size_t row, const std::string& name) const { return rows.at(row).at(column(name)); }
-};
-
-Csv readLog(const fs::path& p) {
-  Csv csv;
-  const std::vector<std::string> lines = splitLines(readFile(p));
-  if (lines.empty()) return csv;
-  csv.header = splitCsv(lines[0]);
-  for (size_t i = 1; i < lines.size(); ++i) {
-    std::vector<double> row;
-    for (const std::string& f : splitCsv(lines[i])) row.push_back(std::strtod(f.c_str(), nullptr));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
+Csv readLog(const fs::path& p) { return test::parseCsv(readFile(p)); }
 
 struct Event {
   double t_s;
@@ -498,14 +461,7 @@ ScenarioConfig parseText(const std::string& text) {
 }
 
 std::string scenarioError(const std::string& text) {
-  try {
-    parseText(text);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("(not an InputError: ") + e.what() + ")";
-  }
-  return "(no error)";
+  return test::inputError([&] { parseText(text); });
 }
 
 // Lines 1-4 of every bad scenario below; the culprit follows on line 5 or later.

@@ -25,24 +25,10 @@ namespace fs = std::filesystem;
 using test::readFile;
 using test::TempDir;
 using test::writeFile;
+using test::sourcePath;
+using test::splitCsv;
+using test::splitLines;
 
-std::vector<std::string> splitLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream s(text);
-  for (std::string line; std::getline(s, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream s(line);
-  for (std::string f; std::getline(s, f, ',');) fields.push_back(f);
-  return fields;
-}
-
-std::string sourcePath(const std::string& relative) {
-  return (fs::path(QUADSIM_SOURCE_DIR) / relative).string();
-}
 
 // A small valid open-loop scenario, one key per line so that tests know the line numbers.
 const std::vector<std::string> kGoodScenario = {
@@ -59,13 +45,7 @@ const std::vector<std::string> kGoodScenario = {
 // kGoodScenario with lines replaced (1-based; "" blanks one) and lines appended at 9, 10, ...
 std::string scenarioText(const std::map<int, std::string>& edits,
                          const std::vector<std::string>& extra = {}) {
-  std::string out;
-  for (size_t i = 0; i < kGoodScenario.size(); ++i) {
-    const auto it = edits.find(static_cast<int>(i) + 1);
-    out += (it == edits.end() ? kGoodScenario[i] : it->second) + "\n";
-  }
-  for (const std::string& line : extra) out += line + "\n";
-  return out;
+  return test::editedLines(kGoodScenario, edits, extra);
 }
 
 ScenarioConfig parseText(const std::string& text) {
@@ -73,14 +53,7 @@ ScenarioConfig parseText(const std::string& text) {
 }
 
 std::string scenarioError(const std::string& text) {
-  try {
-    parseText(text);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("(not an InputError: ") + e.what() + ")";
-  }
-  return "(no error)";
+  return test::inputError([&] { parseText(text); });
 }
 
 // ---------------------------------------------------------------------------- parsing

@@ -8,23 +8,12 @@
 #include <string>
 
 #include "engine/core/errors.h"
+#include "tests/test_support.h"
 
 namespace quadsim {
 namespace {
 
-// Runs `f` and returns the text of the InputError it throws ("(no error)" if none; any
-// other exception type fails the test, since bad input must map to exit code 2).
-std::string inputError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "expected InputError, got another exception: " << e.what();
-    return "(wrong exception)";
-  }
-  return "(no error)";
-}
+using test::inputError;
 
 ConfigNode parse(const std::string& text) { return ConfigNode::parse(text, "cfg/x.yaml"); }
 

@@ -16,40 +16,16 @@
 #include "engine/control/pd_controller.h"
 #include "engine/core/euler.h"
 #include "engine/physics/world.h"
+#include "tests/test_vehicles.h"
 #include "vehicles/airframe_builder.h"
-#include "vehicles/vehicle_file.h"
 
 namespace quadsim {
 namespace {
 
 constexpr double kG = 9.80665;
 
-VehicleConfig load(const std::string& name) {
-  std::string path = QUADSIM_SOURCE_DIR;
-  path.append("/vehicles/").append(name).append(".yaml");
-  return loadVehicleFile(path);
-}
-
-// A hexarotor built here, not shipped: 6 iris motors on a 0.25 m circle, arms at 30 + 60 k
-// deg, spins alternating ccw/cw; 2.5 kg (thrust-to-weight 1.73), inertia of a 550-class hex.
-VehicleConfig hexarotor() {
-  VehicleConfig v = load("iris");
-  v.name = "hex";
-  v.mass_kg = 2.5;
-  v.inertia_kgm2 = Eigen::Vector3d(0.045, 0.045, 0.08).asDiagonal();
-  v.collision.box_m = Eigen::Vector3d(0.55, 0.55, 0.12);
-  const MotorConfig m = v.rotors.at(0).motor;
-  v.rotors.clear();
-  for (int k = 0; k < 6; ++k) {
-    const double a = degToRad(30.0 + 60.0 * k);
-    RotorConfig r;
-    r.p_BR_B = Eigen::Vector3d(0.25 * std::cos(a), 0.25 * std::sin(a), 0.02);
-    r.spin = k % 2 == 0 ? Spin::kCcw : Spin::kCw;
-    r.motor = m;
-    v.rotors.push_back(r);
-  }
-  return v;
-}
+using test::hexarotor;
+VehicleConfig load(const std::string& name) { return test::shippedVehicle(name); }
 
 double tiltRad(const Eigen::Quaterniond& q) {
   return std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));

@@ -18,19 +18,15 @@
 #include "engine/core/euler.h"
 #include "engine/physics/world.h"
 #include "engine/sensors/sensors.h"
+#include "tests/test_vehicles.h"
 #include "vehicles/airframe_builder.h"
-#include "vehicles/vehicle_file.h"
 
 namespace quadsim {
 namespace {
 
 constexpr double kG = 9.80665;
 
-VehicleConfig iris() {
-  std::string path = QUADSIM_SOURCE_DIR;
-  path.append("/vehicles/iris.yaml");
-  return loadVehicleFile(path);
-}
+VehicleConfig iris() { return test::shippedVehicle("iris"); }
 
 std::string invalidArgument(const std::function<void()>& f) {
   try {

@@ -4,14 +4,12 @@
 
 #include <cmath>
 
-#include "vehicles/vehicle_file.h"
+#include "tests/test_vehicles.h"
 
 namespace quadsim {
 namespace {
 
-VehicleConfig load(const std::string& name) {
-  return loadVehicleFile(std::string(QUADSIM_SOURCE_DIR) + "/vehicles/" + name + ".yaml");
-}
+VehicleConfig load(const std::string& name) { return test::shippedVehicle(name); }
 
 // Thrust along z and torque that rotor thrusts f produce (the allocation written out from
 // the geometry, independent of the mixer's matrix).

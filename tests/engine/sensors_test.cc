@@ -14,8 +14,9 @@
 #include "engine/core/errors.h"
 #include "engine/core/euler.h"
 #include "engine/physics/world.h"
+#include "tests/test_support.h"
+#include "tests/test_vehicles.h"
 #include "vehicles/airframe_builder.h"
-#include "vehicles/vehicle_file.h"
 
 namespace quadsim {
 namespace {
@@ -40,14 +41,7 @@ SensorsConfig perfectSensors() {
   return s;
 }
 
-std::string inputError(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::inputError;
 
 struct Stats {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -115,7 +109,7 @@ TEST(ImuAccel, ContactForceCountsOnBulletGroundAndFreeFall) {
   // Body drag is zeroed: in a drag-free fall the only force is gravity (with iris's drag
   // the accelerometer rightly reads the drag, 0.32 m/s^2 up after 0.5 s).
   // Measured: |f - (0,0,g)| 6.9e-10 m/s^2 at rest after 0.5 s; |f| 1.9e-13 in free fall.
-  VehicleConfig iris = loadVehicleFile(QUADSIM_SOURCE_DIR "/vehicles/iris.yaml");
+  VehicleConfig iris = test::shippedVehicle("iris");
   iris.drag_linear_Nspm.setZero();
   iris.drag_quadratic_Nspm2.setZero();
   for (const bool ground : {true, false}) {

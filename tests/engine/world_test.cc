@@ -12,15 +12,15 @@
 
 #include "engine/core/body_state.h"
 #include "engine/core/euler.h"
+#include "tests/test_vehicles.h"
 #include "vehicles/airframe_builder.h"
-#include "vehicles/vehicle_file.h"
 
 namespace quadsim {
 namespace {
 
 constexpr double kG = 9.80665;
 
-VehicleConfig iris() { return loadVehicleFile(QUADSIM_SOURCE_DIR "/vehicles/iris.yaml"); }
+VehicleConfig iris() { return test::shippedVehicle("iris"); }
 
 WorldConfig worldConfig(double gravity_mps2, bool ground) {
   WorldConfig w;

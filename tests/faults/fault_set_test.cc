@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/faults/test_vehicle.h"
+#include "tests/faults/fault_from.h"
 
 namespace quadsim {
 namespace {

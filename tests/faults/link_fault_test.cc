@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "faults/fault_set.h"
-#include "tests/faults/test_vehicle.h"
+#include "tests/faults/fault_from.h"
 
 namespace quadsim {
 namespace {

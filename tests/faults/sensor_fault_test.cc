@@ -9,7 +9,7 @@
 #include "engine/core/geodetic.h"
 #include "engine/sensors/barometer.h"
 #include "faults/fault_set.h"
-#include "tests/faults/test_vehicle.h"
+#include "tests/faults/fault_from.h"
 
 namespace quadsim {
 namespace {

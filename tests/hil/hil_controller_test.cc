@@ -15,7 +15,7 @@
 #include "fc/flight_computer.h"
 #include "hil/external_controller.h"
 #include "hil/quadsim_hil.h"
-#include "tests/faults/test_vehicle.h"
+#include "tests/faults/fault_from.h"
 
 namespace quadsim {
 namespace {
@@ -96,7 +96,7 @@ TEST(HilController, AsciiSequenceNumbersThatAreNotPlainU32AreMalformed) {
 }
 
 TEST(HilFlightComputer, AsciiStatesWhoseSeqIsNotAPlainU32AreRejected) {
-  const ScenarioConfig sc = loadScenario(std::string(QUADSIM_SOURCE_DIR) + "/tests/hil/hover_external.yaml");
+  const ScenarioConfig sc = loadScenario(test::sourcePath("tests/hil/hover_external.yaml"));
   FlightComputer fc(sc, LinkProtocol::kAscii);
   auto state = [](const char* seq_text) {
     char line[QSHL_ASCII_MAX_LINE];

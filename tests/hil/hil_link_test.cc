@@ -469,20 +469,8 @@ void fallsSilentPeer(int fd, int answers, std::atomic<bool>* stop) {
 
 /// The throttle of channel 0 in the last row of a log.csv.
 double lastCmd0(const std::string& log) {
-  std::stringstream in(log);
-  std::string header, line, last;
-  std::getline(in, header);
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  auto cells = [](const std::string& row) {
-    std::vector<std::string> out;
-    std::stringstream r(row);
-    for (std::string c; std::getline(r, c, ',');) out.push_back(c);
-    return out;
-  };
-  const std::vector<std::string> names = cells(header), values = cells(last);
-  const size_t i = std::find(names.begin(), names.end(), "cmd0") - names.begin();
-  return i < values.size() ? std::stod(values[i]) : NAN;
+  const test::Csv csv = test::parseCsv(log);
+  return csv.rows.empty() ? NAN : csv.rows.back().at(csv.column("cmd0"));
 }
 
 void silentAfter50(const std::string& failsafe, double expected_cmd) {

@@ -11,6 +11,7 @@
 #include "engine/core/errors.h"
 #include "hil/link_config.h"
 #include "hil/quadsim_hil.h"
+#include "tests/test_support.h"
 
 namespace quadsim {
 namespace {
@@ -195,12 +196,7 @@ LinkConfig linkFrom(const std::string& yaml) {
 }
 
 std::string linkError(const std::string& yaml) {
-  try {
-    linkFrom(yaml);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::inputError([&] { linkFrom(yaml); });
 }
 
 TEST(HilLinkConfig, DefaultsAndKeys) {

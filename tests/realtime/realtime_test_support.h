@@ -1,5 +1,4 @@
-// Helpers of the real-time tests: a loopback UDP receiver on an ephemeral port and a
-// log.csv reader by column name.
+// Helpers of the real-time tests: a loopback UDP receiver on an ephemeral port.
 #pragma once
 
 #include <arpa/inet.h>
@@ -9,8 +8,6 @@
 #include <unistd.h>
 
 #include <cstdint>
-#include <map>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,39 +56,5 @@ class UdpReceiver {
   int fd_ = -1;
   uint16_t port_ = 0;
 };
-
-/// log.csv as columns of numbers by header name ("nan" reads as NaN).
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  size_t col(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    throw std::runtime_error("no column " + name);
-  }
-  double at(size_t row, const std::string& name) const { return rows.at(row).at(col(name)); }
-};
-
-inline Csv parseCsv(const std::string& text) {
-  Csv c;
-  std::istringstream in(text);
-  std::string line;
-  bool first = true;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) cells.push_back(cell);
-    if (first) {
-      c.header = cells;
-      first = false;
-      continue;
-    }
-    std::vector<double> r;
-    for (const std::string& s : cells) r.push_back(std::stod(s));
-    c.rows.push_back(r);
-  }
-  return c;
-}
 
 }  // namespace quadsim::test

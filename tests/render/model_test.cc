@@ -8,24 +8,18 @@
 
 #include "engine/core/errors.h"
 #include "tests/test_support.h"
+#include "tests/test_vehicles.h"
 #include "vehicles/vehicle_file.h"
 
 namespace quadsim {
 namespace {
 namespace fs = std::filesystem;
 
-VehicleConfig shipped(const std::string& name) {
-  return loadVehicleFile((fs::path(QUADSIM_SOURCE_DIR) / "vehicles" / (name + ".yaml")).string());
-}
+VehicleConfig shipped(const std::string& name) { return test::shippedVehicle(name); }
 
 std::string modelError(VehicleConfig v, const std::string& path) {
   v.model.path = path;
-  try {
-    Model::load(v);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::inputError([&] { Model::load(v); });
 }
 
 TEST(Model, EveryShippedVehicleHasAModelWithItsRotorsAtItsRotorPositions) {

@@ -28,7 +28,7 @@ const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new test::RenderEnv
 
 constexpr const char* kFixture = "tests/render/data/motor_off_on_ground.yaml";
 
-std::string source(const std::string& rel) { return (fs::path(QUADSIM_SOURCE_DIR) / rel).string(); }
+std::string source(const std::string& rel) { return test::sourcePath(rel); }
 
 // Drops every timeline line holding a snapshot.
 std::string withoutSnapshots(const std::string& yaml) {
@@ -41,16 +41,8 @@ std::string withoutSnapshots(const std::string& yaml) {
 
 // The log.csv row whose time is t_s (first column, 3 decimals).
 std::vector<double> logRow(const std::string& csv, double t_s) {
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
-    if (!v.empty() && std::abs(v[0] - t_s) < 1e-9) return v;
-  }
+  for (const std::vector<double>& row : test::parseCsv(csv).rows)
+    if (!row.empty() && std::abs(row[0] - t_s) < 1e-9) return row;
   return {};
 }
 

@@ -12,7 +12,7 @@
 #include "render/png_writer.h"
 #include "tests/render/render_env.h"
 #include "tests/test_support.h"
-#include "vehicles/vehicle_file.h"
+#include "tests/test_vehicles.h"
 
 namespace quadsim {
 namespace {
@@ -20,9 +20,7 @@ namespace fs = std::filesystem;
 
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new test::RenderEnvironment);
 
-VehicleConfig iris() {
-  return loadVehicleFile((fs::path(QUADSIM_SOURCE_DIR) / "vehicles" / "iris.yaml").string());
-}
+VehicleConfig iris() { return test::shippedVehicle("iris"); }
 
 // One model and one renderer for the suite: a context and its shaders take ~0.3 s.
 class RendererTest : public ::testing::Test {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/core/errors.h"
+#include "tests/test_support.h"
 
 namespace quadsim {
 namespace {
@@ -19,8 +20,8 @@ namespace fs = std::filesystem;
 
 constexpr double kG = 9.80665;  // standard gravity, the World default
 
-std::string shippedVehicle(const std::string& name) {
-  return (fs::path(QUADSIM_SOURCE_DIR) / "vehicles" / (name + ".yaml")).string();
+std::string shippedFile(const std::string& name) {
+  return test::sourcePath("vehicles/" + name + ".yaml");
 }
 
 // Hover rotor speed of a quadratic-thrust airframe, Ω = sqrt(m g / (N k_f)) (DESIGN.md §8).
@@ -62,7 +63,7 @@ TEST(VehicleShipped, ListVehiclesNamesTheShippedFour) {
 }
 
 TEST(VehicleShipped, IrisHoverSpeed) {
-  const VehicleConfig v = loadVehicleFile(shippedVehicle("iris"));
+  const VehicleConfig v = loadVehicleFile(shippedFile("iris"));
   ASSERT_EQ(v.rotors.size(), 4u);
   EXPECT_DOUBLE_EQ(v.mass_kg, 1.5);
   EXPECT_DOUBLE_EQ(v.rotors[0].motor.kf_Ns2, 5.84e-6);
@@ -81,7 +82,7 @@ TEST(VehicleShipped, IrisHoverSpeed) {
 }
 
 TEST(VehicleShipped, CrazyflieHoverSpeed) {
-  const VehicleConfig v = loadVehicleFile(shippedVehicle("crazyflie"));
+  const VehicleConfig v = loadVehicleFile(shippedFile("crazyflie"));
   ASSERT_EQ(v.rotors.size(), 4u);
   // sqrt(0.027 * 9.80665 / (4 * 2.882e-8)) = 1515.5 rad/s (14,468 rpm).
   EXPECT_NEAR(hoverOmega(v), 1515.5, 0.5);
@@ -90,13 +91,13 @@ TEST(VehicleShipped, CrazyflieHoverSpeed) {
 }
 
 TEST(VehicleShipped, FgQuadHoverSpeed) {
-  const VehicleConfig v = loadVehicleFile(shippedVehicle("fg_quad"));
+  const VehicleConfig v = loadVehicleFile(shippedFile("fg_quad"));
   ASSERT_EQ(v.rotors.size(), 4u);
   EXPECT_NEAR(hoverOmega(v), 707.1, 0.1);
 }
 
 TEST(VehicleShipped, DipoQuadLinearModelHoversAtHalfDuty) {
-  const VehicleConfig v = loadVehicleFile(shippedVehicle("dipo_quad"));
+  const VehicleConfig v = loadVehicleFile(shippedFile("dipo_quad"));
   ASSERT_EQ(v.rotors.size(), 4u);
   const MotorConfig& m = v.rotors[0].motor;
   EXPECT_EQ(m.thrust_model, ThrustModel::kLinear);
@@ -141,13 +142,7 @@ const std::vector<std::string> kGoodVehicle = {
 // and extra lines appended at 23, 24, ...
 std::string vehicleText(const std::map<int, std::string>& edits,
                         const std::vector<std::string>& extra = {}) {
-  std::string out;
-  for (size_t i = 0; i < kGoodVehicle.size(); ++i) {
-    const auto it = edits.find(static_cast<int>(i) + 1);
-    out += (it == edits.end() ? kGoodVehicle[i] : it->second) + "\n";
-  }
-  for (const std::string& line : extra) out += line + "\n";
-  return out;
+  return test::editedLines(kGoodVehicle, edits, extra);
 }
 
 VehicleConfig parseText(const std::string& text) {
@@ -156,14 +151,7 @@ VehicleConfig parseText(const std::string& text) {
 
 // The message of the InputError that parsing `text` throws.
 std::string vehicleError(const std::string& text) {
-  try {
-    parseText(text);
-  } catch (const InputError& e) {
-    return e.what();
-  } catch (const std::exception& e) {
-    return std::string("(not an InputError: ") + e.what() + ")";
-  }
-  return "(no error)";
+  return test::inputError([&] { parseText(text); });
 }
 
 TEST(VehicleParse, GoodVehicleReadsEveryField) {
