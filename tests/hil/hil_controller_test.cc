@@ -187,9 +187,12 @@ TEST(HilController, ALockstepPeerSilentForTheStartupTimeoutIsGivenUpForLost) {
   const LinkCounters& c = ec.counters();
   EXPECT_EQ(c.commands_accepted, 3u);
   EXPECT_EQ(c.peer_lost, 1u);
-  // About 0.1 s / 0.01 s waited-out timeouts (more on a loaded machine, never many), then
-  // the rest sent without waiting.
+  // At most 0.1 s / 0.01 s = 10 waited-out timeouts (each adds at least 0.01 s to the
+  // silence, and 0.1 s of it is lost; fewer when the machine is slow), then the rest sent
+  // without waiting.
   EXPECT_GT(c.lost_exchanges, 900u);
+  EXPECT_GE(c.timeouts - c.lost_exchanges, 1u);
+  EXPECT_LE(c.timeouts - c.lost_exchanges, 10u);
   EXPECT_EQ(c.timeouts, 997u);
   EXPECT_EQ(c.failsafe_applied, 997u);
 }

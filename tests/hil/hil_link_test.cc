@@ -36,7 +36,9 @@ using test::TempDir;
 const std::string kHover = "tests/hil/hover_external.yaml";
 const std::string kRawHover = "tests/hil/raw_pd_hover.yaml";
 
-/// A child process (quadsim-fc), killed if still running when the test ends.
+/// A child process (quadsim-fc), killed if still running when the test ends. Nothing here
+/// bounds how long it may take: quadsim-fc ends by itself (after quadsim's end-of-run
+/// message, or --idle-exit-s of silence), and ctest's timeout is the guard against a hang.
 class Child {
  public:
   explicit Child(std::vector<std::string> args) {
@@ -51,33 +53,38 @@ class Child {
       waitpid(pid_, nullptr, 0);
     }
   }
-  /// Exit code, or -1 if it did not end within timeout_s.
-  int wait(double timeout_s) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < end) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return -1;
+  /// Its exit code (128 + signal if killed), waiting for it to end; -1 if it never started.
+  int wait() {
+    if (pid_ > 0) reap(0);
+    return exit_code_;
   }
-  bool started() const { return pid_ > 0; }
+  /// Whether it has ended (reaping it if so).
+  bool ended() {
+    if (pid_ > 0) reap(WNOHANG);
+    return pid_ <= 0;
+  }
+  bool started() const { return pid_ > 0 || exit_code_ != -1; }
 
  private:
+  void reap(int options) {
+    int status = 0;
+    if (waitpid(pid_, &status, options) != pid_) return;
+    pid_ = -1;
+    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
   pid_t pid_ = -1;
+  int exit_code_ = -1;
 };
 
-std::string waitForFile(const std::string& path, double timeout_s = 20) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < end) {
+/// The first line of `path` once `writer` has written it; "" if `writer` ended first.
+std::string waitForFile(const std::string& path, Child& writer) {
+  for (;;) {
+    const bool ended = writer.ended();  // before the read: a last write is not missed
     std::string text = readFile(path);
-    if (!text.empty()) return text.substr(0, text.find('\n'));
+    if (!text.empty()) return text.substr(0, text.find('\n'));  // written whole (renamed into place)
+    if (ended) return "";
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  return "";
 }
 
 nlohmann::json summaryOf(const TempDir& dir) {
@@ -96,7 +103,7 @@ std::string startFc(const TempDir& dir, const std::string& scenario, const std::
     args.insert(args.end(), {"--bind", "127.0.0.1:0"});
   }
   *fc = std::make_unique<Child>(args);
-  return waitForFile(dir.str("port"));
+  return waitForFile(dir.str("port"), **fc);
 }
 
 /// Flies `scenario` with quadsim-fc over UDP in `protocol`, extra --set assignments after.
@@ -111,7 +118,7 @@ test::Result flyWithFc(const TempDir& dir, const std::string& scenario, const st
                                    "--set", "controller.link.peer=127.0.0.1:" + port};
   for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
   const test::Result r = quadsim(args);
-  EXPECT_EQ(fc->wait(30), 0) << "quadsim-fc did not end cleanly";
+  EXPECT_EQ(fc->wait(), 0) << "quadsim-fc did not end cleanly";
   return r;
 }
 
@@ -150,7 +157,7 @@ void flyOverPty(const std::string& protocol) {
        "controller={type: external, link: {transport: serial, protocol: " + protocol + ", device: \"" + pty +
            "\", baud: 921600, startup_timeout_s: 20, timeout_s: 2}}"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(fc->wait(30), 0);
+  EXPECT_EQ(fc->wait(), 0);
   const nlohmann::json link = summaryOf(dir)["link"];
   EXPECT_EQ(link["timeouts"], 0);
   EXPECT_EQ(link["dropped_total"], 0);
@@ -290,17 +297,14 @@ TEST(HilLink, ASilentPeerEndsTheRunWithExit3WithinTheStartupTimeout) {
   uint16_t port = 0;
   const int fd = boundSocket(&port);  // bound, never answers
   TempDir dir;
-  const auto t0 = std::chrono::steady_clock::now();
   const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
                                   "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
                                   "controller.link.startup_timeout_s=0.5"});
-  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   close(fd);
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("HIL peer udp 127.0.0.1:" + std::to_string(port) + " never answered within 0.5 s"),
             std::string::npos)
       << r.err;
-  EXPECT_LT(took_s, 0.5 + 10);  // start-up of the process included; never a hang
   // The outputs are written, as for a diverged run: the error and the link's counters.
   const nlohmann::json summary = summaryOf(dir);
   EXPECT_EQ(summary["exit_code"], 3);
@@ -308,7 +312,12 @@ TEST(HilLink, ASilentPeerEndsTheRunWithExit3WithinTheStartupTimeout) {
   EXPECT_NE(summary["error"].get<std::string>().find("never answered within 0.5 s"), std::string::npos);
   EXPECT_EQ(summary["link"]["exchanges"], 1);
   EXPECT_EQ(summary["link"]["commands_accepted"], 0);
-  EXPECT_GE(summary["link"]["states_sent"].get<int>(), 2);  // the start-up resends
+  // What was waited for, counted: the first state and its start-up resends, one per 0.25 s
+  // of silence (hil/external_controller.cc kStartupResend_s). Each resend comes at least
+  // 0.25 s after the one before and only while less than 0.5 s has passed, so a wait that
+  // ended at its 0.5 s sent at most 1 + 2 states; a longer wait would have sent more.
+  EXPECT_GE(summary["link"]["states_sent"].get<int>(), 2);
+  EXPECT_LE(summary["link"]["states_sent"].get<int>(), 3);
 }
 
 // ---- A peer that answers each state with every kind of bad packet, then the good one ----
@@ -496,7 +505,9 @@ void silentAfter50(const std::string& failsafe, double expected_cmd) {
   EXPECT_EQ(link["exchanges"], 201);
   const int accepted = link["commands_accepted"];
   EXPECT_EQ(accepted + link["dropped"]["late"].get<int>(), 50);
-  EXPECT_GE(accepted, 40);
+  // How many of the 50 arrive within 10 ms is the machine's load, not the link's logic;
+  // hold needs one accepted command to hold.
+  EXPECT_GE(accepted, 1);
   EXPECT_EQ(link["timeouts"], 201 - accepted);
   EXPECT_EQ(link["failsafe_applied"], 201 - accepted);
   EXPECT_NEAR(lastCmd0(readFile(dir.path() / "run" / "log.csv")), expected_cmd, 1e-6);
@@ -511,13 +522,11 @@ TEST(HilLink, ALockstepPeerThatFallsSilentIsGivenUpForLostNotWaitedFor) {
   std::atomic<bool> stop{false};
   std::thread peer(fallsSilentPeer, fd, 50, &stop);
   TempDir dir;
-  const auto t0 = std::chrono::steady_clock::now();
   // GIVEN a 20 s flight whose controller dies after 50 answers, with timeout_s 0.05:
   // waiting out every exchange would take 9950 x 0.05 s (8 minutes).
   const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
                                   "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
                                   "controller.link.timeout_s=0.05", "--set", "controller.link.startup_timeout_s=0.5"});
-  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   stop = true;
   peer.join();
   close(fd);
@@ -525,7 +534,6 @@ TEST(HilLink, ALockstepPeerThatFallsSilentIsGivenUpForLostNotWaitedFor) {
   // verdict is the expectations'), the peer given up for lost after 0.5 s of silence.
   EXPECT_NE(r.exit_code, 3) << r.err;
   EXPECT_NE(r.exit_code, 2) << r.err;
-  EXPECT_LT(took_s, 0.5 + 10);
   const nlohmann::json summary = summaryOf(dir);
   const nlohmann::json link = summary["link"];
   EXPECT_EQ(link["peer_lost"], 1);
@@ -538,6 +546,13 @@ TEST(HilLink, ALockstepPeerThatFallsSilentIsGivenUpForLostNotWaitedFor) {
   EXPECT_EQ(link["commands_accepted"].get<int>() + link["dropped"]["late"].get<int>(), 50);
   EXPECT_EQ(link["timeouts"].get<int>(), exchanges - link["commands_accepted"].get<int>());
   EXPECT_GT(link["lost_exchanges"].get<int>(), exchanges - 50 - 20);
+  // What was waited for, counted (not timed): an exchange that timed out without the peer
+  // being lost waited its full 0.05 s. After the last accepted answer each such wait adds
+  // at least 0.05 s to the silence, and at 0.5 s of silence the peer is lost, so at most
+  // 10 of them; before it, only the answers that came late. Any machine, however loaded.
+  const int waited = link["timeouts"].get<int>() - link["lost_exchanges"].get<int>();
+  EXPECT_GE(waited, 1);
+  EXPECT_LE(waited, 10 + link["dropped"]["late"].get<int>());
 }
 
 TEST(HilLink, DuplicateAndDelayFaultsAreCountedAsInjected) {

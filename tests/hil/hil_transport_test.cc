@@ -163,7 +163,9 @@ double threadCpuSeconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-/// CPU seconds spent by one receive() that waits 0.5 s on a line nobody is at.
+/// CPU seconds spent by one receive() that waits 0.5 s on a line nobody is at. The wait
+/// is checked to last at least its 0.5 s (it is waited out, not cut short); how much longer
+/// a loaded machine makes it is not this test's business, so there is no upper bound.
 double cpuOfAHalfSecondWait(Transport* port) {
   std::vector<uint8_t> msg;
   const double cpu0 = threadCpuSeconds();
@@ -171,7 +173,6 @@ double cpuOfAHalfSecondWait(Transport* port) {
   EXPECT_EQ(port->receive(&msg, 0.5), Received::kNothing);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GE(wall, 0.49);
-  EXPECT_LT(wall, 1.5);
   return threadCpuSeconds() - cpu0;
 }
 
