@@ -137,10 +137,11 @@ TEST(CliRun, MissingScenarioArgumentExitsTwo) {
 }
 
 TEST(CliRun, SetDurationChangesTheRowCount) {
-  // Timeline entries past the new end simply never fire.
+  // Timeline entries past the new end simply never fire (nor hold the hop's expectations,
+  // which are of its whole flight).
   TempDir out;
   const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", out.str("short"),
-                            "--quiet", "--set", "duration_s=1"});
+                            "--quiet", "--set", "duration_s=1", "--set", "expect=[]"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(countLines(readFile(out.path() / "short" / "log.csv")), 1u + 101u);
 }
@@ -190,10 +191,11 @@ TEST(CliRun, SetBadValueNamesTheFileAndKeyButNoLine) {
 }
 
 TEST(CliRun, SetCreatesANestedKey) {
-  // The example in `quadsim run --help`, on a scenario that has no initial: block.
+  // The example in `quadsim run --help`, on a scenario that has no initial: block (whose
+  // expectations are of the hop from the ground).
   TempDir out;
   const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", out.str("high"),
-                            "--quiet", "--set", "initial.position_m=[0,0,10]"});
+                            "--quiet", "--set", "initial.position_m=[0,0,10]", "--set", "expect=[]"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(readFile(out.path() / "high" / "summary.json"));
   EXPECT_GE(j.at("max_altitude_m").get<double>(), 10.0);

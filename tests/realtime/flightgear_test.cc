@@ -341,7 +341,7 @@ TEST(FlightGearStream, DefaultThirtyHertzOnAThousandHertzPhysics) {
   TempDir dir;
   UdpReceiver rx;
   const Result r = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", dir.str("out"), "--quiet", "--set",
-                            "duration_s=2", "--flightgear", rx.address()});
+                            "duration_s=2", "--set", "expect=[]", "--flightgear", rx.address()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto packets = rx.drain();
   EXPECT_EQ(packets.size(), 61u);  // 0, 1/30, ..., 2 s

@@ -180,7 +180,8 @@ TEST(PilotReplay, ScriptedSticksComeBackAsTheSameTimeline) {
   EXPECT_EQ(readFile(dir.path() / "b" / "log.csv"), readFile(dir.path() / "a" / "log.csv"));
   EXPECT_EQ(readFile(dir.path() / "b" / "events.csv"), readFile(dir.path() / "a" / "events.csv"));
   // A log without stick columns says so.
-  ASSERT_EQ(quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", dir.str("hop"), "--quiet", "--set", "duration_s=1"}).exit_code, 0);
+  ASSERT_EQ(quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", dir.str("hop"), "--quiet", "--set", "duration_s=1",
+                     "--set", "expect=[]"}).exit_code, 0);
   r = quadsim({"replay-sticks", dir.str("hop/log.csv"), "--out", dir.str("c.yaml")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("stick_throttle_deg: log.csv has no such column"), std::string::npos) << r.err;

@@ -51,7 +51,9 @@ TEST(Pacer, WorkLongerThanThePeriodIsAMissedTick) {
 // GIVEN the open-loop hop shortened to 1.5 s, run free and paced (at 1x and at 3x)
 TEST(RealtimeRun, PacedRunTakesRealTimeAndLogsTheSameBytes) {
   TempDir dir;
-  const std::vector<std::string> base = {"run", "scenarios/open_loop_hop.yaml", "--quiet", "--set", "duration_s=1.5"};
+  // (The hop's expectations are of its whole 12 s flight.)
+  const std::vector<std::string> base = {"run", "scenarios/open_loop_hop.yaml", "--quiet", "--set", "duration_s=1.5",
+                                         "--set", "expect=[]"};
   auto run = [&](const std::string& out, std::vector<std::string> extra) {
     std::vector<std::string> args = base;
     args.push_back("--out");
@@ -95,8 +97,8 @@ TEST(RealtimeRun, PacedRunTakesRealTimeAndLogsTheSameBytes) {
   const auto free_summary = nlohmann::json::parse(readFile(dir.path() / "free" / "summary.json"));
   EXPECT_FALSE(free_summary.contains("missed_ticks"));
   // The terminal line of a paced run.
-  const Result shown = quadsim({"run", "scenarios/open_loop_hop.yaml", "--set", "duration_s=0.5", "--out",
-                                 dir.str("shown"), "--realtime", "--speed", "10"});
+  const Result shown = quadsim({"run", "scenarios/open_loop_hop.yaml", "--set", "duration_s=0.5", "--set",
+                                 "expect=[]", "--out", dir.str("shown"), "--realtime", "--speed", "10"});
   ASSERT_EQ(shown.exit_code, 0) << shown.err;
   EXPECT_NE(shown.out.find("real time x10: "), std::string::npos) << shown.out;
   EXPECT_NE(shown.out.find(" of 500 ticks missed their deadline, TET mean "), std::string::npos) << shown.out;
