@@ -15,7 +15,7 @@
 #include "fc/flight_computer.h"
 #include "hil/external_controller.h"
 #include "hil/quadsim_hil.h"
-#include "tests/faults/test_vehicle.h"
+#include "tests/faults/fault_from.h"
 
 namespace quadsim {
 namespace {
@@ -96,7 +96,7 @@ TEST(HilController, AsciiSequenceNumbersThatAreNotPlainU32AreMalformed) {
 }
 
 TEST(HilFlightComputer, AsciiStatesWhoseSeqIsNotAPlainU32AreRejected) {
-  const ScenarioConfig sc = loadScenario(std::string(QUADSIM_SOURCE_DIR) + "/tests/hil/hover_external.yaml");
+  const ScenarioConfig sc = loadScenario(test::sourcePath("tests/hil/hover_external.yaml"));
   FlightComputer fc(sc, LinkProtocol::kAscii);
   auto state = [](const char* seq_text) {
     char line[QSHL_ASCII_MAX_LINE];
@@ -187,9 +187,12 @@ TEST(HilController, ALockstepPeerSilentForTheStartupTimeoutIsGivenUpForLost) {
   const LinkCounters& c = ec.counters();
   EXPECT_EQ(c.commands_accepted, 3u);
   EXPECT_EQ(c.peer_lost, 1u);
-  // About 0.1 s / 0.01 s waited-out timeouts (more on a loaded machine, never many), then
-  // the rest sent without waiting.
+  // At most 0.1 s / 0.01 s = 10 waited-out timeouts (each adds at least 0.01 s to the
+  // silence, and 0.1 s of it is lost; fewer when the machine is slow), then the rest sent
+  // without waiting.
   EXPECT_GT(c.lost_exchanges, 900u);
+  EXPECT_GE(c.timeouts - c.lost_exchanges, 1u);
+  EXPECT_LE(c.timeouts - c.lost_exchanges, 10u);
   EXPECT_EQ(c.timeouts, 997u);
   EXPECT_EQ(c.failsafe_applied, 997u);
 }
