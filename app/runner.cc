@@ -265,6 +265,11 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
   if (report.exit_code == 3) summary["error"] = report.error;
   if (interrupted) summary["interrupted"] = {{"reason", report.error}, {"at_s", report.sim_time_s}};
   summary["home"] = {{"lat_deg", sc.home.lat_deg}, {"lon_deg", sc.home.lon_deg}, {"alt_m", sc.home.alt_m}};
+  // What was in the world (quadsim render draws it again from here).
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const BoxObstacle& o : sc.world.obstacles)
+    obstacles.push_back({{"size_m", vec(o.size_m)}, {"position_m", vec(o.p_WO)}, {"yaw_deg", radToDeg(o.yaw_rad)}});
+  summary["world"] = {{"ground", sc.world.ground}, {"obstacles", obstacles}};
   run.hooks.addSummary(&summary);
   if (run.external) summary["link"] = run.external->counters().toJson();
   return summary;

@@ -69,8 +69,10 @@ size_t World::addVehicle(std::unique_ptr<Vehicle> vehicle) {
   return vehicles_.size() - 1;
 }
 
-bool World::inContact(size_t i) const {
+World::Contacts World::contacts(size_t i) const {
   const btCollisionObject* body = &std::as_const(*vehicles_.at(i)).body();
+  const size_t first_obstacle = config_.ground ? 1 : 0;  // static_bodies_: the ground, then the boxes
+  Contacts touching;
   const int n = dispatcher_->getNumManifolds();
   for (int m = 0; m < n; ++m) {
     btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
@@ -79,11 +81,23 @@ bool World::inContact(size_t i) const {
     // else contact is seen a tick late, after the solver has already slowed the body.
     manifold->refreshContactPoints(manifold->getBody0()->getWorldTransform(),
                                    manifold->getBody1()->getWorldTransform());
-    for (int c = 0; c < manifold->getNumContacts(); ++c) {
-      if (manifold->getContactPoint(c).getDistance() < 1e-3) return true;
+    bool close = false;
+    for (int c = 0; c < manifold->getNumContacts() && !close; ++c) close = manifold->getContactPoint(c).getDistance() < 1e-3;
+    if (!close) continue;
+    const btCollisionObject* other = manifold->getBody0() == body ? manifold->getBody1() : manifold->getBody0();
+    bool found = false;
+    for (size_t k = 0; k < static_bodies_.size() && !found; ++k) {
+      if (static_bodies_[k].get() != other) continue;
+      found = true;
+      if (k < first_obstacle) {
+        touching.ground = true;
+      } else {
+        touching.obstacle = static_cast<int>(k - first_obstacle);
+      }
     }
+    if (!found) touching.vehicle = true;
   }
-  return false;
+  return touching;
 }
 
 void World::step() {

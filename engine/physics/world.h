@@ -53,9 +53,16 @@ class World {
   /// and collisions included). Sensors, controllers and loggers read the state after it.
   void step();
 
-  /// True when vehicle i touches the ground, an obstacle or another vehicle (a Bullet
-  /// contact point within 1 mm) after the last step.
-  bool inContact(size_t i) const;
+  /// What vehicle i touches after the last step (a Bullet contact point within 1 mm).
+  struct Contacts {
+    bool ground = false;
+    int obstacle = -1;  // the index in WorldConfig::obstacles of an obstacle it touches, or -1
+    bool vehicle = false;
+    bool any() const { return ground || obstacle >= 0 || vehicle; }
+  };
+  Contacts contacts(size_t i) const;
+  /// True when vehicle i touches the ground, an obstacle or another vehicle.
+  bool inContact(size_t i) const { return contacts(i).any(); }
 
   int64_t tick() const { return tick_; }
   double time_s() const { return static_cast<double>(tick_) * dt_s_; }

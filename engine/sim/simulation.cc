@@ -246,23 +246,38 @@ void Simulation::warnIfMoving(SimVehicle& v) {
                        "off; start at rest on the ground, or in the air with a flight controller (initial.flying)");
 }
 
-// Touchdown on the onset of a contact (a bounce when it comes soon after leaving the
-// ground); a crash on a hard impact or a tilt beyond the limit.
+// The onset of a contact: a touchdown on the ground (a bounce when it comes soon after leaving
+// it), a collision with an obstacle or another vehicle; a crash on a hard impact or a tilt
+// beyond the limit while touching anything.
 void Simulation::contacts(SimVehicle& v) {
-  const bool in_contact = world_.inContact(v.index_);
+  const World::Contacts touching = world_.contacts(v.index_);
+  const bool in_contact = touching.any();
   if (!in_contact && v.in_contact_) v.left_ground_t_s_ = time_s();
+  const bool onset = in_contact && !v.in_contact_;
+  const bool new_obstacle = touching.obstacle >= 0 && touching.obstacle != v.obstacle_;
   if (in_contact && !facts_.crash) {
     const CrashConfig& limit = v.config().crash;
     const double impact_mps = v.v_before_W_.norm();
-    if (!v.in_contact_) {
+    std::string with;  // what the vehicle hit, for a collision
+    if (new_obstacle) {
+      const Eigen::Vector3d& p = config_.world.obstacles[static_cast<size_t>(touching.obstacle)].p_WO;
+      with = "obstacle " + std::to_string(touching.obstacle) + " (box at " + formatNumber(p.x()) + " " +
+             formatNumber(p.y()) + " " + formatNumber(p.z()) + ")";
+    } else if (onset && touching.vehicle) {
+      with = "another vehicle";
+    }
+    if (!with.empty()) {
+      event("collision", "with " + with + " at " + formatNumber(impact_mps) + " m/s");
+    } else if (onset) {
       const bool bounce = v.left_ground_t_s_ && time_s() - *v.left_ground_t_s_ < kBounceWindow_s;
       facts_.touchdowns.push_back({time_s(), impact_mps, -v.v_before_W_.z(), bounce});
       event(bounce ? "bounce" : "touchdown", "at " + formatNumber(impact_mps) + " m/s");
     }
     const double tilt_deg = radToDeg(tiltOf(v.truth_.q_WB));
     std::string reason;
-    if (!v.in_contact_ && impact_mps > limit.impact_speed_mps) {
-      reason = "impact at " + formatNumber(impact_mps) + " m/s (limit " + formatNumber(limit.impact_speed_mps) + ")";
+    if ((onset || new_obstacle) && impact_mps > limit.impact_speed_mps) {
+      reason = "impact at " + formatNumber(impact_mps) + " m/s" + (with.empty() ? "" : " with " + with) + " (limit " +
+               formatNumber(limit.impact_speed_mps) + ")";
     } else if (tilt_deg > limit.tilt_deg) {
       reason = "tilt " + formatNumber(tilt_deg) + " deg on contact (limit " + formatNumber(limit.tilt_deg) + ")";
     }
@@ -273,6 +288,7 @@ void Simulation::contacts(SimVehicle& v) {
     }
   }
   v.in_contact_ = in_contact;
+  v.obstacle_ = touching.obstacle;
 }
 
 // Timed entries due now (file order), then `when` entries that hold, then live sticks and

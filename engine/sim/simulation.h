@@ -134,6 +134,7 @@ class SimVehicle {
   BodyState start_;  // the state at tick 0
   Eigen::Vector3d v_before_W_ = Eigen::Vector3d::Zero();  // velocity before the last step
   bool in_contact_ = false;
+  int obstacle_ = -1;                       // the obstacle touched at this tick, or -1
   std::optional<double> left_ground_t_s_;  // when the last contact ended
   bool start_flying_;
   bool warned_calibration_ = false;  // the estimator calibrated while the vehicle moved

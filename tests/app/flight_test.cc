@@ -739,5 +739,26 @@ TEST(FlightLog, TheRmsRollAndPitchErrorsFollowFromTheLoggedSetPoints) {
   EXPECT_TRUE(std::isnan(log.at(0, "sp_thrust_N")));
 }
 
+// Contact with an obstacle is a collision, not a touchdown (and no landing for the metrics).
+TEST(FlightCollision, FlyingIntoABoxIsACollisionWithTheBox) {
+  TempDir dir;
+  const Flight f = fly(dir, "box",
+                       "name: box\nvehicle: iris\nduration_s: 12\n"
+                       "world: {obstacles: [{box_m: [1, 4, 6], position_m: [4, 0, 3], yaw_deg: 0}]}\n"
+                       "timeline:\n  - {at_s: 0, arm: true}\n  - {at_s: 0.5, takeoff: {altitude_m: 2}}\n"
+                       "  - {at_s: 4, goto: {position_m: [8, 0, 2], speed_mps: 2}}\n");
+  const std::vector<Event> events = f.events();
+  const std::vector<Event> collisions = eventsOf(events, "collision");
+  ASSERT_GE(collisions.size(), 1u);
+  EXPECT_TRUE(contains(collisions[0].detail, "with obstacle 0 (box at 4 0 3) at ")) << collisions[0].detail;
+  // The box's face is at x = 3.5; the iris reaches it after its half width 0.235 m.
+  const Csv log = f.log();
+  size_t row = 0;
+  while (row + 1 < log.rows.size() && log.at(row + 1, "t_s") <= collisions[0].t_s + 1e-9) ++row;
+  EXPECT_NEAR(log.at(row, "pos_x_m"), 3.5 - 0.235, 0.1);
+  for (const Event& t : eventsOf(events, "touchdown")) EXPECT_LT(t.t_s, collisions[0].t_s);  // only its landing, if any
+  EXPECT_EQ(f.summary["world"]["obstacles"][0]["position_m"], nlohmann::json::array({4, 0, 3}));
+}
+
 }  // namespace
 }  // namespace quadsim
