@@ -11,7 +11,7 @@
 
 namespace quadsim {
 
-/// Pilot stick mapping of the Diponegoro pilot-in-the-loop rig (seed document 001):
+/// Pilot stick mapping of the published Diponegoro pilot-in-the-loop rig (vehicles/dipo_quad):
 /// +-65 deg of roll, pitch or yaw stick commands +-20 deg of attitude; the throttle stick
 /// (0..65 deg) commands an altitude, linear through 27 deg -> 2 m (the rig's hover point).
 constexpr double kStickFullScaleDeg = 65.0;

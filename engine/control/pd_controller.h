@@ -1,5 +1,5 @@
-// The decentralized PD controller of the Diponegoro xPC real-time simulator (seed document
-// 002, shared reference/vehicles.md "dipo_quad"): independent PD loops on vertical rate,
+// The decentralized PD controller of the published Diponegoro xPC real-time quadrotor
+// simulator (the dipo_quad vehicle file cites it): independent PD loops on vertical rate,
 // roll, pitch and yaw produce U1 = sum of thrusts [N] and U2..U4 = body torques [N m],
 // which the Mixer turns into throttles (DESIGN.md §4 Controllers, `pd`).
 #pragma once

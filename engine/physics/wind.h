@@ -1,6 +1,7 @@
 // Wind at the vehicle (DESIGN.md §4): constant mean + step/ramped gusts + Dryden
-// turbulence, world ENU. Evaluated once per physics tick, before the force phase; the
-// Vehicle's body drag then acts on the velocity relative to this air velocity.
+// turbulence, world ENU. The Simulation evaluates it at 100 Hz (every tick when the physics
+// runs slower) before the force phase and holds it in between; the Vehicle's body drag then
+// acts on the velocity relative to this air velocity.
 #pragma once
 
 #include <Eigen/Core>
