@@ -10,6 +10,8 @@
 #include <sstream>
 #include <vector>
 
+#include "engine/config/config_node.h"
+#include "engine/config/input_file.h"
 #include "engine/core/errors.h"
 #include "engine/core/euler.h"
 #include "realtime/flightgear_output.h"
@@ -34,7 +36,17 @@ struct LogTable {
     if (i < 0) throw InputError(path, 1, name, "log.csv has no such column");
     return static_cast<size_t>(i);
   }
-  double number(size_t row, size_t col) const { return std::stod(rows[row].at(col)); }
+  double number(size_t row, size_t col) const {
+    const std::string& cell = rows[row].at(col);
+    try {
+      size_t used = 0;
+      const double v = std::stod(cell, &used);
+      if (used == cell.size()) return v;
+    } catch (const std::exception&) {
+    }
+    // Row r of the table is line r + 2 of the file (the header is line 1, no blank lines).
+    throw InputError(path, static_cast<int>(row + 2), header.at(col), "not a number: \"" + cell + "\"");
+  }
 };
 
 std::vector<std::string> splitCsv(const std::string& line) {
@@ -46,6 +58,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
 }
 
 LogTable readLog(const std::string& path) {
+  checkInputFile(path, kMaxLogFileBytes, "log");
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot read the log");
   LogTable t;
@@ -65,12 +78,30 @@ LogTable readLog(const std::string& path) {
 
 nlohmann::json summaryBeside(const std::string& log_path) {
   const fs::path p = fs::path(log_path).parent_path() / "summary.json";
-  std::ifstream in(p);
-  if (!in) return nullptr;
+  std::error_code ec;
+  if (!fs::exists(p, ec)) return nullptr;
+  const std::string text = readInputFile(p.string(), kMaxYamlFileBytes, "summary.json");
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception&) {
     throw InputError(p.string(), 0, "", "not valid JSON");
+  }
+}
+
+// A value of summary.json of the expected type; else an InputError naming the file and key.
+template <typename T>
+T summaryValue(const nlohmann::json& summary, const std::string& log_path, const std::string& key,
+               const char* expected) {
+  const fs::path p = fs::path(log_path).parent_path() / "summary.json";
+  try {
+    const nlohmann::json* v = &summary;
+    for (size_t start = 0, dot = 0; dot != std::string::npos; start = dot + 1) {
+      dot = key.find('.', start);
+      v = &v->at(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    }
+    return v->get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(p.string(), 0, key, std::string("expected ") + expected + " (is this a quadsim summary.json?)");
   }
 }
 
@@ -86,8 +117,9 @@ ReplayReport replayLog(const ReplayOptions& o) {
     if (s.is_null() || !s.contains("home"))
       throw InputError(o.log_path, 0, "home",
                        "no summary.json with a home beside the log: give --home LAT,LON,ALT");
-    home = GeodeticPoint{s["home"]["lat_deg"].get<double>(), s["home"]["lon_deg"].get<double>(),
-                         s["home"]["alt_m"].get<double>()};
+    home = GeodeticPoint{summaryValue<double>(s, o.log_path, "home.lat_deg", "a number"),
+                         summaryValue<double>(s, o.log_path, "home.lon_deg", "a number"),
+                         summaryValue<double>(s, o.log_path, "home.alt_m", "a number")};
   }
   const size_t t = log.need("t_s");
   const size_t px = log.need("pos_x_m"), vx = log.need("vel_x_mps"), roll = log.need("roll_deg");
@@ -152,26 +184,24 @@ std::string sticksScenarioFromLog(const std::string& log_path, const std::string
   if (scenario_path.empty()) {
     if (summary.is_null() || !summary.contains("scenario_file"))
       throw InputError(log_path, 0, "scenario", "no summary.json beside the log: give --scenario FILE");
-    scenario_path = summary["scenario_file"].get<std::string>();
+    scenario_path = summaryValue<std::string>(summary, log_path, "scenario_file", "a file name");
   }
   const size_t t = log.need("t_s");
   const size_t thr = log.need("stick_throttle_deg"), rol = log.need("stick_roll_deg");
   const size_t pit = log.need("stick_pitch_deg"), yaw = log.need("stick_yaw_deg");
 
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(scenario_path);
-  } catch (const YAML::Exception& e) {
-    throw InputError(scenario_path, 0, "", std::string("cannot read the scenario: ") + e.what());
-  }
+  // Read as every scenario is (a regular file, size limit, syntax errors with their line).
+  YAML::Node root = ConfigNode::loadFile(scenario_path).yaml();
+  if (!root.IsMap()) throw InputError(scenario_path, 1, "", "expected a scenario (a map)");
   // The vehicle by absolute path, so the new file may live anywhere.
   if (summary.is_object() && summary.contains("vehicle_file"))
-    root["vehicle"] = fs::absolute(summary["vehicle_file"].get<std::string>()).string();
+    root["vehicle"] =
+        fs::absolute(summaryValue<std::string>(summary, log_path, "vehicle_file", "a file name")).string();
   if (summary.is_object() && summary.contains("seed") && scenario_arg.empty())
-    root["seed"] = summary["seed"].get<uint64_t>();
-  if (root["name"]) root["name"] = root["name"].as<std::string>() + "_sticks_replay";
+    root["seed"] = summaryValue<uint64_t>(summary, log_path, "seed", "a non-negative integer");
+  if (root["name"] && root["name"].IsScalar()) root["name"] = root["name"].Scalar() + "_sticks_replay";
   YAML::Node timeline(YAML::NodeType::Sequence);
-  if (root["timeline"])
+  if (root["timeline"] && root["timeline"].IsSequence())
     for (const YAML::Node& e : root["timeline"])
       if (!e["sticks"]) timeline.push_back(e);
   // One entry per change, the values as log.csv wrote them (quantised, so exact).

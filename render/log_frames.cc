@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "engine/config/input_file.h"
 #include "engine/core/errors.h"
 #include "engine/core/euler.h"
 #include "render/png_writer.h"
@@ -27,6 +28,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
 }  // namespace
 
 LoggedFlight readLoggedFlight(const std::string& log_path, const VehicleConfig& vehicle) {
+  checkInputFile(log_path, kMaxLogFileBytes, "log");
   std::ifstream in(log_path);
   if (!in) throw InputError(log_path, 0, "", "cannot open the log");
   std::string line;

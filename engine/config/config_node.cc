@@ -1,9 +1,9 @@
 #include "engine/config/config_node.h"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include "engine/config/input_file.h"
 #include "engine/core/errors.h"
 
 namespace quadsim {
@@ -45,11 +45,7 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(key_path)) {}
 
 ConfigNode ConfigNode::loadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path);
+  return parse(readInputFile(path, kMaxYamlFileBytes, "YAML file"), path);
 }
 
 ConfigNode ConfigNode::parse(const std::string& text, const std::string& file) {

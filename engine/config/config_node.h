@@ -17,7 +17,8 @@ namespace quadsim {
 /// type and throws InputError naming file, line and key path; numbers must be finite.
 class ConfigNode {
  public:
-  /// Parses a file; a YAML syntax error is an InputError with the line.
+  /// Parses a file (a regular file of at most kMaxYamlFileBytes, input_file.h); a YAML
+  /// syntax error is an InputError with the line.
   static ConfigNode loadFile(const std::string& path);
   /// Parses text; `file` is the name used in messages.
   static ConfigNode parse(const std::string& text, const std::string& file);

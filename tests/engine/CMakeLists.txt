@@ -1,6 +1,7 @@
 quadsim_add_test_suite(engine_tests
   estimator_test.cc
   config_node_test.cc
+  input_file_test.cc
   controller_test.cc
   mixer_test.cc
   rotor_test.cc
