@@ -17,20 +17,27 @@ int markLine(const YAML::Node& node) {
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
+// Deepest nesting a --set value may have (the scenario format nests four levels).
+constexpr int kMaxSetDepth = 32;
+
 // A copy of `node` whose parts carry no source mark: values set with --set must not
-// claim a line of the scenario file.
-YAML::Node unmarkedCopy(const YAML::Node& node) {
+// claim a line of the scenario file. An alias to an enclosing node (`&a [*a]`) makes the
+// value a cycle: the depth bound refuses it instead of recursing until the stack overflows.
+YAML::Node unmarkedCopy(const YAML::Node& node, const std::string& path, int depth = 0) {
+  if (depth > kMaxSetDepth)
+    throw InputError("--set", 0, path,
+                     "value nests deeper than " + std::to_string(kMaxSetDepth) + " levels (an alias to itself?)");
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
       return YAML::Node(node.Scalar());
     case YAML::NodeType::Sequence: {
       YAML::Node out(YAML::NodeType::Sequence);
-      for (const auto& item : node) out.push_back(unmarkedCopy(item));
+      for (const auto& item : node) out.push_back(unmarkedCopy(item, path, depth + 1));
       return out;
     }
     case YAML::NodeType::Map: {
       YAML::Node out(YAML::NodeType::Map);
-      for (const auto& kv : node) out[kv.first.Scalar()] = unmarkedCopy(kv.second);
+      for (const auto& kv : node) out[kv.first.Scalar()] = unmarkedCopy(kv.second, path, depth + 1);
       return out;
     }
     default:
@@ -43,6 +50,14 @@ YAML::Node unmarkedCopy(const YAML::Node& node) {
 ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
                        std::string key_path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(key_path)) {}
+
+ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
+  node_.reset(other.node_);
+  file_ = other.file_;
+  path_ = other.path_;
+  fallback_line_ = other.fallback_line_;
+  return *this;
+}
 
 ConfigNode ConfigNode::loadFile(const std::string& path) {
   return parse(readInputFile(path, kMaxYamlFileBytes, "YAML file"), path);
@@ -84,7 +99,10 @@ void ConfigNode::fail(const std::string& problem) const {
 
 ConfigNode ConfigNode::child(std::string_view key, const YAML::Node& node,
                              int parent_line) const {
-  ConfigNode out(node, file_, path_.empty() ? std::string(key) : path_ + "." + std::string(key));
+  // An absent key is a node of its own, undefined but valid: yaml-cpp's stand-in for a
+  // missing key throws InvalidNode from every accessor but IsDefined.
+  ConfigNode out(node.IsDefined() ? node : YAML::Node(YAML::NodeType::Undefined), file_,
+                 path_.empty() ? std::string(key) : path_ + "." + std::string(key));
   // An absent key is reported at its parent's line; a present node without a mark of its
   // own was set on the command line and has no line.
   out.fallback_line_ = node.IsDefined() ? 0 : parent_line;
@@ -97,6 +115,7 @@ void ConfigNode::expectMap(std::initializer_list<std::string_view> allowed) cons
 
 void ConfigNode::expectMap(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) fail("expected a map, got " + describe());
+  std::vector<std::pair<std::string, int>> seen;  // keys so far and their lines
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
     bool known = false;
@@ -107,19 +126,33 @@ void ConfigNode::expectMap(const std::vector<std::string>& allowed) const {
       ConfigNode bad = child(key, kv.first, line());
       bad.fail("unknown key (allowed: " + list + ")");
     }
+    // YAML forbids a key twice in one map; yaml-cpp keeps both and reads the first. Every
+    // key before the second one is allowed and distinct, so this scan is short.
+    for (const auto& [other, other_line] : seen) {
+      if (other != key) continue;
+      const std::string first = other_line > 0 ? "first on line " + std::to_string(other_line) : "first";
+      child(key, kv.first, line()).fail("given twice (" + first + ")");
+    }
+    seen.emplace_back(key, markLine(kv.first));
   }
+}
+
+YAML::Node ConfigNode::lookup(std::string_view key) const {
+  // By the keys' text: yaml-cpp's operator[] does the same, but builds a stringstream for
+  // every key it does not find (most lookups: has() asks for each optional key).
+  for (auto it = node_.begin(); it != node_.end(); ++it)
+    if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
+  return YAML::Node(YAML::NodeType::Undefined);
 }
 
 bool ConfigNode::has(std::string_view key) const {
   if (!node_.IsMap()) return false;
-  const YAML::Node& n = node_;
-  return n[std::string(key)].IsDefined();
+  return lookup(key).IsDefined();
 }
 
 ConfigNode ConfigNode::get(std::string_view key) const {
   if (!node_.IsMap()) fail("expected a map, got " + describe());
-  const YAML::Node& n = node_;
-  return child(key, n[std::string(key)], line());
+  return child(key, lookup(key), line());
 }
 
 ConfigNode ConfigNode::require(std::string_view key) const {
@@ -248,7 +281,7 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
   const std::string path = assignment.substr(0, eq);
   YAML::Node value;
   try {
-    value = unmarkedCopy(YAML::Load(assignment.substr(eq + 1)));
+    value = unmarkedCopy(YAML::Load(assignment.substr(eq + 1)), path);
   } catch (const YAML::Exception& e) {
     throw InputError("--set", 0, path, "value is not valid YAML: " + e.msg);
   }

@@ -24,6 +24,11 @@ class ConfigNode {
   static ConfigNode parse(const std::string& text, const std::string& file);
   /// Wraps an already-parsed node (e.g. one edited by --set).
   ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string key_path);
+  /// Copies refer to the same node. Assignment makes this refer to the other's node; it
+  /// never writes into the tree (yaml-cpp's Node::operator= copies the value into the node
+  /// it refers to, which would overwrite the file's content).
+  ConfigNode(const ConfigNode&) = default;
+  ConfigNode& operator=(const ConfigNode& other);
 
   const std::string& file() const { return *file_; }
   const std::string& keyPath() const { return path_; }
@@ -71,6 +76,8 @@ class ConfigNode {
 
  private:
   ConfigNode child(std::string_view key, const YAML::Node& node, int parent_line) const;
+  // The value of `key` in this map, or an undefined node.
+  YAML::Node lookup(std::string_view key) const;
   std::string describe() const;
 
   YAML::Node node_;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "engine/core/errors.h"
@@ -180,6 +181,41 @@ TEST(ConfigNodeSequences, SizeIndexAndKeyPaths) {
             "cfg/x.yaml:4: not_list: expected a list, got \"3\"");
 }
 
+TEST(ConfigNodeMaps, AnAbsentKeyIsANodeThatCanBeAskedAnything) {
+  // yaml-cpp's stand-in for a missing key threw InvalidNode ("invalid node; first invalid
+  // key") from every accessor; an absent key is now an undefined node of its own.
+  const ConfigNode root = parse("controller: {type: external}\n");
+  const ConfigNode link = root.get("controller").get("link");
+  EXPECT_TRUE(link.isNull());
+  EXPECT_FALSE(link.has("rate_hz"));
+  EXPECT_FALSE(link.isMap());
+  EXPECT_EQ(inputError([&] { link.get("rate_hz"); }), "cfg/x.yaml:1: controller.link: expected a map, got nothing");
+  EXPECT_EQ(inputError([&] { link.asString(); }), "cfg/x.yaml:1: controller.link: expected a string, got nothing");
+}
+
+TEST(ConfigNodeMaps, AssignmentRebindsAndNeverWritesIntoTheFile) {
+  // yaml-cpp's Node::operator= copies the value into the node it refers to: assigning one
+  // ConfigNode to another must not overwrite the file's content.
+  const ConfigNode root = parse("a: 1\nb: 2\n");
+  ConfigNode n = root.get("a");
+  n = root.get("b");
+  EXPECT_EQ(n.asString(), "2");
+  EXPECT_EQ(n.keyPath(), "b");
+  EXPECT_EQ(n.line(), 2);
+  EXPECT_EQ(root.get("a").asString(), "1");
+  std::optional<ConfigNode> kept = root.get("a");
+  kept = root.get("b");
+  EXPECT_EQ(root.get("a").asString(), "1");
+}
+
+TEST(ConfigNodeMaps, AKeyGivenTwiceIsRefusedAtTheSecond) {
+  // YAML forbids it; yaml-cpp would silently read the first.
+  EXPECT_EQ(inputError([] { parse("a: 1\nb: 2\na: 3\n").expectMap({"a", "b"}); }),
+            "cfg/x.yaml:3: a: given twice (first on line 1)");
+  EXPECT_EQ(inputError([] { parse("x: {at_s: 1, at_s: 2}\n").get("x").expectMap({"at_s"}); }),
+            "cfg/x.yaml:1: x.at_s: given twice (first on line 1)");
+}
+
 // ---------------------------------------------------------------------------- files
 
 TEST(ConfigNodeFiles, YamlSyntaxErrorGivesTheLine) {
@@ -215,6 +251,13 @@ TEST(ConfigNodeFiles, ErrorCarriesItsParts) {
 }
 
 // ---------------------------------------------------------------------------- --set
+
+TEST(ConfigNodeOverride, AValueThatContainsItselfIsRefused) {
+  // `&a [*a]` is a list holding itself: copying it recursed until the stack overflowed.
+  YAML::Node root = YAML::Load("a: 1\n");
+  EXPECT_EQ(inputError([&] { applyOverride(root, "initial=&a [*a]"); }),
+            "--set: initial: value nests deeper than 32 levels (an alias to itself?)");
+}
 
 TEST(ConfigNodeOverride, SetsANestedScalar) {
   YAML::Node root = YAML::Load("a: {b: 1, c: 2}\n");
