@@ -17,6 +17,47 @@ int markLine(const YAML::Node& node) {
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
+std::string hexByte(unsigned char b) {
+  static const char* kDigits = "0123456789abcdef";
+  return std::string("0x") + kDigits[b >> 4] + kDigits[b & 15];
+}
+
+}  // namespace
+
+// No overlong forms, no surrogates, nothing above U+10FFFF.
+size_t firstInvalidUtf8(std::string_view s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xbf;  // allowed range of the second byte
+    if (b < 0x80) {
+      len = 1;
+    } else if (b >= 0xc2 && b <= 0xdf) {
+      len = 2;
+    } else if (b >= 0xe0 && b <= 0xef) {
+      len = 3;
+      if (b == 0xe0) lo = 0xa0;  // overlong
+      if (b == 0xed) hi = 0x9f;  // surrogates
+    } else if (b >= 0xf0 && b <= 0xf4) {
+      len = 4;
+      if (b == 0xf0) lo = 0x90;  // overlong
+      if (b == 0xf4) hi = 0x8f;  // above U+10FFFF
+    } else {
+      return i;
+    }
+    if (i + len > s.size()) return i;
+    for (size_t k = 1; k < len; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if (c < (k == 1 ? lo : 0x80) || c > (k == 1 ? hi : 0xbf)) return i;
+    }
+    i += len;
+  }
+  return std::string_view::npos;
+}
+
+namespace {
+
 // Deepest nesting a --set value may have (the scenario format nests four levels).
 constexpr int kMaxSetDepth = 32;
 
@@ -213,7 +254,28 @@ bool ConfigNode::asBool() const {
 
 std::string ConfigNode::asString() const {
   if (!node_.IsScalar()) fail("expected a string, got " + describe());
-  return node_.Scalar();
+  const std::string& s = node_.Scalar();
+  if (const size_t bad = firstInvalidUtf8(s); bad != std::string_view::npos)
+    fail("is not valid UTF-8 (byte " + hexByte(static_cast<unsigned char>(s[bad])) + " at offset " +
+         std::to_string(bad) + "): quadsim's files and outputs are UTF-8 text");
+  return s;
+}
+
+std::string ConfigNode::asFileName() const {
+  const std::string s = asString();
+  if (s.empty()) fail("must not be empty");
+  if (s == "." || s == "..") fail("\"" + s + "\" cannot be a file name");
+  if (s.size() > kMaxFileNameBytes)
+    fail("is " + std::to_string(s.size()) + " bytes long, more than the " + std::to_string(kMaxFileNameBytes) +
+         " a file name may have (it names the output folder)");
+  for (size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == '/') fail("\"" + s + "\" holds a '/': it must be a single file name (it names the output folder)");
+    if (c < 0x20 || c == 0x7f)
+      fail("holds the control character " + hexByte(c) + " at offset " + std::to_string(i) +
+           ": it must be a plain file name (it names the output folder)");
+  }
+  return s;
 }
 
 std::vector<double> ConfigNode::asDoubles() const {
@@ -272,6 +334,17 @@ double ConfigNode::inRange(double lo, double hi) const {
     fail(msg.str());
   }
   return v;
+}
+
+double ConfigNode::nonNegativeSeconds() const {
+  const double v = nonNegative();
+  if (v > kMaxTime_s) fail("must be at most 1e7 s (115 days), got " + node_.Scalar());
+  return v;
+}
+
+double ConfigNode::positiveSeconds() const {
+  positive();
+  return nonNegativeSeconds();
 }
 
 void applyOverride(YAML::Node& root, const std::string& assignment) {

@@ -13,6 +13,16 @@
 
 namespace quadsim {
 
+/// Longest time in seconds a file may give (durations, trigger times, fault schedules):
+/// 1e7 s, about 115 days. In ticks that stays far inside int64 at any physics rate.
+inline constexpr double kMaxTime_s = 1e7;
+
+/// Longest name of one file or folder (Linux's NAME_MAX).
+inline constexpr size_t kMaxFileNameBytes = 255;
+
+/// Offset of the first byte of `s` that is not well-formed UTF-8, or std::string::npos.
+size_t firstInvalidUtf8(std::string_view s);
+
 /// A node of a parsed YAML file that knows where it came from. Every accessor checks the
 /// type and throws InputError naming file, line and key path; numbers must be finite.
 class ConfigNode {
@@ -58,7 +68,11 @@ class ConfigNode {
   double asDouble() const;
   long long asInt() const;
   bool asBool() const;
+  /// A scalar as text; it must be valid UTF-8 (it may reach summary.json and events.csv).
   std::string asString() const;
+  /// A string that can name one file or folder (a scenario's output folder runs/<name>):
+  /// not empty, not "." or "..", at most kMaxFileNameBytes, no '/' and no control characters.
+  std::string asFileName() const;
   Eigen::Vector3d asVector3() const;
   std::vector<double> asDoubles() const;
 
@@ -73,6 +87,9 @@ class ConfigNode {
   double positive() const;
   double nonNegative() const;
   double inRange(double lo, double hi) const;
+  /// A time in seconds: >= 0 (nonNegativeSeconds) or > 0, and at most kMaxTime_s.
+  double nonNegativeSeconds() const;
+  double positiveSeconds() const;
 
  private:
   ConfigNode child(std::string_view key, const YAML::Node& node, int parent_line) const;

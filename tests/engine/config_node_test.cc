@@ -216,6 +216,54 @@ TEST(ConfigNodeMaps, AKeyGivenTwiceIsRefusedAtTheSecond) {
             "cfg/x.yaml:1: x.at_s: given twice (first on line 1)");
 }
 
+// ---------------------------------------------------------------------------- strings
+
+TEST(ConfigNodeStrings, TextMustBeUtf8) {
+  // What reaches summary.json must be UTF-8 (the JSON writer throws on anything else).
+  const ConfigNode root = parse("ok: \"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81\"\n"
+                                "latin1: \"caf\xe9\"\n"
+                                "overlong: \"\xc0\xaf\"\n"
+                                "surrogate: \"\xed\xa0\x80\"\n"
+                                "too_high: \"\xf4\x90\x80\x80\"\n"
+                                "cut: \"ab\xe2\x82\"\n");
+  EXPECT_EQ(root.get("ok").asString(), "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x9a\x81");
+  EXPECT_EQ(inputError([&] { root.get("latin1").asString(); }),
+            "cfg/x.yaml:2: latin1: is not valid UTF-8 (byte 0xe9 at offset 3): quadsim's files and outputs are UTF-8 "
+            "text");
+  for (const char* key : {"overlong", "surrogate", "too_high"})
+    EXPECT_NE(inputError([&] { root.get(key).asString(); }).find("is not valid UTF-8 (byte 0x"), std::string::npos)
+        << key;
+  EXPECT_NE(inputError([&] { root.get("cut").asString(); }).find("(byte 0xe2 at offset 2)"), std::string::npos);
+  EXPECT_EQ(firstInvalidUtf8("plain"), std::string::npos);
+  EXPECT_EQ(firstInvalidUtf8("\xe2\x82\xac\xff"), 3u);
+}
+
+TEST(ConfigNodeStrings, FileNamesAreOneNameOfAtMost255Bytes) {
+  const std::string longest(255, 'n');
+  const ConfigNode root = parse("ok: " + longest + "\nlong: " + longest + "x\nempty: \"\"\ndot: \"..\"\n" +
+                                "slash: a/b\ntab: \"a\\tb\"\n");
+  EXPECT_EQ(root.get("ok").asFileName(), longest);
+  EXPECT_EQ(inputError([&] { root.get("long").asFileName(); }),
+            "cfg/x.yaml:2: long: is 256 bytes long, more than the 255 a file name may have (it names the output "
+            "folder)");
+  EXPECT_EQ(inputError([&] { root.get("empty").asFileName(); }), "cfg/x.yaml:3: empty: must not be empty");
+  EXPECT_EQ(inputError([&] { root.get("dot").asFileName(); }), "cfg/x.yaml:4: dot: \"..\" cannot be a file name");
+  EXPECT_EQ(inputError([&] { root.get("slash").asFileName(); }),
+            "cfg/x.yaml:5: slash: \"a/b\" holds a '/': it must be a single file name (it names the output folder)");
+  EXPECT_EQ(inputError([&] { root.get("tab").asFileName(); }),
+            "cfg/x.yaml:6: tab: holds the control character 0x09 at offset 1: it must be a plain file name (it names "
+            "the output folder)");
+}
+
+TEST(ConfigNodeNumbers, SecondsAreBoundedBy1e7) {
+  const ConfigNode root = parse("a: 1e7\nb: 1.5e7\nc: 0\n");
+  EXPECT_DOUBLE_EQ(root.get("a").positiveSeconds(), 1e7);
+  EXPECT_EQ(inputError([&] { root.get("b").nonNegativeSeconds(); }),
+            "cfg/x.yaml:2: b: must be at most 1e7 s (115 days), got 1.5e7");
+  EXPECT_DOUBLE_EQ(root.get("c").nonNegativeSeconds(), 0);
+  EXPECT_EQ(inputError([&] { root.get("c").positiveSeconds(); }), "cfg/x.yaml:3: c: must be positive, got 0");
+}
+
 // ---------------------------------------------------------------------------- files
 
 TEST(ConfigNodeFiles, YamlSyntaxErrorGivesTheLine) {
