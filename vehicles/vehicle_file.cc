@@ -124,68 +124,45 @@ CollisionConfig readCollision(const ConfigNode& n) {
   return c;
 }
 
-}  // namespace
-
-VehicleFile parseVehicleFile(const ConfigNode& root) {
-  root.expectMap({"name", "source", "mass_kg", "inertia_kgm2", "collision", "drag_linear_Nspm",
-                  "drag_quadratic_Nspm2", "crash", "motor", "rotors", "model", "sensors"});
-  VehicleFile out;
-  VehicleConfig& v = out.vehicle;
-  v.file = root.file();
-  v.name = root.require("name").asString();
-  if (v.name.empty()) root.require("name").fail("must not be empty");
-  v.source = root.require("source").asString();
-  v.mass_kg = root.require("mass_kg").positive();
-  v.inertia_kgm2 = readInertia(root.require("inertia_kgm2"));
-  v.collision = readCollision(root.require("collision"));
-  if (root.has("drag_linear_Nspm"))
-    v.drag_linear_Nspm = readNonNegativeVector(root.get("drag_linear_Nspm"));
-  if (root.has("drag_quadratic_Nspm2"))
-    v.drag_quadratic_Nspm2 = readNonNegativeVector(root.get("drag_quadratic_Nspm2"));
-  if (root.has("crash")) {
-    const ConfigNode c = root.get("crash");
-    c.expectMap({"impact_speed_mps", "tilt_deg"});
-    if (c.has("impact_speed_mps")) v.crash.impact_speed_mps = c.get("impact_speed_mps").positive();
-    if (c.has("tilt_deg")) {
-      v.crash.tilt_deg = c.get("tilt_deg").inRange(0, 180);
-      if (v.crash.tilt_deg == 0) c.get("tilt_deg").fail("must be positive");
-    }
+CrashConfig readCrash(const ConfigNode& c, CrashConfig crash) {
+  c.expectMap({"impact_speed_mps", "tilt_deg"});
+  if (c.has("impact_speed_mps")) crash.impact_speed_mps = c.get("impact_speed_mps").positive();
+  if (c.has("tilt_deg")) {
+    crash.tilt_deg = c.get("tilt_deg").inRange(0, 180);
+    if (crash.tilt_deg == 0) c.get("tilt_deg").fail("must be positive");
   }
-  if (root.has("model")) {
-    const ConfigNode m = root.get("model");
-    m.expectMap({"file", "scale", "rotation_deg"});
-    const ConfigNode file = m.require("file");
-    v.model.file = file.asString();
-    if (m.has("scale")) v.model.scale = m.get("scale").positive();
-    if (m.has("rotation_deg")) v.model.rotation_deg = m.get("rotation_deg").asVector3();
-    // A bare name is looked up in <data>/assets/; a path resolves against this file's folder.
-    fs::path p(v.model.file);
-    if (v.model.file.find('/') == std::string::npos) {
-      p = fs::path(dataDir()) / "assets" / p;
-    } else if (p.is_relative()) {
-      p = fs::path(root.file()).parent_path() / p;
-    }
-    if (!fs::is_regular_file(p)) file.fail("no model file " + p.string());
-    v.model.path = p.string();
+  return crash;
+}
+
+// model: {file, scale, rotation_deg}: a bare file name is looked up in <data>/assets/, a
+// path resolves against the vehicle file's folder.
+ModelConfig readModel(const ConfigNode& m, const std::string& vehicle_file) {
+  m.expectMap({"file", "scale", "rotation_deg"});
+  ModelConfig model;
+  const ConfigNode file = m.require("file");
+  model.file = file.asString();
+  if (m.has("scale")) model.scale = m.get("scale").positive();
+  if (m.has("rotation_deg")) model.rotation_deg = m.get("rotation_deg").asVector3();
+  fs::path p(model.file);
+  if (model.file.find('/') == std::string::npos) {
+    p = fs::path(dataDir()) / "assets" / p;
+  } else if (p.is_relative()) {
+    p = fs::path(vehicle_file).parent_path() / p;
   }
+  if (!fs::is_regular_file(p)) file.fail("no model file " + p.string());
+  model.path = p.string();
+  return model;
+}
 
-  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &out.sensors);
-
-  MotorConfig defaults;
-  MotorKeysSet defaults_set;
-  if (root.has("motor")) {
-    const ConfigNode m = root.get("motor");
-    m.expectMap(kMotorKeys);
-    readMotorKeys(m, &defaults, &defaults_set);
-  }
-
-  const ConfigNode rotors = root.require("rotors");
+// rotors: channel 0..N-1, each the motor: defaults with its own keys on top.
+std::vector<RotorConfig> readRotors(const ConfigNode& rotors, const MotorConfig& defaults,
+                                    const MotorKeysSet& defaults_set) {
   if (rotors.size() == 0) rotors.fail("at least one rotor is needed");
   if (rotors.size() > static_cast<size_t>(kMaxRotors))
-    rotors.fail(std::to_string(rotors.size()) + " rotors, at most " +
-                std::to_string(kMaxRotors));
+    rotors.fail(std::to_string(rotors.size()) + " rotors, at most " + std::to_string(kMaxRotors));
   std::vector<std::string> rotor_keys = {"position_m", "spin", "axis_body"};
   rotor_keys.insert(rotor_keys.end(), kMotorKeys.begin(), kMotorKeys.end());
+  std::vector<RotorConfig> out;
   for (size_t i = 0; i < rotors.size(); ++i) {
     const ConfigNode r = rotors[i];
     r.expectMap(rotor_keys);
@@ -210,8 +187,41 @@ VehicleFile parseVehicleFile(const ConfigNode& root) {
     MotorKeysSet set = defaults_set;
     readMotorKeys(r, &rc.motor, &set);
     checkMotor(r, &rc.motor, set);
-    v.rotors.push_back(rc);
+    out.push_back(rc);
   }
+  return out;
+}
+
+}  // namespace
+
+VehicleFile parseVehicleFile(const ConfigNode& root) {
+  root.expectMap({"name", "source", "mass_kg", "inertia_kgm2", "collision", "drag_linear_Nspm",
+                  "drag_quadratic_Nspm2", "crash", "motor", "rotors", "model", "sensors"});
+  VehicleFile out;
+  VehicleConfig& v = out.vehicle;
+  v.file = root.file();
+  v.name = root.require("name").asString();
+  if (v.name.empty()) root.require("name").fail("must not be empty");
+  v.source = root.require("source").asString();
+  v.mass_kg = root.require("mass_kg").positive();
+  v.inertia_kgm2 = readInertia(root.require("inertia_kgm2"));
+  v.collision = readCollision(root.require("collision"));
+  if (root.has("drag_linear_Nspm"))
+    v.drag_linear_Nspm = readNonNegativeVector(root.get("drag_linear_Nspm"));
+  if (root.has("drag_quadratic_Nspm2"))
+    v.drag_quadratic_Nspm2 = readNonNegativeVector(root.get("drag_quadratic_Nspm2"));
+  if (root.has("crash")) v.crash = readCrash(root.get("crash"), v.crash);
+  if (root.has("model")) v.model = readModel(root.get("model"), root.file());
+  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &out.sensors);
+
+  MotorConfig defaults;
+  MotorKeysSet defaults_set;
+  if (root.has("motor")) {
+    const ConfigNode m = root.get("motor");
+    m.expectMap(kMotorKeys);
+    readMotorKeys(m, &defaults, &defaults_set);
+  }
+  v.rotors = readRotors(root.require("rotors"), defaults, defaults_set);
   return out;
 }
 
