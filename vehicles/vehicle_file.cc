@@ -200,8 +200,8 @@ VehicleFile parseVehicleFile(const ConfigNode& root) {
   VehicleFile out;
   VehicleConfig& v = out.vehicle;
   v.file = root.file();
-  v.name = root.require("name").asString();
-  if (v.name.empty()) root.require("name").fail("must not be empty");
+  // Scenarios name a vehicle by its file vehicles/<name>.yaml: it must be one file name.
+  v.name = root.require("name").asFileName();
   v.source = root.require("source").asString();
   v.mass_kg = root.require("mass_kg").positive();
   v.inertia_kgm2 = readInertia(root.require("inertia_kgm2"));
@@ -212,7 +212,7 @@ VehicleFile parseVehicleFile(const ConfigNode& root) {
     v.drag_quadratic_Nspm2 = readNonNegativeVector(root.get("drag_quadratic_Nspm2"));
   if (root.has("crash")) v.crash = readCrash(root.get("crash"), v.crash);
   if (root.has("model")) v.model = readModel(root.get("model"), root.file());
-  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &out.sensors);
+  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &out.sensors, &out.sensor_origins);
 
   MotorConfig defaults;
   MotorKeysSet defaults_set;

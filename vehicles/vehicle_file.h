@@ -8,6 +8,7 @@
 #include "engine/config/config_node.h"
 #include "engine/physics/vehicle_config.h"
 #include "engine/sensors/sensors.h"
+#include "vehicles/sensor_overrides.h"
 
 namespace quadsim {
 
@@ -16,6 +17,7 @@ namespace quadsim {
 struct VehicleFile {
   VehicleConfig vehicle;
   SensorsConfig sensors;
+  SensorOrigins sensor_origins;  // where the file set sensor rates (checked by a scenario)
 };
 
 /// Parses and validates a vehicle file.

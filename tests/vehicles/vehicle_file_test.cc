@@ -297,6 +297,41 @@ TEST(VehicleBadInput, EmptyName) {
             "vehicles/x.yaml:1: name: must not be empty");
 }
 
+TEST(VehicleBadInput, NameMustBeAFileName) {
+  // Scenarios name a vehicle by its file vehicles/<name>.yaml, and its name reaches
+  // summary.json: one file name, UTF-8.
+  EXPECT_EQ(vehicleError(vehicleText({{1, "name: " + std::string(256, 'v')}})),
+            "vehicles/x.yaml:1: name: is 256 bytes long, more than the 255 a file name may have (it names the "
+            "output folder)");
+  EXPECT_EQ(vehicleError(vehicleText({{1, "name: quads/x"}})),
+            "vehicles/x.yaml:1: name: \"quads/x\" holds a '/': it must be a single file name (it names the output "
+            "folder)");
+  EXPECT_EQ(vehicleError(vehicleText({{1, "name: \"quad\xff\""}})),
+            "vehicles/x.yaml:1: name: is not valid UTF-8 (byte 0xff at offset 4): quadsim's files and outputs are "
+            "UTF-8 text");
+}
+
+TEST(VehicleBadInput, GpsLatencyIsBounded) {
+  // The receiver keeps every tick of its latency: 1e9 s would be a buffer of 1e12 entries.
+  EXPECT_EQ(vehicleError(vehicleText({}, {"sensors: {gps: {latency_s: 1e9}}"})),
+            "vehicles/x.yaml:23: sensors.gps.latency_s: must be at most 10 s (the receiver keeps every physics tick "
+            "of its latency), got 1e9");
+  EXPECT_NO_THROW(parseText(vehicleText({}, {"sensors: {gps: {latency_s: 10}}"})));
+}
+
+TEST(VehicleParse, SensorRatesRememberWhereTheyWereSet) {
+  // Only a scenario knows the physics rate: it checks these and names the vehicle's key.
+  const VehicleFile f = parseVehicleFile(ConfigNode::parse(
+      vehicleText({}, {"sensors:", "  imu: {rate_hz: 500}", "  gps: {latency_s: 0.1}"}), "vehicles/x.yaml"));
+  ASSERT_TRUE(f.sensor_origins.imu_rate.has_value());
+  EXPECT_EQ(f.sensor_origins.imu_rate->line(), 24);
+  EXPECT_EQ(f.sensor_origins.imu_rate->keyPath(), "sensors.imu.rate_hz");
+  ASSERT_TRUE(f.sensor_origins.gps_latency.has_value());
+  EXPECT_EQ(f.sensor_origins.gps_latency->keyPath(), "sensors.gps.latency_s");
+  EXPECT_FALSE(f.sensor_origins.baro_rate.has_value());
+  EXPECT_DOUBLE_EQ(f.sensors.imu.rate_hz, 500);
+}
+
 TEST(VehicleBadInput, InertiaNotPositiveDefinite) {
   EXPECT_EQ(vehicleError(vehicleText({{4, "inertia_kgm2: {xx: 0.03, yy: -0.03, zz: 0.05}"}})),
             "vehicles/x.yaml:4: inertia_kgm2: not positive definite (principal moments "
