@@ -162,6 +162,15 @@ void expectKeys(const ConfigNode& node, const std::string& target_key, const Key
 
 std::array<double, 3> toArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// A delay fault's delay_s: positive and at most kMaxFaultDelay_s.
+double delaySeconds(const ConfigNode& n) {
+  const double v = n.positive();
+  if (v > kMaxFaultDelay_s)
+    n.fail("must be at most " + formatNumber(kMaxFaultDelay_s) +
+           " s (a delay keeps every physics tick of its span in a buffer), got " + n.yaml().Scalar());
+  return v;
+}
+
 void parseMotor(const ConfigNode& node, const VehicleConfig& vehicle, const ConfigNode& kind_node,
                 FaultSpec* spec) {
   const ConfigNode ch = node.require("motor");
@@ -203,7 +212,7 @@ void parseMotor(const ConfigNode& node, const VehicleConfig& vehicle, const Conf
       spec->sigma = node.require("sigma").nonNegative();
       break;
     case MotorFaultKind::kIntermittent: {
-      spec->period_s = node.require("period_s").positive();
+      spec->period_s = node.require("period_s").positiveSeconds();
       const ConfigNode d = node.require("duty");
       spec->duty = d.asDouble();
       if (!(spec->duty > 0 && spec->duty <= 1)) d.fail("must be within (0, 1], got " + d.yaml().Scalar());
@@ -267,10 +276,10 @@ void parseSensor(const ConfigNode& node, const ConfigNode& kind_node, FaultSpec*
       break;
     case SensorFaultKind::kSpike:
       spec->magnitude = node.require("magnitude").asDouble();
-      spec->period_s = node.require("period_s").positive();
+      spec->period_s = node.require("period_s").positiveSeconds();
       break;
     case SensorFaultKind::kDelay:
-      spec->delay_s = node.require("delay_s").positive();
+      spec->delay_s = delaySeconds(node.require("delay_s"));
       break;
     case SensorFaultKind::kGlitch:
       spec->offset_m = toArray(node.require("offset_m").asVector3());
@@ -301,7 +310,7 @@ void parseLink(const ConfigNode& node, const ConfigNode& kind_node, FaultSpec* s
   if (!found) kind_node.fail("unknown link fault kind \"" + kind + "\" (expected " + join(names) + ")");
   spec->link_kind = found->kind;
   expectKeys(node, "link", found->params);
-  if (found->kind == LinkFaultKind::kDelay) spec->delay_s = node.require("delay_s").positive();
+  if (found->kind == LinkFaultKind::kDelay) spec->delay_s = delaySeconds(node.require("delay_s"));
   else spec->pct = node.require("pct").inRange(0, 100);
 }
 
@@ -433,10 +442,10 @@ FaultSpec parseFault(const ConfigNode& node, const VehicleConfig& vehicle) {
     if (!validId(spec.id)) id.fail("expected letters, digits, _ or -, got \"" + spec.id + "\"");
     if (spec.id == "all") id.fail("\"all\" is reserved (clear: all clears every fault)");
   }
-  if (node.has("duration_s")) spec.duration_s = node.require("duration_s").positive();
+  if (node.has("duration_s")) spec.duration_s = node.require("duration_s").positiveSeconds();
   if (node.has("ramp_s")) {
     const ConfigNode r = node.require("ramp_s");
-    spec.ramp_s = r.nonNegative();
+    spec.ramp_s = r.nonNegativeSeconds();
     if (!spec.rampable() && spec.ramp_s > 0) r.fail("kind " + spec.kindName() + " has no magnitude to ramp");
   }
   return spec;

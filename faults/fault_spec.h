@@ -31,6 +31,11 @@
 
 namespace quadsim {
 
+/// Longest delay of a sensor or link delay fault: 10 s. A delay keeps every physics tick of
+/// its span in a buffer (faults/sensor_fault.h SampleDelayLine), so the limit bounds it: at
+/// the fastest physics rate (100 kHz) 1e6 slots.
+inline constexpr double kMaxFaultDelay_s = 10;
+
 enum class FaultTarget { kMotor, kSensor, kLink };
 
 enum class MotorFaultKind { kOff, kLoss, kStuck, kLimit, kLag, kNoise, kIntermittent, kPropDamage, kReversed };

@@ -176,5 +176,21 @@ TEST(FaultSpecErrors, BadValues) {
   EXPECT_EQ(err("{motor: x, kind: off}"), at(".motor", "expected an integer, got \"x\""));
 }
 
+TEST(FaultSpecErrors, WhatSizesABufferOrACountOfTicksIsBounded) {
+  // A delay keeps every tick of its span: 1e9 s aborted the ASan build and ended the release
+  // build with std::bad_alloc; 5e4 s took 3.1 GB. At most 10 s, for sensors and the link.
+  EXPECT_NO_THROW(faultFrom("{sensor: baro, kind: delay, delay_s: 10}"));
+  const std::string delay = "must be at most 10 s (a delay keeps every physics tick of its span in a buffer), got ";
+  EXPECT_EQ(err("{sensor: baro, kind: delay, delay_s: 1e9}"), at(".delay_s", delay + "1e9"));
+  EXPECT_EQ(err("{sensor: imu, kind: delay, delay_s: 5e4}"), at(".delay_s", delay + "5e4"));
+  EXPECT_EQ(err("{link: true, kind: delay, delay_s: 10.5}"), at(".delay_s", delay + "10.5"));
+  // Times become tick counts: beyond 1e7 s they would overflow them at fast physics rates.
+  const std::string time = "must be at most 1e7 s (115 days), got ";
+  EXPECT_EQ(err("{motor: 1, kind: off, duration_s: 1e300}"), at(".duration_s", time + "1e300"));
+  EXPECT_EQ(err("{motor: 1, kind: loss, effectiveness: 0.5, ramp_s: 2e7}"), at(".ramp_s", time + "2e7"));
+  EXPECT_EQ(err("{motor: 1, kind: intermittent, period_s: 1e8, duty: 0.5}"), at(".period_s", time + "1e8"));
+  EXPECT_EQ(err("{sensor: mag, kind: spike, magnitude: 1, period_s: 1e8}"), at(".period_s", time + "1e8"));
+}
+
 }  // namespace
 }  // namespace quadsim
