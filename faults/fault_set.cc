@@ -69,14 +69,18 @@ void FaultSet::reserveDelay(const FaultSpec& spec) {
 size_t FaultSet::declare(const FaultSpec& spec) {
   if (spec.target == FaultTarget::kMotor)
     QUADSIM_DEMAND(spec.channel >= 0 && static_cast<size_t>(spec.channel) < vehicle_.rotors.size());
+  // A taken name gets the first free suffix _2, _3, ...; names are never freed, so the
+  // search for a base resumes where its last one stopped: declaring N faults is O(N), where
+  // comparing each candidate with every entry was O(N^3) for N faults of one kind.
   const std::string base = spec.id.empty() ? autoName(spec) : spec.id;
   std::string name = base;
-  for (int n = 2;; ++n) {
-    bool taken = false;
-    for (const auto& e : entries_) taken = taken || e.name == name;
-    if (!taken) break;
-    name = base + "_" + std::to_string(n);
+  if (names_.count(name) > 0) {
+    int& n = next_suffix_.try_emplace(base, 2).first->second;
+    do {
+      name = base + "_" + std::to_string(n++);
+    } while (names_.count(name) > 0);
   }
+  names_.insert(name);
   Entry e(spec, name, NoiseSource(seed_, "fault." + name));
   entries_.push_back(std::move(e));
   reserveDelay(spec);

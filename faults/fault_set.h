@@ -13,6 +13,8 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "engine/core/geodetic.h"
@@ -156,6 +158,8 @@ class FaultSet : public MotorFaultHook, public SensorFaultHook {
   std::optional<LocalEnuFrame> gps_frame_;
 
   std::vector<Entry> entries_;
+  std::unordered_set<std::string> names_;             // of entries_, for unique names
+  std::unordered_map<std::string, int> next_suffix_;  // per base name: the next _N to try
   std::vector<size_t> order_;  // entries in activation order
   std::vector<FaultEvent> pending_;
   std::vector<FiredFault> fired_;

@@ -26,6 +26,25 @@ TEST(FaultSet, FlagNamesFromIdOrTargetAndKind) {
   EXPECT_EQ(set.flagValues(0), (std::vector<double>{0, 0, 0, 0, 0}));
 }
 
+TEST(FaultSet, ManyFaultsOfOneKindGetNumberedNames) {
+  // GIVEN 4000 faults of one kind (declaring them compared every candidate name with every
+  // entry: 41 s of start-up for 4000), and an id that takes one of the numbered names
+  FaultSet set(quadVehicle(), 1, kDt);
+  set.declare(faultFrom("{motor: 0, kind: off, id: m0_off_3}"));
+  for (int i = 0; i < 4000; ++i) set.declare(faultFrom("{motor: 0, kind: off}"));
+  // THEN they are numbered in order, skipping the taken one
+  const std::vector<std::string> names = set.flagNames();
+  ASSERT_EQ(names.size(), 4001u);
+  EXPECT_EQ(names[0], "fault_m0_off_3");
+  EXPECT_EQ(names[1], "fault_m0_off");
+  EXPECT_EQ(names[2], "fault_m0_off_2");
+  EXPECT_EQ(names[3], "fault_m0_off_4");
+  EXPECT_EQ(names[4000], "fault_m0_off_4001");
+  // AND an id declared later that equals a numbered name is numbered in its turn
+  set.declare(faultFrom("{motor: 1, kind: off, id: m0_off_2}"));
+  EXPECT_EQ(set.flagNames().back(), "fault_m0_off_2_2");
+}
+
 TEST(FaultSet, EventsForActivationRampExpiry) {
   // GIVEN loss 0.6 on motor 2 with a 2 s ramp and 5 s duration, switched on at t = 1 s.
   FaultSet set(quadVehicle(), 1, kDt);
