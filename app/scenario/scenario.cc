@@ -3,11 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "engine/config/config_node.h"
+#include "engine/control/cascaded_controller.h"
+#include "engine/control/pd_controller.h"
 #include "engine/core/errors.h"
 #include "engine/core/euler.h"
+#include "engine/core/format.h"
+#include "engine/estimation/estimator.h"
 #include "engine/sim/metrics.h"
 #include "hil/quadsim_hil.h"
 #include "vehicles/sensor_overrides.h"
@@ -17,65 +23,117 @@ namespace quadsim {
 namespace fs = std::filesystem;
 namespace {
 
-// Rate in Hz that must divide the physics rate exactly.
-int64_t divisorOf(const ConfigNode& n, double rate_hz, double physics_hz) {
+// Longest run, in physics ticks (115 days at 1 kHz).
+constexpr double kMaxTicks = 1e10;
+// Most fault entries one scenario may have: each is a column of log.csv and an entry the
+// fault set searches when one is switched on.
+constexpr size_t kMaxFaultEntries = 10000;
+// The runner samples the metrics, and updates the wind, at this rate, or every tick when
+// the physics rate is lower (app/runner.cc).
+constexpr double kMetricAndWindRate_hz = 100;
+
+const std::vector<std::string> kTopKeys = {"name", "description", "vehicle", "duration_s", "seed",
+                                           "world", "physics", "log", "initial", "controller",
+                                           "sensors", "timeline", "expect", "end_on_crash",
+                                           "outputs", "pilot"};
+
+const std::vector<std::string> kActions = {"motors", "arm",  "disarm", "takeoff",     "hold",    "goto",
+                                           "land",   "sticks", "fault", "clear_fault", "snapshot"};
+
+// Where the values that the cross-checks of validateScenario blame were written.
+struct Sources {
+  explicit Sources(const ConfigNode& r) : root(r), vehicle(r) {}
+  ConfigNode root;
+  ConfigNode vehicle;                        // the `vehicle:` key
+  std::optional<ConfigNode> physics_rate;    // physics.rate_hz, when given
+  std::optional<ConfigNode> estimator;       // controller.estimator, when given
+  SensorOrigins sensors;                     // the vehicle's sensors: block, then the scenario's
+  std::optional<ConfigNode> first_snapshot;  // the first snapshot action of the timeline
+};
+
+bool dividesPhysics(double rate_hz, double physics_hz) {
   const double ratio = physics_hz / rate_hz;
-  const auto k = static_cast<int64_t>(std::llround(ratio));
-  if (k < 1 || std::abs(ratio - static_cast<double>(k)) > 1e-9 * ratio) {
-    std::ostringstream msg;
-    msg << "rate " << rate_hz << " Hz must divide the physics rate " << physics_hz << " Hz";
-    n.fail(msg.str());
+  const double k = std::round(ratio);
+  return k >= 1 && std::abs(ratio - k) <= 1e-9 * ratio;
+}
+
+// A rate given at `n` that must divide the physics rate exactly. Given in another file than
+// the scenario (a vehicle's sensors:), the message says whose physics rate it is.
+void divisorOf(const ConfigNode& n, double rate_hz, double physics_hz, const std::string& scenario_file = "") {
+  if (dividesPhysics(rate_hz, physics_hz)) return;
+  std::ostringstream msg;
+  msg << "rate " << rate_hz << " Hz must divide the physics rate " << physics_hz << " Hz";
+  if (!scenario_file.empty() && scenario_file != n.file()) msg << " of " << scenario_file;
+  n.fail(msg.str());
+}
+
+// Fails at physics.rate_hz (given or not) with `problem`.
+[[noreturn]] void failPhysicsRate(const Sources& src, const std::string& problem) {
+  if (src.physics_rate) src.physics_rate->fail(problem);
+  throw InputError(src.root.file(), src.root.line(), "physics.rate_hz", problem);
+}
+
+// A component at rate_hz needs a whole number of physics ticks per period. The culprit is
+// the key that set the rate when a file did (rate_node), else the physics rate. `what`
+// names the component ("the IMU"), `key` its rate's key when it has one.
+void requireDivides(double rate_hz, const std::string& what, const std::string& key,
+                    const std::optional<ConfigNode>& rate_node, const Sources& src, double physics_hz) {
+  if (dividesPhysics(rate_hz, physics_hz)) return;
+  if (rate_node) divisorOf(*rate_node, rate_hz, physics_hz, src.root.file());
+  failPhysicsRate(src, formatNumber(physics_hz) + " Hz is not a multiple of the " + what + " rate " +
+                           formatNumber(rate_hz) + " Hz" + (key.empty() ? "" : " (" + key + ")") +
+                           ": every sensor, controller, wind and metric rate must divide the physics rate");
+}
+
+// ---------------------------------------------------------------------------- world
+
+void readTurbulence(const ConfigNode& t, TurbulenceConfig* tc) {
+  if (!t.isMap()) {
+    const std::string kind = t.asString();
+    if (kind == "none") {
+      tc->kind = TurbulenceKind::kNone;
+    } else if (kind == "light") {
+      tc->kind = TurbulenceKind::kLight;
+    } else if (kind == "moderate") {
+      tc->kind = TurbulenceKind::kModerate;
+    } else if (kind == "severe") {
+      tc->kind = TurbulenceKind::kSevere;
+    } else {
+      t.fail("expected none, light, moderate, severe or {sigma_mps: [u, v, w]}, got \"" + kind + "\"");
+    }
+    return;
   }
-  return k;
+  t.expectMap({"sigma_mps", "length_m"});
+  tc->kind = TurbulenceKind::kExplicit;
+  const ConfigNode sig = t.require("sigma_mps");
+  const Eigen::Vector3d sigma = sig.asVector3();
+  if ((sigma.array() < 0).any()) sig.fail("must not be negative");
+  tc->sigma_u_mps = sigma.x();
+  tc->sigma_v_mps = sigma.y();
+  tc->sigma_w_mps = sigma.z();
+  if (t.has("length_m")) {
+    const ConfigNode len = t.get("length_m");
+    const Eigen::Vector3d L = len.asVector3();
+    if (!(L.array() > 0).all()) len.fail("scale lengths must be positive");
+    tc->length_u_m = L.x();
+    tc->length_v_m = L.y();
+    tc->length_w_m = L.z();
+  }
 }
 
 void readWind(const ConfigNode& w, WindConfig* c) {
   w.expectMap({"mean_mps", "turbulence", "gusts"});
   c->mean_mps = w.getVector3("mean_mps", Eigen::Vector3d::Zero());
-  if (w.has("turbulence")) {
-    const ConfigNode t = w.get("turbulence");
-    TurbulenceConfig& tc = c->turbulence;
-    if (!t.isMap()) {
-      const std::string kind = t.asString();
-      if (kind == "none") {
-        tc.kind = TurbulenceKind::kNone;
-      } else if (kind == "light") {
-        tc.kind = TurbulenceKind::kLight;
-      } else if (kind == "moderate") {
-        tc.kind = TurbulenceKind::kModerate;
-      } else if (kind == "severe") {
-        tc.kind = TurbulenceKind::kSevere;
-      } else {
-        t.fail("expected none, light, moderate, severe or {sigma_mps: [u, v, w]}, got \"" + kind + "\"");
-      }
-    } else {
-      t.expectMap({"sigma_mps", "length_m"});
-      tc.kind = TurbulenceKind::kExplicit;
-      const ConfigNode sig = t.require("sigma_mps");
-      const Eigen::Vector3d sigma = sig.asVector3();
-      if ((sigma.array() < 0).any()) sig.fail("must not be negative");
-      tc.sigma_u_mps = sigma.x();
-      tc.sigma_v_mps = sigma.y();
-      tc.sigma_w_mps = sigma.z();
-      if (t.has("length_m")) {
-        const ConfigNode len = t.get("length_m");
-        const Eigen::Vector3d L = len.asVector3();
-        if (!(L.array() > 0).all()) len.fail("scale lengths must be positive");
-        tc.length_u_m = L.x();
-        tc.length_v_m = L.y();
-        tc.length_w_m = L.z();
-      }
-    }
-  }
+  if (w.has("turbulence")) readTurbulence(w.get("turbulence"), &c->turbulence);
   if (w.has("gusts")) {
     const ConfigNode gusts = w.get("gusts");
     for (size_t i = 0; i < gusts.size(); ++i) {
       const ConfigNode g = gusts[i];
       g.expectMap({"start_s", "duration_s", "ramp_s", "peak_mps"});
       GustConfig gc;
-      gc.start_s = g.require("start_s").nonNegative();
-      gc.duration_s = g.require("duration_s").positive();
-      gc.ramp_s = g.has("ramp_s") ? g.get("ramp_s").nonNegative() : 0.0;
+      gc.start_s = g.require("start_s").nonNegativeSeconds();
+      gc.duration_s = g.require("duration_s").positiveSeconds();
+      gc.ramp_s = g.has("ramp_s") ? g.get("ramp_s").nonNegativeSeconds() : 0.0;
       gc.peak_mps = g.require("peak_mps").asVector3();
       c->gusts.push_back(gc);
     }
@@ -120,6 +178,128 @@ void readWorld(const ConfigNode& w, ScenarioConfig* s) {
     if (h.has("lon_deg")) s->home.lon_deg = h.get("lon_deg").inRange(-180, 180);
     if (h.has("alt_m")) s->home.alt_m = h.get("alt_m").asDouble();
   }
+}
+
+// ---------------------------------------------------------------------------- top level
+
+void readNameAndVehicle(const ConfigNode& root, ScenarioConfig* s, Sources* src) {
+  s->file = root.file();
+  // The name is the default output folder runs/<name>: it must be one file name.
+  s->name = root.has("name") ? root.get("name").asFileName() : fs::path(root.file()).stem().string();
+  s->description = root.getString("description", "");
+
+  src->vehicle = root.require("vehicle");
+  s->vehicle_line = src->vehicle.line();
+  s->vehicle_file =
+      resolveVehicleFile(src->vehicle.asString(), fs::path(root.file()).parent_path().string(), src->vehicle);
+  VehicleFile vehicle_file = readVehicleFile(s->vehicle_file);
+  s->vehicle = std::move(vehicle_file.vehicle);
+  s->sensors = std::move(vehicle_file.sensors);
+  src->sensors = std::move(vehicle_file.sensor_origins);
+  if (root.has("sensors")) {
+    // The scenario's block on top of the vehicle's: a rate it sets is its own.
+    SensorOrigins mine;
+    readSensorOverrides(root.get("sensors"), &s->sensors, &mine);
+    SensorOrigins& all = src->sensors;
+    const std::pair<std::optional<ConfigNode>*, std::optional<ConfigNode>*> pairs[] = {
+        {&all.imu_rate, &mine.imu_rate}, {&all.baro_rate, &mine.baro_rate}, {&all.mag_rate, &mine.mag_rate},
+        {&all.gps_rate, &mine.gps_rate}, {&all.gps_latency, &mine.gps_latency}};
+    for (const auto& [theirs, own] : pairs)
+      if (*own) theirs->emplace(**own);
+  }
+}
+
+// duration_s, seed, physics and log: how long, and at which rates.
+void readTiming(const ConfigNode& root, ScenarioConfig* s, Sources* src) {
+  const ConfigNode duration = root.require("duration_s");
+  s->duration_s = duration.positiveSeconds();
+  if (root.has("seed")) {
+    const ConfigNode seed = root.get("seed");
+    const long long v = seed.asInt();
+    if (v < 0) seed.fail("must not be negative");
+    s->seed = static_cast<uint64_t>(v);
+  }
+  if (root.has("world")) readWorld(root.get("world"), s);
+  if (root.has("physics")) {
+    const ConfigNode p = root.get("physics");
+    p.expectMap({"rate_hz"});
+    if (p.has("rate_hz")) {
+      src->physics_rate = p.get("rate_hz");
+      s->world.rate_hz = src->physics_rate->inRange(10, 100000);
+    }
+  }
+  if (s->duration_s * s->world.rate_hz > kMaxTicks)
+    duration.fail("too long: " + formatNumber(s->duration_s) + " s at " + formatNumber(s->world.rate_hz) +
+                  " Hz is more than the 1e10 physics ticks a run may have");
+  if (root.has("log")) {
+    const ConfigNode l = root.get("log");
+    l.expectMap({"rate_hz"});
+    if (l.has("rate_hz")) {
+      s->log_rate_hz = l.get("rate_hz").positive();
+      divisorOf(l.get("rate_hz"), s->log_rate_hz, s->world.rate_hz);
+    }
+  }
+  if (!dividesPhysics(s->log_rate_hz, s->world.rate_hz))
+    s->log_rate_hz = s->world.rate_hz;  // the default 100 Hz does not fit: log every tick
+}
+
+ControllerType controllerType(const ConfigNode& type) {
+  const std::string t = type.isNull() ? "cascaded" : type.asString();
+  if (t == "open_loop") return ControllerType::kOpenLoop;
+  if (t == "cascaded") return ControllerType::kCascaded;
+  if (t == "pd") return ControllerType::kPd;
+  if (t == "external") return ControllerType::kExternal;
+  type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop, external)");
+}
+
+// controller: {type: external, link: {...}}: the HIL link, which must carry every IMU
+// sample between two exchanges.
+void readExternal(const ConfigNode& c, ScenarioConfig* s) {
+  const ConfigNode link = c.get("link");
+  if (!c.has("link"))
+    link.fail("missing (required by type external, which talks to its flight controller over it; "
+              "link: {} takes every default)");
+  s->link = parseLinkConfig(link);
+  const ConfigNode rate = link.has("rate_hz") ? link.get("rate_hz") : c;
+  divisorOf(rate, s->link.rate_hz, s->world.rate_hz);
+  // A framed state carries at most QSHL_MAX_IMU samples: every IMU sample between two
+  // exchanges must fit, or samples would be lost.
+  const double imu_hz = std::min(s->sensors.imu.rate_hz, s->world.rate_hz);
+  const double per_state = std::ceil(imu_hz / s->link.rate_hz - 1e-9);
+  if (s->link.protocol == LinkProtocol::kFramed && per_state > QSHL_MAX_IMU) {
+    std::ostringstream msg;
+    msg << "rate " << s->link.rate_hz << " Hz puts up to " << per_state << " IMU samples (sensors.imu.rate_hz "
+        << imu_hz << " Hz) in a framed state, which carries at most " << QSHL_MAX_IMU << ": use at least "
+        << imu_hz / QSHL_MAX_IMU << " Hz";
+    rate.fail(msg.str());
+  }
+}
+
+void readController(const ConfigNode& root, ScenarioConfig* s, Sources* src) {
+  s->controller = ControllerType::kCascaded;  // the default (DESIGN.md §4)
+  if (root.has("controller")) {
+    const ConfigNode c = root.get("controller");
+    c.expectMap({"type", "estimator", "link"});
+    s->controller_line = c.has("type") ? c.get("type").line() : c.line();
+    s->controller = controllerType(c.get("type"));
+    if (c.has("link") && s->controller != ControllerType::kExternal)
+      c.get("link").fail("only controller type external has a link");
+    if (s->controller == ControllerType::kExternal) readExternal(c, s);
+    if (c.has("estimator")) {
+      src->estimator = c.get("estimator");
+      const std::string e = src->estimator->asString();
+      if (e == "complementary") {
+        s->estimator = EstimatorType::kComplementary;
+      } else if (e == "truth") {
+        s->estimator = EstimatorType::kTruth;
+      } else {
+        src->estimator->fail("unknown estimator \"" + e + "\" (available: complementary, truth)");
+      }
+    }
+  }
+  if (s->controller == ControllerType::kOpenLoop && !src->estimator) s->estimator = EstimatorType::kNone;
+  s->simulate_sensors = s->controller != ControllerType::kOpenLoop || root.has("sensors") ||
+                        s->estimator == EstimatorType::kComplementary;
 }
 
 // Lowest z of the collision shape's bounding box for a pose (cylinders use their box).
@@ -173,6 +353,8 @@ void readInitial(const ConfigNode& root, ScenarioConfig* s) {
   }
 }
 
+// ---------------------------------------------------------------------------- timeline
+
 WhenTrigger readWhen(const ConfigNode& w) {
   w.expectMap({"altitude_above_m", "altitude_below_m", "speed_above_mps", "after_event"});
   WhenTrigger t;
@@ -193,6 +375,38 @@ void expectEmptyOr(const ConfigNode& n, std::initializer_list<std::string_view> 
   n.expectMap(allowed);
 }
 
+// A flight command for the commander (arm, takeoff, goto, ...).
+void readCommand(const ConfigNode& a, const std::string& action, Command* c) {
+  if (action == "arm" || action == "disarm") {
+    if (!a.asBool()) a.fail("expected true");
+    c->kind = action == "arm" ? Command::Kind::kArm : Command::Kind::kDisarm;
+  } else if (action == "takeoff") {
+    a.expectMap({"altitude_m"});
+    c->kind = Command::Kind::kTakeoff;
+    c->altitude_m = a.require("altitude_m").positive();
+  } else if (action == "hold") {
+    expectEmptyOr(a, {});
+    c->kind = Command::Kind::kHold;
+  } else if (action == "goto") {
+    a.expectMap({"position_m", "yaw_deg", "speed_mps"});
+    c->kind = Command::Kind::kGoto;
+    c->position_m = a.require("position_m").asVector3();
+    if (a.has("yaw_deg")) c->yaw_rad = degToRad(a.get("yaw_deg").inRange(-360, 360));
+    if (a.has("speed_mps")) c->speed_mps = a.get("speed_mps").positive();
+  } else if (action == "land") {
+    expectEmptyOr(a, {"speed_mps"});
+    c->kind = Command::Kind::kLand;
+    if (!a.isNull() && a.has("speed_mps")) c->speed_mps = a.get("speed_mps").positive();
+  } else if (action == "sticks") {
+    a.expectMap({"throttle_deg", "roll_deg", "pitch_deg", "yaw_deg"});
+    c->kind = Command::Kind::kSticks;
+    c->throttle_deg = a.require("throttle_deg").inRange(0, 65);
+    c->roll_deg = a.has("roll_deg") ? a.get("roll_deg").inRange(-65, 65) : 0.0;
+    c->pitch_deg = a.has("pitch_deg") ? a.get("pitch_deg").inRange(-65, 65) : 0.0;
+    c->yaw_stick_deg = a.has("yaw_deg") ? a.get("yaw_deg").inRange(-65, 65) : 0.0;
+  }
+}
+
 // What one timeline entry does. A fault or a snapshot is read into *fault / *snapshot; the
 // caller numbers them once the timeline is sorted.
 void readAction(const ConfigNode& e, const std::string& action, const ScenarioConfig& s,
@@ -203,127 +417,89 @@ void readAction(const ConfigNode& e, const std::string& action, const ScenarioCo
   if (action == "fault") {
     entry->kind = Kind::kFault;
     *fault = parseFault(a, s.vehicle);
-    return;
-  }
-  if (action == "clear_fault") {
+  } else if (action == "clear_fault") {
     entry->kind = Kind::kClearFault;
     entry->clear = a.asString();
     if (entry->clear.empty()) a.fail("expected a fault id or all");
-    return;
-  }
-  if (action == "snapshot") {
+  } else if (action == "snapshot") {
     entry->kind = Kind::kSnapshot;
     *snapshot = parseSnapshot(a);
-    return;
-  }
-  if (action == "motors") {
+  } else if (action == "motors") {
     if (!open_loop) a.fail("motors commands need controller type open_loop");
     entry->kind = Kind::kMotors;
     entry->motors = a.asDoubles();
     const size_t n = s.vehicle.rotors.size();
     if (entry->motors.size() != n)
-      a.fail("expected " + std::to_string(n) + " commands (one per rotor of " + s.vehicle.name +
-             "), got " + std::to_string(entry->motors.size()));
+      a.fail("expected " + std::to_string(n) + " commands (one per rotor of " + s.vehicle.name + "), got " +
+             std::to_string(entry->motors.size()));
     for (size_t k = 0; k < n; ++k) a[k].inRange(0, 1);
-    return;
-  }
-  if (open_loop) a.fail("needs a flight controller (controller type cascaded or pd)");
-  entry->kind = Kind::kCommand;
-  Command& c = entry->command;
-  if (action == "arm" || action == "disarm") {
-    if (!a.asBool()) a.fail("expected true");
-    c.kind = action == "arm" ? Command::Kind::kArm : Command::Kind::kDisarm;
-  } else if (action == "takeoff") {
-    a.expectMap({"altitude_m"});
-    c.kind = Command::Kind::kTakeoff;
-    c.altitude_m = a.require("altitude_m").positive();
-  } else if (action == "hold") {
-    expectEmptyOr(a, {});
-    c.kind = Command::Kind::kHold;
-  } else if (action == "goto") {
-    a.expectMap({"position_m", "yaw_deg", "speed_mps"});
-    c.kind = Command::Kind::kGoto;
-    c.position_m = a.require("position_m").asVector3();
-    if (a.has("yaw_deg")) c.yaw_rad = degToRad(a.get("yaw_deg").inRange(-360, 360));
-    if (a.has("speed_mps")) c.speed_mps = a.get("speed_mps").positive();
-  } else if (action == "land") {
-    expectEmptyOr(a, {"speed_mps"});
-    c.kind = Command::Kind::kLand;
-    if (!a.isNull() && a.has("speed_mps")) c.speed_mps = a.get("speed_mps").positive();
-  } else if (action == "sticks") {
-    a.expectMap({"throttle_deg", "roll_deg", "pitch_deg", "yaw_deg"});
-    c.kind = Command::Kind::kSticks;
-    c.throttle_deg = a.require("throttle_deg").inRange(0, 65);
-    c.roll_deg = a.has("roll_deg") ? a.get("roll_deg").inRange(-65, 65) : 0.0;
-    c.pitch_deg = a.has("pitch_deg") ? a.get("pitch_deg").inRange(-65, 65) : 0.0;
-    c.yaw_stick_deg = a.has("yaw_deg") ? a.get("yaw_deg").inRange(-65, 65) : 0.0;
+  } else {
+    if (open_loop) a.fail("needs a flight controller (controller type cascaded or pd)");
+    entry->kind = Kind::kCommand;
+    readCommand(a, action, &entry->command);
   }
 }
 
-// Names are normal paths (parseSnapshot); one that is a folder of another fails too.
-void checkSnapshotFile(const ConfigNode& e, const SnapshotSpec& mine_spec, const std::vector<TimelineEntry>& others,
-                       const std::vector<std::optional<SnapshotSpec>>& other_specs) {
-  const std::filesystem::path mine(mine_spec.file);
-  for (size_t i = 0; i < others.size(); ++i) {
-    if (!other_specs[i]) continue;
-    const TimelineEntry& other = others[i];
-    const std::filesystem::path theirs(other_specs[i]->file);
-    if (mine == theirs)
-      e.get("snapshot").get("file").fail("already written by " + other.key + " (" + other.where + ")");
-    const auto [a, b] = std::mismatch(mine.begin(), mine.end(), theirs.begin(), theirs.end());
-    if (a == mine.end() || b == theirs.end())
-      e.get("snapshot").get("file").fail("\"" + mine.string() + "\" and \"" + theirs.string() + "\" of " +
-                                         other.key + " (" + other.where + "): one would be a folder of the other");
+// The one action key of an entry.
+std::string actionOf(const ConfigNode& e) {
+  std::string action;
+  for (const std::string& a : kActions) {
+    if (!e.has(a)) continue;
+    if (!action.empty()) e.fail("has two actions (" + action + " and " + a + "): use two entries");
+    action = a;
+  }
+  if (action.empty()) {
+    std::string list;
+    for (const auto& a : kActions) list.append(list.empty() ? "" : ", ").append(a);
+    e.fail("needs an action (" + list + ")");
+  }
+  return action;
+}
+
+// The trigger of an entry: the tick of `at_s`, or a `when`.
+void readTrigger(const ConfigNode& e, double physics_hz, TimelineEntry* entry) {
+  if (e.has("at_s") == e.has("when")) e.fail("needs exactly one trigger: at_s or when");
+  if (e.has("at_s")) {
+    // Entries after the end are valid and never fire (so --set duration_s can shorten
+    // any scenario, and a run with an entry past the end equals one without it).
+    entry->at_s = e.get("at_s").nonNegativeSeconds();
+    // The first tick at or after at_s (within a microtick, so 0.3 s fires at tick 300).
+    entry->tick = static_cast<int64_t>(std::ceil(entry->at_s * physics_hz - 1e-6));
+  } else {
+    entry->when = readWhen(e.get("when"));
   }
 }
 
-void readTimeline(const ConfigNode& root, ScenarioConfig* s) {
-  if (!root.has("timeline")) return;
-  static const std::vector<std::string> kActions = {"motors", "arm",  "disarm", "takeoff",
-                                                    "hold",   "goto", "land",   "sticks",
-                                                    "fault",  "clear_fault", "snapshot"};
-  std::vector<std::string> allowed = {"at_s", "when"};
-  allowed.insert(allowed.end(), kActions.begin(), kActions.end());
-  const ConfigNode tl = root.get("timeline");
-  std::vector<TimelineEntry> entries;
-  std::vector<std::optional<FaultSpec>> faults;
-  std::vector<std::optional<SnapshotSpec>> snapshots;
-  for (size_t i = 0; i < tl.size(); ++i) {
-    const ConfigNode e = tl[i];
-    e.expectMap(allowed);
-    TimelineEntry entry;
-    entry.where = e.file() + ":" + std::to_string(e.line());
-    entry.key = e.keyPath();
-    if (e.has("at_s") == e.has("when")) e.fail("needs exactly one trigger: at_s or when");
-    if (e.has("at_s")) {
-      // Entries after the end are valid and never fire (so --set duration_s can shorten
-      // any scenario, and a run with an entry past the end equals one without it).
-      entry.at_s = e.get("at_s").nonNegative();
-      // The first tick at or after at_s (within a microtick, so 0.3 s fires at tick 300).
-      entry.tick = static_cast<int64_t>(std::ceil(entry.at_s * s->world.rate_hz - 1e-6));
-    } else {
-      entry.when = readWhen(e.get("when"));
-    }
-    std::string action;
-    for (const std::string& a : kActions) {
-      if (!e.has(a)) continue;
-      if (!action.empty()) e.fail("has two actions (" + action + " and " + a + "): use two entries");
-      action = a;
-    }
-    if (action.empty()) {
-      std::string list;
-      for (const auto& a : kActions) list.append(list.empty() ? "" : ", ").append(a);
-      e.fail("needs an action (" + list + ")");
-    }
-    std::optional<FaultSpec> fault;
-    std::optional<SnapshotSpec> snapshot;
-    readAction(e, action, *s, &entry, &fault, &snapshot);
-    if (snapshot) checkSnapshotFile(e, *snapshot, entries, snapshots);
-    entries.push_back(std::move(entry));
-    faults.push_back(std::move(fault));
-    snapshots.push_back(std::move(snapshot));
+// Snapshot files of the timeline so far: no two the same, none a folder of another. The
+// names are normal paths (parseSnapshot), so a file's folders are its prefixes up to a '/'
+// and the files inside a folder follow "folder/" in sorted order: each check is a lookup.
+class SnapshotFiles {
+ public:
+  void add(const ConfigNode& file_node, const std::string& file, const TimelineEntry& entry) {
+    if (const auto same = by_file_.find(file); same != by_file_.end())
+      file_node.fail("already written by " + same->second);
+    const std::string as_folder = file + "/";
+    if (const auto inside = by_file_.lower_bound(as_folder);
+        inside != by_file_.end() && inside->first.compare(0, as_folder.size(), as_folder) == 0)
+      folderClash(file_node, file, *inside);
+    for (size_t slash = file.find('/'); slash != std::string::npos; slash = file.find('/', slash + 1))
+      if (const auto folder = by_file_.find(file.substr(0, slash)); folder != by_file_.end())
+        folderClash(file_node, file, *folder);
+    by_file_.emplace(file, entry.key + " (" + entry.where + ")");
   }
-  // Sorted by tick, file order kept for ties; faults and snapshots numbered in that order.
+
+ private:
+  [[noreturn]] static void folderClash(const ConfigNode& file_node, const std::string& mine,
+                                       const std::pair<const std::string, std::string>& theirs) {
+    file_node.fail("\"" + mine + "\" and \"" + theirs.first + "\" of " + theirs.second +
+                   ": one would be a folder of the other");
+  }
+  std::map<std::string, std::string> by_file_;  // file -> "timeline[3] (file:line)"
+};
+
+// Sorted by tick, file order kept for ties; faults and snapshots numbered in that order.
+void orderTimeline(std::vector<TimelineEntry> entries, std::vector<std::optional<FaultSpec>> faults,
+                   std::vector<std::optional<SnapshotSpec>> snapshots, ScenarioConfig* s) {
   std::vector<size_t> order(entries.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return entries[a].tick < entries[b].tick; });
@@ -340,6 +516,85 @@ void readTimeline(const ConfigNode& root, ScenarioConfig* s) {
   }
 }
 
+void readTimeline(const ConfigNode& root, ScenarioConfig* s, Sources* src) {
+  if (!root.has("timeline")) return;
+  std::vector<std::string> allowed = {"at_s", "when"};
+  allowed.insert(allowed.end(), kActions.begin(), kActions.end());
+  const ConfigNode tl = root.get("timeline");
+  std::vector<TimelineEntry> entries;
+  std::vector<std::optional<FaultSpec>> faults;
+  std::vector<std::optional<SnapshotSpec>> snapshots;
+  SnapshotFiles snapshot_files;
+  size_t fault_count = 0;
+  for (size_t i = 0; i < tl.size(); ++i) {
+    const ConfigNode e = tl[i];
+    e.expectMap(allowed);
+    TimelineEntry entry;
+    entry.where = e.file() + ":" + std::to_string(e.line());
+    entry.key = e.keyPath();
+    readTrigger(e, s->world.rate_hz, &entry);
+    std::optional<FaultSpec> fault;
+    std::optional<SnapshotSpec> snapshot;
+    readAction(e, actionOf(e), *s, &entry, &fault, &snapshot);
+    if (fault && ++fault_count > kMaxFaultEntries)
+      e.get("fault").fail("more than " + std::to_string(kMaxFaultEntries) +
+                          " fault entries in one scenario (each is a column of log.csv)");
+    if (snapshot) {
+      if (!src->first_snapshot) src->first_snapshot = e.get("snapshot");
+      snapshot_files.add(e.get("snapshot").get("file"), snapshot->file, entry);
+    }
+    entries.push_back(std::move(entry));
+    faults.push_back(std::move(fault));
+    snapshots.push_back(std::move(snapshot));
+  }
+  orderTimeline(std::move(entries), std::move(faults), std::move(snapshots), s);
+}
+
+// ---------------------------------------------------------------------------- expectations
+
+// The one comparison of an expectation. A boolean metric (crashed) takes only `equals: true`
+// or `equals: false`; every other metric a number.
+void readComparison(const ConfigNode& e, Expectation* x) {
+  int ops = 0;
+  for (const char* op : {"below", "above", "equals", "within"}) ops += e.has(op) ? 1 : 0;
+  if (ops != 1) e.fail("needs exactly one comparison: below, above, equals or within");
+  const bool boolean = isBooleanMetric(x->metric);
+  std::ostringstream text;
+  if (boolean && !e.has("equals")) {
+    const char* op = e.has("below") ? "below" : (e.has("above") ? "above" : "within");
+    e.get(op).fail(x->metric + " is true or false: compare it with equals: true or equals: false");
+  }
+  if (e.has("below") || e.has("above")) {
+    const bool below = e.has("below");
+    x->op = below ? Expectation::Op::kBelow : Expectation::Op::kAbove;
+    x->value = e.get(below ? "below" : "above").asDouble();
+    text << (below ? "below " : "above ") << x->value;
+  } else if (e.has("equals")) {
+    x->op = Expectation::Op::kEquals;
+    const ConfigNode v = e.get("equals");
+    const std::string raw = v.asString();
+    if (boolean) {
+      if (raw != "true" && raw != "false")
+        v.fail(x->metric + " is true or false, got \"" + raw + "\": expected equals: true or equals: false");
+      x->value = raw == "true" ? 1 : 0;
+      text << "equals " << raw;
+    } else {
+      if (raw == "true" || raw == "false") v.fail(x->metric + " is a number, got " + raw);
+      x->value = v.asDouble();
+      text << "equals " << x->value;
+    }
+  } else {
+    x->op = Expectation::Op::kWithin;
+    const ConfigNode w = e.get("within");
+    const std::vector<double> v = w.asDoubles();
+    if (v.size() != 2 || v[1] < v[0]) w.fail("expected [lo, hi] with lo <= hi");
+    x->lo = v[0];
+    x->hi = v[1];
+    text << "within [" << x->lo << ", " << x->hi << "]";
+  }
+  x->text = text.str();
+}
+
 void readExpectations(const ConfigNode& root, ScenarioConfig* s) {
   if (!root.has("expect")) return;
   const ConfigNode list = root.get("expect");
@@ -350,54 +605,108 @@ void readExpectations(const ConfigNode& root, ScenarioConfig* s) {
     x.where = e.file() + ":" + std::to_string(e.line());
     const ConfigNode metric = e.require("metric");
     x.metric = metric.asString();
-    const auto& known = knownMetrics();
     if (!isKnownMetric(x.metric, s->vehicle.rotors.size())) {
       std::string names;
-      for (const auto& k : known) names.append(names.empty() ? "" : ", ").append(k);
+      for (const auto& k : knownMetrics()) names.append(names.empty() ? "" : ", ").append(k);
       metric.fail("unknown metric \"" + x.metric + "\" (known: " + names + ")");
     }
     if (e.has("window_s")) {
       const ConfigNode w = e.get("window_s");
       const std::vector<double> v = w.asDoubles();
-      if (v.size() != 2 || v[0] < 0 || v[1] <= v[0])
-        w.fail("expected [t0, t1] with 0 <= t0 < t1");
+      if (v.size() != 2 || v[0] < 0 || v[1] <= v[0]) w.fail("expected [t0, t1] with 0 <= t0 < t1");
       x.window_s = std::make_pair(v[0], v[1]);
     }
-    int ops = 0;
-    for (const char* op : {"below", "above", "equals", "within"}) ops += e.has(op) ? 1 : 0;
-    if (ops != 1) e.fail("needs exactly one comparison: below, above, equals or within");
-    std::ostringstream text;
-    if (e.has("below")) {
-      x.op = Expectation::Op::kBelow;
-      x.value = e.get("below").asDouble();
-      text << "below " << x.value;
-    } else if (e.has("above")) {
-      x.op = Expectation::Op::kAbove;
-      x.value = e.get("above").asDouble();
-      text << "above " << x.value;
-    } else if (e.has("equals")) {
-      x.op = Expectation::Op::kEquals;
-      const ConfigNode v = e.get("equals");
-      const std::string raw = v.asString();
-      if (raw == "true" || raw == "false") {
-        x.value = raw == "true" ? 1 : 0;
-        text << "equals " << raw;
-      } else {
-        x.value = v.asDouble();
-        text << "equals " << x.value;
-      }
-    } else {
-      x.op = Expectation::Op::kWithin;
-      const ConfigNode w = e.get("within");
-      const std::vector<double> v = w.asDoubles();
-      if (v.size() != 2 || v[1] < v[0]) w.fail("expected [lo, hi] with lo <= hi");
-      x.lo = v[0];
-      x.hi = v[1];
-      text << "within [" << x.lo << ", " << x.hi << "]";
-    }
-    x.text = text.str();
+    readComparison(e, &x);
     s->expectations.push_back(x);
   }
+}
+
+// ---------------------------------------------------------------------------- cross-checks
+
+// Every rate the run uses against the physics rate: the sensors, the metrics and the wind.
+// (The log and the HIL link rates were checked where they were read; the controllers' in
+// validateController.)
+void validateRates(const ScenarioConfig& s, const Sources& src) {
+  const double physics_hz = s.world.rate_hz;
+  const SensorsConfig& c = s.sensors;
+  requireDivides(c.imu.rate_hz, "IMU", "sensors.imu.rate_hz", src.sensors.imu_rate, src, physics_hz);
+  requireDivides(c.baro.rate_hz, "barometer", "sensors.baro.rate_hz", src.sensors.baro_rate, src, physics_hz);
+  requireDivides(c.mag.rate_hz, "magnetometer", "sensors.mag.rate_hz", src.sensors.mag_rate, src, physics_hz);
+  requireDivides(c.gps.rate_hz, "GPS", "sensors.gps.rate_hz", src.sensors.gps_rate, src, physics_hz);
+  const double latency_ticks = c.gps.latency_s * physics_hz;
+  if (std::abs(latency_ticks - std::round(latency_ticks)) > 1e-6) {
+    const std::string whole = "a whole number of physics ticks";
+    if (src.sensors.gps_latency)
+      src.sensors.gps_latency->fail("latency " + formatNumber(c.gps.latency_s) + " s is not " + whole + " (" +
+                                    formatNumber(physics_hz) + " Hz" +
+                                    (src.sensors.gps_latency->file() == s.file ? "" : " in " + s.file) + ")");
+    failPhysicsRate(src, formatNumber(physics_hz) + " Hz does not make the GPS latency " +
+                             formatNumber(c.gps.latency_s) + " s (sensors.gps.latency_s) " + whole);
+  }
+  if (physics_hz >= kMetricAndWindRate_hz)
+    requireDivides(kMetricAndWindRate_hz, "metric and wind", "", std::nullopt, src, physics_hz);
+}
+
+// The mixer's message without its "vehicle NAME: " (the caller names the vehicle).
+std::string withoutVehiclePrefix(const std::string& what, const std::string& name) {
+  const std::string prefix = "vehicle " + name + ": ";
+  return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+}
+
+// The controller against the airframe: the built-in controllers need a mixer that controls
+// thrust, roll, pitch and yaw, at a rate that divides the physics rate; the HIL protocols
+// carry at most QSHL_MAX_MOTORS motors. Open loop flies any airframe.
+void validateController(const ScenarioConfig& s, const Sources& src) {
+  const std::string name = s.vehicle.name;
+  if (s.controller == ControllerType::kExternal && s.vehicle.rotors.size() > QSHL_MAX_MOTORS)
+    src.vehicle.fail(name + " has " + std::to_string(s.vehicle.rotors.size()) + " rotors; the HIL protocols of "
+                     "controller type external carry at most " + std::to_string(QSHL_MAX_MOTORS));
+  if (s.controller != ControllerType::kCascaded && s.controller != ControllerType::kPd) return;
+  const bool cascaded = s.controller == ControllerType::kCascaded;
+  const std::string which = cascaded ? "cascaded" : "pd";
+  double rate_hz = 0;
+  try {
+    // The controllers the runner builds (their default configs), built here for their checks.
+    rate_hz = cascaded ? CascadedController(s.vehicle, CascadedConfig{}).rate_hz()
+                       : PdController(s.vehicle, PdConfig{}).rate_hz();
+  } catch (const std::invalid_argument& e) {
+    src.vehicle.fail("the " + which + " controller cannot fly " + name + ": " + withoutVehiclePrefix(e.what(), name) +
+                     "; controller type open_loop flies any airframe");
+  }
+  requireDivides(rate_hz, which + " controller's", "", std::nullopt, src, s.world.rate_hz);
+}
+
+// The complementary estimator's config as the runner builds it (app/runner.cc): the start
+// position, the vehicle's drag, the GPS weights of its receiver.
+EstimatorConfig estimatorConfigFor(const ScenarioConfig& s) {
+  EstimatorConfig ec;
+  ec.initial_p_WB = s.initial.p_WB;
+  ec.attitude.drag_per_s = (s.vehicle.drag_linear_Nspm.head<2>() / s.vehicle.mass_kg).eval();
+  ec.position.setGpsWeights(s.sensors.gps);
+  return ec;
+}
+
+// The complementary estimator's config as the run builds it must pass its own checks.
+void validateEstimator(const ScenarioConfig& s, const Sources& src) {
+  if (s.estimator != EstimatorType::kComplementary) return;
+  try {
+    estimatorConfigFor(s).validate();
+  } catch (const std::invalid_argument& e) {
+    const std::string problem = std::string("the complementary estimator cannot run with this set-up: ") + e.what();
+    if (src.estimator) src.estimator->fail(problem);
+    throw InputError(s.file, s.controller_line, "controller.estimator", problem);
+  }
+}
+
+// Checks across sections that only the whole scenario can make; the one validation step
+// after the sections are read, so that `quadsim check` refuses what `quadsim run` would.
+void validateScenario(const ScenarioConfig& s, const Sources& src) {
+  validateRates(s, src);
+  validateController(s, src);
+  validateEstimator(s, src);
+  if (src.first_snapshot && s.vehicle.model.path.empty())
+    src.first_snapshot->fail("vehicle " + s.vehicle.name + " has no model to draw: add model: {file: ...} to " +
+                             s.vehicle_file);
 }
 
 }  // namespace
@@ -413,107 +722,23 @@ int64_t ScenarioConfig::ticksPerLogRow() const {
 bool looksLikeVehicle(const ConfigNode& root) { return root.isMap() && root.has("rotors"); }
 
 ScenarioConfig parseScenario(const ConfigNode& root) {
-  root.expectMap({"name", "description", "vehicle", "duration_s", "seed", "world", "physics",
-                  "log", "initial", "controller", "sensors", "timeline", "expect",
-                  "end_on_crash", "outputs", "pilot"});
+  root.expectMap(kTopKeys);
+  // summary.json records the file's path: it must be text.
+  if (const size_t bad = firstInvalidUtf8(root.file()); bad != std::string::npos)
+    throw InputError(root.file(), 0, "", "the file's path is not valid UTF-8 (at byte " + std::to_string(bad) +
+                                             "): summary.json records it");
   ScenarioConfig s;
-  s.file = root.file();
-  s.name = root.getString("name", fs::path(root.file()).stem().string());
-  s.description = root.getString("description", "");
-
-  const ConfigNode vehicle = root.require("vehicle");
-  s.vehicle_file =
-      resolveVehicleFile(vehicle.asString(), fs::path(root.file()).parent_path().string(), vehicle);
-  VehicleFile vehicle_file = readVehicleFile(s.vehicle_file);
-  s.vehicle = std::move(vehicle_file.vehicle);
-  s.sensors = std::move(vehicle_file.sensors);
-  if (root.has("sensors")) readSensorOverrides(root.get("sensors"), &s.sensors);
-
-  const ConfigNode duration = root.require("duration_s");
-  s.duration_s = duration.positive();
-  if (root.has("seed")) {
-    const ConfigNode seed = root.get("seed");
-    const long long v = seed.asInt();
-    if (v < 0) seed.fail("must not be negative");
-    s.seed = static_cast<uint64_t>(v);
-  }
-  if (root.has("world")) readWorld(root.get("world"), &s);
-  if (root.has("physics")) {
-    const ConfigNode p = root.get("physics");
-    p.expectMap({"rate_hz"});
-    if (p.has("rate_hz")) s.world.rate_hz = p.get("rate_hz").inRange(10, 100000);
-  }
-  if (s.duration_s * s.world.rate_hz > 1e10) duration.fail("too long: more than 1e10 ticks");
-  if (root.has("log")) {
-    const ConfigNode l = root.get("log");
-    l.expectMap({"rate_hz"});
-    if (l.has("rate_hz")) {
-      s.log_rate_hz = l.get("rate_hz").positive();
-      divisorOf(l.get("rate_hz"), s.log_rate_hz, s.world.rate_hz);
-    }
-  }
-  const double per_row = s.world.rate_hz / s.log_rate_hz;
-  if (per_row < 1 || std::abs(per_row - std::round(per_row)) > 1e-9 * per_row) {
-    s.log_rate_hz = s.world.rate_hz;  // the default 100 Hz does not fit: log every tick
-  }
-  s.controller = ControllerType::kCascaded;  // the default (DESIGN.md §4)
-  if (root.has("controller")) {
-    const ConfigNode c = root.get("controller");
-    c.expectMap({"type", "estimator", "link"});
-    const ConfigNode type = c.get("type");
-    const std::string t = type.isNull() ? "cascaded" : type.asString();
-    if (t == "open_loop") {
-      s.controller = ControllerType::kOpenLoop;
-    } else if (t == "cascaded") {
-      s.controller = ControllerType::kCascaded;
-    } else if (t == "pd") {
-      s.controller = ControllerType::kPd;
-    } else if (t == "external") {
-      s.controller = ControllerType::kExternal;
-    } else {
-      type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop, external)");
-    }
-    if (c.has("link") && s.controller != ControllerType::kExternal)
-      c.get("link").fail("only controller type external has a link");
-    if (s.controller == ControllerType::kExternal) {
-      s.link = parseLinkConfig(c.get("link"));
-      const ConfigNode link = c.get("link");
-      const ConfigNode rate = link.has("rate_hz") ? link.get("rate_hz") : c;
-      divisorOf(rate, s.link.rate_hz, s.world.rate_hz);
-      // A framed state carries at most QSHL_MAX_IMU samples: every IMU sample between two
-      // exchanges must fit, or samples would be lost.
-      const double imu_hz = std::min(s.sensors.imu.rate_hz, s.world.rate_hz);
-      const double per_state = std::ceil(imu_hz / s.link.rate_hz - 1e-9);
-      if (s.link.protocol == LinkProtocol::kFramed && per_state > QSHL_MAX_IMU) {
-        std::ostringstream msg;
-        msg << "rate " << s.link.rate_hz << " Hz puts up to " << per_state << " IMU samples (sensors.imu.rate_hz "
-            << imu_hz << " Hz) in a framed state, which carries at most " << QSHL_MAX_IMU << ": use at least "
-            << imu_hz / QSHL_MAX_IMU << " Hz";
-        rate.fail(msg.str());
-      }
-    }
-    if (c.has("estimator")) {
-      const ConfigNode est = c.get("estimator");
-      const std::string e = est.asString();
-      if (e == "complementary") {
-        s.estimator = EstimatorType::kComplementary;
-      } else if (e == "truth") {
-        s.estimator = EstimatorType::kTruth;
-      } else {
-        est.fail("unknown estimator \"" + e + "\" (available: complementary, truth)");
-      }
-    }
-  }
-  const bool estimator_given = root.has("controller") && root.get("controller").has("estimator");
-  if (s.controller == ControllerType::kOpenLoop && !estimator_given) s.estimator = EstimatorType::kNone;
-  s.simulate_sensors = s.controller != ControllerType::kOpenLoop || root.has("sensors") ||
-                       s.estimator == EstimatorType::kComplementary;
+  Sources src(root);
+  readNameAndVehicle(root, &s, &src);
+  readTiming(root, &s, &src);
+  readController(root, &s, &src);
   s.end_on_crash = root.getBool("end_on_crash", true);
   readInitial(root, &s);
-  readTimeline(root, &s);
+  readTimeline(root, &s, &src);
   readExpectations(root, &s);
   if (root.has("outputs")) s.outputs = readOutputs(root.get("outputs"), s.world.rate_hz);
   if (root.has("pilot")) s.pilot = readPilot(root.get("pilot"));
+  validateScenario(s, src);
   return s;
 }
 

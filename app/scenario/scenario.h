@@ -62,13 +62,19 @@ struct ScenarioConfig {
   OutputsConfig outputs;  // `outputs:` streams (FlightGear)
   PilotConfig pilot;      // `pilot:` joystick axis mapping, for `quadsim run --joystick`
   LinkConfig link;  // controller type external: the HIL link (hil/link_config.h)
+  // Lines of the scenario file for the checks a run makes of its command line (app/main.cc:
+  // --joystick needs a flight controller; the model a snapshot draws); 0 when unknown.
+  int vehicle_line = 0;     // the `vehicle:` key
+  int controller_line = 0;  // controller.type, or the controller block, or 0 (the default)
 
   int64_t totalTicks() const;
   int64_t ticksPerLogRow() const;
 };
 
 /// Reads and validates a scenario; `overrides` are `--set key=value` assignments applied
-/// before validation. Throws InputError naming file, line and key.
+/// before validation. Throws InputError naming file, line and key. Every check the run makes
+/// of the file is made here (or in parseScenario), so `quadsim check` and `quadsim run`
+/// accept and refuse the same files.
 ScenarioConfig loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
 ScenarioConfig parseScenario(const ConfigNode& root);
 

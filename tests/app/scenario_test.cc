@@ -122,11 +122,12 @@ TEST(ScenarioParse, NameDefaultsToTheFileStem) {
 }
 
 TEST(ScenarioParse, InitialStateAndWorld) {
+  // At 500 Hz physics the IMU's default 1000 Hz cannot be sampled: it is slowed to fit.
   const ScenarioConfig s = parseText(scenarioText(
       {}, {"initial: {position_m: [1, 2, 30], velocity_mps: [0, 0, -1], attitude_deg: [0, 0, 90],"
            " motors_radps: [700, 700, 700, 700]}",
            "world: {gravity_mps2: 3.71, home: {lat_deg: 10, lon_deg: 20, alt_m: 5}}",
-           "physics: {rate_hz: 500}", "log: {rate_hz: 50}"}));
+           "physics: {rate_hz: 500}", "log: {rate_hz: 50}", "sensors: {imu: {rate_hz: 500}}"}));
   EXPECT_EQ(s.initial.p_WB, Eigen::Vector3d(1, 2, 30));
   EXPECT_EQ(s.initial.v_WB_W, Eigen::Vector3d(0, 0, -1));
   EXPECT_NEAR((s.initial.q_WB.toRotationMatrix() * Eigen::Vector3d::UnitX()).y(), 1.0, 1e-12);
@@ -326,6 +327,88 @@ TEST(ScenarioBadInput, OverridesAreValidatedLikeTheFile) {
   const ScenarioConfig s = loadScenario(file, {"duration_s=3", "seed=9"});
   EXPECT_EQ(s.totalTicks(), 3000);
   EXPECT_EQ(s.seed, 9u);
+}
+
+// ---------------------------------------------------------------------------- cross-checks
+// What the runner would refuse while building its components is refused here, with the key
+// to blame (tests/app/bad_input_corpus_test.cc holds check and run to the same lines).
+
+TEST(ScenarioCrossChecks, PhysicsRateIsBlamedForADefaultThatDoesNotFit) {
+  // GIVEN sensors slowed to divide 1010 Hz, THEN the GPS latency's default 0.12 s is 121.2
+  // ticks: the physics rate is the culprit, not a key the file never wrote.
+  EXPECT_EQ(scenarioError(scenarioText({}, {"physics: {rate_hz: 1010}",
+                                            "sensors: {imu: {rate_hz: 1010}, baro: {rate_hz: 10}, mag: {rate_hz: 10}}"})),
+            "scenarios/x.yaml:9: physics.rate_hz: 1010 Hz does not make the GPS latency 0.12 s "
+            "(sensors.gps.latency_s) a whole number of physics ticks");
+  // Written in the file, the latency itself is the culprit.
+  EXPECT_EQ(scenarioError(scenarioText({}, {"sensors: {gps: {latency_s: 0.0005}}"})),
+            "scenarios/x.yaml:9: sensors.gps.latency_s: latency 0.0005 s is not a whole number of physics ticks "
+            "(1000 Hz)");
+}
+
+TEST(ScenarioCrossChecks, TheScenariosSensorRateIsBlamedOverTheVehicles) {
+  // GIVEN a vehicle whose IMU runs at 500 Hz and a scenario that sets it to 7 Hz
+  TempDir dir;
+  std::string vehicle = readFile(sourcePath("vehicles/iris.yaml"));
+  vehicle.replace(vehicle.find("name: iris"), std::string("name: iris").size(), "name: q\nsensors: {imu: {rate_hz: 500}}");
+  writeFile(dir.path() / "q.yaml", vehicle);
+  writeFile(dir.path() / "s.yaml", "vehicle: q.yaml\nduration_s: 1\nsensors: {imu: {rate_hz: 7}}\n");
+  writeFile(dir.path() / "ok.yaml", "vehicle: q.yaml\nduration_s: 1\nphysics: {rate_hz: 500}\n");
+  try {
+    loadScenario(dir.str("s.yaml"));
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.str("s.yaml") + ":3: sensors.imu.rate_hz: rate 7 Hz must divide the physics rate 1000 Hz");
+  }
+  // AND the vehicle's 500 Hz is fine at 500 Hz physics, where the default 1000 Hz would not be
+  EXPECT_NO_THROW(loadScenario(dir.str("ok.yaml")));
+}
+
+TEST(ScenarioCrossChecks, ExternalControllerTakesAnEmptyOrNullLink) {
+  EXPECT_NO_THROW(parseText(scenarioText({{5, "controller: {type: external, link: {}}"}, {6, ""}, {7, ""}, {8, ""}})));
+  EXPECT_NO_THROW(parseText(scenarioText({{5, "controller: {type: external, link: }"}, {6, ""}, {7, ""}, {8, ""}})));
+  EXPECT_EQ(scenarioError(scenarioText({{5, "controller: {type: external}"}, {6, ""}, {7, ""}, {8, ""}})),
+            "scenarios/x.yaml:5: controller.link: missing (required by type external, which talks to its flight "
+            "controller over it; link: {} takes every default)");
+}
+
+TEST(ScenarioCrossChecks, BooleanMetricsCompareWithTrueOrFalseOnly) {
+  EXPECT_NO_THROW(parseText(scenarioText({}, {"expect: [{metric: crashed, equals: false}]"})));
+  EXPECT_NO_THROW(parseText(scenarioText({}, {"expect: [{metric: max_tilt_deg, equals: 3}]"})));
+  EXPECT_EQ(scenarioError(scenarioText({}, {"expect: [{metric: crashed, within: [0, 1]}]"})),
+            "scenarios/x.yaml:9: expect[0].within: crashed is true or false: compare it with equals: true or "
+            "equals: false");
+  EXPECT_EQ(scenarioError(scenarioText({}, {"expect: [{metric: crashed, equals: yes}]"})),
+            "scenarios/x.yaml:9: expect[0].equals: crashed is true or false, got \"yes\": expected equals: true or "
+            "equals: false");
+}
+
+TEST(ScenarioCrossChecks, AKeyGivenTwiceIsRefused) {
+  EXPECT_EQ(scenarioError(scenarioText({}, {"duration_s: 5"})), "scenarios/x.yaml:9: duration_s: given twice (first on line 3)");
+}
+
+// A timeline of `n` fault entries, one every millisecond from 0.1 s, cycling through kinds.
+std::string manyFaults(int n) {
+  std::string out = scenarioText({}, {"  - {at_s: 1.5, motors: [0, 0, 0, 0]}"});
+  const char* kinds[] = {"{motor: 1, kind: noise, sigma: 0.01}", "{sensor: baro, kind: bias, value: 0.5}",
+                         "{sensor: imu.gyro.x, kind: bias, value: 0.01}", "{motor: 2, kind: loss, effectiveness: 0.9}"};
+  for (int i = 0; i < n; ++i)
+    out += "  - {at_s: " + std::to_string(0.1 + 0.001 * (i % 1000)) + ", fault: " + kinds[i % 4] + "}\n";
+  return out;
+}
+
+TEST(ScenarioLimits, FourThousandFaultEntriesValidate) {
+  // Start-up grew with the cube of the fault count (4000 entries took 41 s); now linear.
+  const ScenarioConfig s = parseText(manyFaults(4000));
+  EXPECT_EQ(s.faults.size(), 4000u);
+  EXPECT_EQ(s.timeline.size(), 4003u);
+}
+
+TEST(ScenarioLimits, MoreThanTenThousandFaultEntriesAreRefused) {
+  EXPECT_NO_THROW(parseText(manyFaults(10000)));
+  EXPECT_EQ(scenarioError(manyFaults(10001)),
+            "scenarios/x.yaml:10010: timeline[10003].fault: more than 10000 fault entries in one scenario (each is a "
+            "column of log.csv)");
 }
 
 // ---------------------------------------------------------------------------- vehicle paths
