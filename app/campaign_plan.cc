@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "app/scenario/scenario.h"
@@ -172,18 +173,13 @@ std::string formatPlanNumber(double v) {
   return std::string(buf, res.ptr);
 }
 
-CampaignPlan parseCampaignPlan(const ConfigNode& root) {
-  root.expectMap({"name", "description", "scenarios", "matrix", "seeds", "metrics"});
-  CampaignPlan plan;
-  plan.file = root.file();
-  plan.name = root.getString("name", fs::path(root.file()).stem().string());
-  if (plan.name.empty()) root.get("name").fail("must not be empty");
-  root.getString("description", "");
+namespace {
 
-  // Scenarios, resolved against the plan's folder.
-  const fs::path base = fs::path(root.file()).parent_path();
-  const ConfigNode scenarios = root.require("scenarios");
+// Scenarios, resolved against the plan's folder.
+void readPlanScenarios(const ConfigNode& scenarios, CampaignPlan* plan) {
+  const fs::path base = fs::path(scenarios.file()).parent_path();
   if (scenarios.size() == 0) scenarios.fail("needs at least one scenario file");
+  std::set<std::string> seen;
   for (size_t i = 0; i < scenarios.size(); ++i) {
     const ConfigNode s = scenarios[i];
     const std::string written = s.asString();
@@ -192,92 +188,110 @@ CampaignPlan parseCampaignPlan(const ConfigNode& root) {
     const std::string resolved = p.is_absolute() || base.empty() ? p.string() : (base / p).string();
     std::error_code ec;
     if (!fs::is_regular_file(resolved, ec)) s.fail("no such file: " + resolved);
-    if (std::find(plan.scenarios.begin(), plan.scenarios.end(), written) != plan.scenarios.end())
-      s.fail("scenario " + written + " is listed twice");
-    plan.scenarios.push_back(written);
-    plan.scenario_paths.push_back(resolved);
-    plan.scenario_lines.push_back(s.line());
+    if (!seen.insert(written).second) s.fail("scenario " + written + " is listed twice");
+    plan->scenarios.push_back(written);
+    plan->scenario_paths.push_back(resolved);
+    plan->scenario_lines.push_back(s.line());
   }
+}
 
-  // Metric columns.
-  if (root.has("metrics")) {
-    const ConfigNode metrics = root.get("metrics");
-    const auto& known = knownMetrics();
-    for (size_t i = 0; i < metrics.size(); ++i) {
-      const ConfigNode m = metrics[i];
-      const std::string name = m.asString();
-      // Per-rotor names (mean_cmd2) are checked against each vehicle in validateCases.
-      if (!isKnownMetric(name, std::numeric_limits<size_t>::max())) {
-        std::string names;
-        for (const auto& k : known) names.append(names.empty() ? "" : ", ").append(k);
-        m.fail("unknown metric \"" + name + "\" (known: " + names + ")");
-      }
-      if (std::find(plan.metrics.begin(), plan.metrics.end(), name) != plan.metrics.end())
-        m.fail("metric " + name + " is listed twice");
-      plan.metrics.push_back(name);
-      plan.metric_lines.push_back(m.line());
+// Metric columns.
+void readPlanMetrics(const ConfigNode& metrics, CampaignPlan* plan) {
+  std::set<std::string> seen;
+  for (size_t i = 0; i < metrics.size(); ++i) {
+    const ConfigNode m = metrics[i];
+    const std::string name = m.asString();
+    // Per-rotor names (mean_cmd2) are checked against each vehicle in validateCases.
+    if (!isKnownMetric(name, std::numeric_limits<size_t>::max())) {
+      std::string names;
+      for (const auto& k : knownMetrics()) names.append(names.empty() ? "" : ", ").append(k);
+      m.fail("unknown metric \"" + name + "\" (known: " + names + ")");
     }
+    if (!seen.insert(name).second) m.fail("metric " + name + " is listed twice");
+    plan->metrics.push_back(name);
+    plan->metric_lines.push_back(m.line());
   }
+}
 
-  // Matrix axes.
+// One matrix axis: its key, its label (not a fixed column, a metric or another axis's) and
+// its values. `keys` and `labels` hold the axes' so far.
+PlanAxis readPlanAxis(const ConfigNode& entry, const CampaignPlan& plan, std::map<std::string, std::string>* keys,
+                      std::map<std::string, std::string>* labels) {
+  entry.expectMap({"key", "values", "range", "label"});
+  PlanAxis axis;
+  axis.plan_key = entry.keyPath();
+  const ConfigNode key = entry.require("key");
+  axis.key = key.asString();
+  axis.key_line = key.line();
+  if (axis.key.empty() || axis.key.find_first_of("= ") != std::string::npos)
+    key.fail("expected a key path like timeline[2].fault.motor, got \"" + axis.key + "\"");
+  if (const auto it = keys->find(axis.key); it != keys->end())
+    key.fail("key " + axis.key + " is already swept by " + it->second);
+  if (entry.has("label")) {
+    const ConfigNode label = entry.get("label");
+    axis.label = label.asString();
+    if (!validLabel(axis.label)) label.fail("expected letters, digits and _, got \"" + axis.label + "\"");
+  } else {
+    axis.label = defaultLabel(axis.key);
+    if (!validLabel(axis.label)) entry.fail("needs a label (letters, digits and _)");
+  }
+  const ConfigNode label_at = entry.has("label") ? entry.get("label") : entry;
+  auto taken = [&](const std::vector<std::string>& names) {
+    return std::find(names.begin(), names.end(), axis.label) != names.end();
+  };
+  if (taken(kFixedColumns)) label_at.fail("label \"" + axis.label + "\" is a fixed column of campaign.csv");
+  if (taken(plan.metrics)) label_at.fail("label \"" + axis.label + "\" is also a metric column");
+  if (const auto it = labels->find(axis.label); it != labels->end())
+    label_at.fail("label \"" + axis.label + "\" is already used by " + it->second);
+  readAxisValues(entry, &axis);
+  keys->emplace(axis.key, axis.plan_key);
+  labels->emplace(axis.label, axis.plan_key);
+  return axis;
+}
+
+void readPlanSeeds(const ConfigNode& seeds, CampaignPlan* plan) {
+  plan->seeds_line = seeds.line();
+  if (seeds.size() == 0) seeds.fail("needs at least one seed (or leave seeds out)");
+  std::set<uint64_t> seen;
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    const ConfigNode s = seeds[i];
+    const long long v = s.asInt();
+    if (v < 0) s.fail("must not be negative, got " + std::to_string(v));
+    const auto seed = static_cast<uint64_t>(v);
+    if (!seen.insert(seed).second) s.fail("seed " + std::to_string(v) + " is listed twice");
+    plan->seeds.push_back(seed);
+  }
+}
+
+}  // namespace
+
+CampaignPlan parseCampaignPlan(const ConfigNode& root) {
+  root.expectMap({"name", "description", "scenarios", "matrix", "seeds", "metrics"});
+  CampaignPlan plan;
+  plan.file = root.file();
+  // The name is the default output folder runs/<name>: it must be one file name.
+  plan.name = root.has("name") ? root.get("name").asFileName() : fs::path(root.file()).stem().string();
+  root.getString("description", "");
+  readPlanScenarios(root.require("scenarios"), &plan);
+  if (root.has("metrics")) readPlanMetrics(root.get("metrics"), &plan);
+
   size_t total = plan.scenarios.size();
   if (root.has("matrix")) {
     const ConfigNode matrix = root.get("matrix");
+    std::map<std::string, std::string> keys, labels;  // of the axes so far -> their plan key
     for (size_t i = 0; i < matrix.size(); ++i) {
-      const ConfigNode entry = matrix[i];
-      entry.expectMap({"key", "values", "range", "label"});
-      PlanAxis axis;
-      axis.plan_key = entry.keyPath();
-      const ConfigNode key = entry.require("key");
-      axis.key = key.asString();
-      axis.key_line = key.line();
-      if (axis.key.empty() || axis.key.find_first_of("= ") != std::string::npos)
-        key.fail("expected a key path like timeline[2].fault.motor, got \"" + axis.key + "\"");
-      for (const PlanAxis& other : plan.axes)
-        if (other.key == axis.key) key.fail("key " + axis.key + " is already swept by " + other.plan_key);
-      if (entry.has("label")) {
-        const ConfigNode label = entry.get("label");
-        axis.label = label.asString();
-        if (!validLabel(axis.label))
-          label.fail("expected letters, digits and _, got \"" + axis.label + "\"");
-      } else {
-        axis.label = defaultLabel(axis.key);
-        if (!validLabel(axis.label)) entry.fail("needs a label (letters, digits and _)");
-      }
-      const ConfigNode label_at = entry.has("label") ? entry.get("label") : entry;
-      auto taken = [&](const std::vector<std::string>& names) {
-        return std::find(names.begin(), names.end(), axis.label) != names.end();
-      };
-      if (taken(kFixedColumns)) label_at.fail("label \"" + axis.label + "\" is a fixed column of campaign.csv");
-      if (taken(plan.metrics)) label_at.fail("label \"" + axis.label + "\" is also a metric column");
-      for (const PlanAxis& other : plan.axes)
-        if (other.label == axis.label)
-          label_at.fail("label \"" + axis.label + "\" is already used by " + other.plan_key);
-      readAxisValues(entry, &axis);
-      total *= axis.values.size();
+      plan.axes.push_back(readPlanAxis(matrix[i], plan, &keys, &labels));
+      total *= plan.axes.back().values.size();
       if (total > kMaxCampaignCases)
-        entry.fail("the matrix gives more than " + std::to_string(kMaxCampaignCases) + " cases");
-      plan.axes.push_back(std::move(axis));
+        matrix[i].fail("the matrix gives more than " + std::to_string(kMaxCampaignCases) + " cases");
     }
   }
-
-  // Seeds.
   if (root.has("seeds")) {
     const ConfigNode seeds = root.get("seeds");
-    plan.seeds_line = seeds.line();
-    if (seeds.size() == 0) seeds.fail("needs at least one seed (or leave seeds out)");
-    for (size_t i = 0; i < seeds.size(); ++i) {
-      const ConfigNode s = seeds[i];
-      const long long v = s.asInt();
-      if (v < 0) s.fail("must not be negative, got " + std::to_string(v));
-      const auto seed = static_cast<uint64_t>(v);
-      if (std::find(plan.seeds.begin(), plan.seeds.end(), seed) != plan.seeds.end())
-        s.fail("seed " + std::to_string(v) + " is listed twice");
-      plan.seeds.push_back(seed);
-    }
-    total *= plan.seeds.size();
-    if (total > kMaxCampaignCases)
+    // Counted before they are read: a list longer than the cases a plan may have is refused.
+    if (seeds.size() > kMaxCampaignCases / total)
       seeds.fail("the plan gives more than " + std::to_string(kMaxCampaignCases) + " cases");
+    readPlanSeeds(seeds, &plan);
   }
   return plan;
 }

@@ -199,6 +199,14 @@ TEST(CampaignPlanTest, BadPlansNameFileLineAndKey) {
        "  - {key: duration_s, values: [2], label: d2}\n",
        ":4: matrix[1].key: key duration_s is already swept by matrix[0]"},
       {"scenarios: [base.yaml]\nseeds: [1, -2]\n", ":2: seeds[1]: must not be negative, got -2"},
+      // The name is the default output folder runs/<name>.
+      {"name: sweeps/today\nscenarios: [base.yaml]\n",
+       ":1: name: \"sweeps/today\" holds a '/': it must be a single file name (it names the output folder)"},
+      // A seed list longer than the cases a plan may have is refused before it is read (the
+      // check for seeds listed twice compared each with every other: quadratic).
+      {"scenarios: [base.yaml]\nmatrix:\n  - {key: duration_s, range: {from: 1, to: 50000, step: 1}}\n"
+       "seeds: [1, 2, 3]\n",
+       ":4: seeds: the plan gives more than 100000 cases"},
       {"scenarios: [base.yaml]\nmetrics: [crashed, speed]\n",
        ":2: metrics[1]: unknown metric \"speed\" (known: " + knownList() + ")"},
       {"scenarios: [base.yaml]\nmetrics:\n  - crashed\n  - mean_cmd4\n",
