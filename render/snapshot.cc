@@ -14,8 +14,20 @@ SnapshotSpec parseSnapshot(const ConfigNode& n) {
   const fs::path p(s.file);
   if (p.extension() != ".png") file.fail("expected a .png file name, got \"" + s.file + "\"");
   if (p.is_absolute()) file.fail("must be relative to the run folder, got \"" + s.file + "\"");
-  for (const auto& part : p)
-    if (part == "..") file.fail("must stay inside the run folder, got \"" + s.file + "\"");
+  for (const auto& part : p) {
+    const std::string name = part.string();
+    if (name == "..") file.fail("must stay inside the run folder, got \"" + s.file + "\"");
+    // Built by appending: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.
+    if (name.size() > kMaxFileNameBytes) {
+      std::string problem = "\"";
+      problem.append(name, 0, 16).append("...\" is ").append(std::to_string(name.size()));
+      problem.append(" bytes long, more than the ").append(std::to_string(kMaxFileNameBytes));
+      file.fail(problem.append(" a file name may have"));
+    }
+    for (const char c : name)
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        file.fail(std::string("holds a control character: expected a plain file name, got \"").append(s.file).append("\""));
+  }
   s.file = p.lexically_normal().string();  // "./a.png" and "a.png" are one file
   if (n.has("size")) {
     const ConfigNode size = n.get("size");
