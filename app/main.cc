@@ -1,12 +1,14 @@
 // quadsim: the command-line front end. Exit codes (DESIGN.md §5): 0 ok, 1 an expectation
 // failed, 2 bad input, 3 runtime failure.
 #include <boost/program_options.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "app/scenario/scenario.h"
 #include "engine/config/config_node.h"
 #include "engine/core/errors.h"
+#include "realtime/udp_sender.h"
 #include "render/render_plugin.h"
 #include "vehicles/vehicle_file.h"
 
@@ -37,7 +40,7 @@ const char* kUsage =
     "\n"
     "verbs:\n"
     "  run SCENARIO      fly a scenario headless; writes log.csv, events.csv, summary.json\n"
-    "  check FILE...     validate scenario and vehicle files\n"
+    "  check FILE...     validate scenario, vehicle and campaign plan files\n"
     "  list WHAT         list shipped vehicles, scenarios or campaign plans\n"
     "  campaign PLAN     run a matrix of scenarios x fault values x seeds in parallel\n"
     "  campaign merge DIR...  join the outputs of sharded campaign runs\n"
@@ -83,6 +86,65 @@ void printPacing(const PacingStats& p, double real_time_factor) {
               real_time_factor);
 }
 
+// The model a scenario's snapshots draw, loaded by the renderer now: a model file it cannot
+// read is bad input of the scenario, refused by `check` and by `run` before anything runs.
+void checkSnapshotModel(const ScenarioConfig& sc) {
+  if (sc.snapshots.empty()) return;
+  try {
+    renderPlugin().snapshots(sc.vehicle, "");
+  } catch (const InputError& e) {
+    throw InputError(sc.file, sc.vehicle_line, "vehicle", "the snapshots cannot draw " + sc.vehicle.name + ": " + e.what());
+  }
+}
+
+// The output folder a run will create: every part a possible file name, and no file in its
+// place (creating it would fail with the file system's words, after the set-up).
+void checkOutputFolder(const std::string& out_dir) {
+  for (const auto& part : fs::path(out_dir)) {
+    const std::string name = part.string();
+    if (name.size() <= kMaxFileNameBytes) continue;
+    std::string problem = "\"";
+    problem.append(name, 0, 16).append("...\" is ").append(std::to_string(name.size()));
+    problem.append(" bytes long, more than the ").append(std::to_string(kMaxFileNameBytes)).append(" a file name may have");
+    throw InputError("--out", 0, "", problem);
+  }
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
+    throw InputError("--out", 0, "", out_dir + " exists and is not a folder");
+}
+
+// What the command line of a run asks of the scenario, checked before the run starts (the
+// runner creates the output folder, and must find nothing left to refuse).
+void checkRunOptions(const ScenarioConfig& sc, const RealtimeOptions& o) {
+  if (!o.joystick.empty() && !o.realtime)
+    throw InputError("--joystick", 0, "", "a pilot needs a paced run: add --realtime");
+  if (!o.joystick.empty() && sc.controller == ControllerType::kOpenLoop)
+    throw InputError(sc.file, sc.controller_line, "controller.type",
+                     "a pilot (--joystick) needs a flight controller (cascaded or pd), not open_loop");
+  if (!o.flightgear.empty()) {
+    std::string host;
+    uint16_t port = 0;
+    parseHostPort(o.flightgear, "--flightgear", &host, &port);
+  }
+  checkSnapshotModel(sc);
+}
+
+// The options of `quadsim run` beyond the scenario: output folder, progress, pacing.
+RunOptions runOptions(const po::variables_map& vm, const ScenarioConfig& sc) {
+  RunOptions ro;
+  ro.out_dir = vm.count("out") ? vm["out"].as<std::string>() : "runs/" + sc.name;
+  ro.progress = vm.count("quiet") == 0;
+  ro.realtime.realtime = vm.count("realtime") > 0;
+  if (vm.count("speed")) {
+    if (!ro.realtime.realtime) throw InputError("--speed", 0, "", "needs --realtime");
+    ro.realtime.speed = vm["speed"].as<double>();
+    if (!(ro.realtime.speed > 0)) throw InputError("--speed", 0, "", "must be positive");
+  }
+  if (vm.count("flightgear")) ro.realtime.flightgear = vm["flightgear"].as<std::string>();
+  if (vm.count("joystick")) ro.realtime.joystick = vm["joystick"].as<std::string>();
+  return ro;
+}
+
 int runVerb(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: quadsim run SCENARIO [options]\n\n"
@@ -120,18 +182,10 @@ int runVerb(const std::vector<std::string>& args) {
   }
   const ScenarioConfig sc = loadScenario(file, overrides);
 
-  RunOptions ro;
-  ro.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>() : "runs/" + sc.name;
+  const RunOptions ro = runOptions(p.vm, sc);
   const bool quiet = p.vm.count("quiet") > 0;
-  ro.progress = !quiet;
-  ro.realtime.realtime = p.vm.count("realtime") > 0;
-  if (p.vm.count("speed")) {
-    if (!ro.realtime.realtime) throw InputError("--speed", 0, "", "needs --realtime");
-    ro.realtime.speed = p.vm["speed"].as<double>();
-    if (!(ro.realtime.speed > 0)) throw InputError("--speed", 0, "", "must be positive");
-  }
-  if (p.vm.count("flightgear")) ro.realtime.flightgear = p.vm["flightgear"].as<std::string>();
-  if (p.vm.count("joystick")) ro.realtime.joystick = p.vm["joystick"].as<std::string>();
+  checkOutputFolder(ro.out_dir);
+  checkRunOptions(sc, ro.realtime);
   const RunReport r = runScenario(sc, ro);
   if (r.pacing && !quiet) printPacing(*r.pacing, r.real_time_factor);
   if (r.exit_code == kExitExpectation) {
@@ -154,11 +208,16 @@ int runVerb(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
+// A campaign plan lists `scenarios:`, which no scenario or vehicle has.
+bool looksLikeCampaignPlan(const ConfigNode& root) { return root.isMap() && root.has("scenarios"); }
+
 int checkVerb(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: quadsim check FILE...\n\n"
-      "Validates scenario and vehicle files (a file with a rotors: list is a vehicle)\n"
-      "without flying. Prints one line per file; exits 2 if any file is bad.\n\noptions");
+      "Validates scenario, vehicle and campaign plan files (a file with a rotors: list is a\n"
+      "vehicle, one with a scenarios: list a plan, whose every case is checked) without\n"
+      "flying: what `quadsim run` would refuse, check refuses with the same message. Prints\n"
+      "one line per file; exits 2 if any file is bad.\n\noptions");
   opts.add_options()("help,h", "show this help");
   const Parsed p = parseVerb(args, opts, "files", -1);
   if (p.help) return kExitOk;
@@ -166,6 +225,7 @@ int checkVerb(const std::vector<std::string>& args) {
     std::cerr << "quadsim check: no files given (see quadsim check --help)\n";
     return kExitBadInput;
   }
+  // Every file is checked and reported, whatever an earlier one gave.
   int rc = kExitOk;
   for (const std::string& f : p.vm["files"].as<std::vector<std::string>>()) {
     try {
@@ -173,13 +233,25 @@ int checkVerb(const std::vector<std::string>& args) {
       if (looksLikeVehicle(root)) {
         parseVehicle(root);
         std::cout << "ok  " << f << " (vehicle)\n";
+      } else if (looksLikeCampaignPlan(root)) {
+        // As `quadsim campaign` validates a plan before it runs: the plan, then every case.
+        const CampaignPlan plan = parseCampaignPlan(root);
+        const std::vector<CampaignCase> cases = enumerateCases(plan);
+        validateCases(plan, cases);
+        std::cout << "ok  " << f << " (campaign plan, " << cases.size() << " cases)\n";
       } else {
-        parseScenario(root);
+        checkSnapshotModel(parseScenario(root));
         std::cout << "ok  " << f << " (scenario)\n";
       }
     } catch (const InputError& e) {
       std::cout << "bad " << e.what() << "\n";
-      rc = kExitBadInput;
+      rc = std::max(rc, kExitBadInput);
+    } catch (const std::exception& e) {
+      // Not the file's fault (the renderer could not be loaded) or a bug: said as such.
+      const bool runtime = dynamic_cast<const RuntimeFailure*>(&e) != nullptr;
+      std::cout << "error " << f << ": " << (runtime ? "" : "internal error (a bug in quadsim, please report it): ")
+                << e.what() << "\n";
+      rc = kExitRuntime;
     }
   }
   return rc;
@@ -421,6 +493,62 @@ int replaySticksVerb(const std::vector<std::string>& args) {
 }
 
 
+// The options of `quadsim render`, each checked (exit 2 naming the option).
+LogRenderOptions renderOptions(const po::variables_map& vm, const std::string& log_path) {
+  LogRenderOptions lo;
+  lo.every_s = vm["every"].as<double>();
+  if (!(lo.every_s > 0)) throw InputError("--every", 0, "", "must be positive");
+  if (!cameraKindFromName(vm["camera"].as<std::string>(), &lo.camera.kind))
+    throw InputError("--camera", 0, "", "unknown camera \"" + vm["camera"].as<std::string>() +
+                                            "\" (available: chase, fixed, top, fpv)");
+  if (vm.count("fov")) {
+    lo.camera.fov_deg = vm["fov"].as<double>();
+    if (!(lo.camera.fov_deg >= 1 && lo.camera.fov_deg <= 170))
+      throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
+  }
+  const std::string size = vm["size"].as<std::string>();
+  if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
+      lo.height < 16 || lo.width > 4096 || lo.height > 4096)
+    throw InputError("--size", 0, "", "expected WIDTHxHEIGHT within 16..4096, got \"" + size + "\"");
+  // The video is yuv420p (what players take), whose chroma is sampled on 2x2 pixels.
+  if (vm.count("video") && (lo.width % 2 != 0 || lo.height % 2 != 0))
+    throw InputError("--size", 0, "", "--video needs an even width and height (yuv420p), got \"" + size + "\"");
+  lo.msaa_samples = vm["msaa"].as<int>();
+  if (lo.msaa_samples < 0 || lo.msaa_samples > 16)
+    throw InputError("--msaa", 0, "", "expected 0..16 samples");
+  lo.render.shadow = !vm.count("no-shadow");
+  lo.render.trail = !vm.count("no-trail");
+  lo.render.overlay = !vm.count("no-overlay");
+  lo.out_dir = vm.count("out") ? vm["out"].as<std::string>() : (fs::path(log_path).parent_path() / "frames").string();
+  return lo;
+}
+
+// Joins the frames into `video` with ffmpeg; exit 3 when ffmpeg is missing or fails.
+int joinFrames(const LogRenderOptions& lo, const std::string& video, bool quiet) {
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
+    std::cerr << "quadsim render: --video needs ffmpeg, which is not installed (apt-get install "
+                 "ffmpeg); the frames are in "
+              << lo.out_dir << "\n";
+    return kExitRuntime;
+  }
+  auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q.append(c == '\'' ? "'\\''" : std::string(1, c));
+    return q.append("'");
+  };
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%g", 1.0 / lo.every_s);
+  std::string cmd = "ffmpeg -y -loglevel error -framerate ";
+  cmd.append(rate).append(" -i ").append(quote((fs::path(lo.out_dir) / "frame_%05d.png").string()));
+  cmd.append(" -pix_fmt yuv420p ").append(quote(video));
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "quadsim render: ffmpeg failed: " << cmd << "\n";
+    return kExitRuntime;
+  }
+  if (!quiet) std::printf("video -> %s\n", video.c_str());
+  return kExitOk;
+}
+
 int renderVerb(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: quadsim render LOG.csv --vehicle NAME [options]\n\n"
@@ -452,32 +580,7 @@ int renderVerb(const std::vector<std::string>& args) {
     return kExitBadInput;
   }
   const std::string log_path = p.vm["log"].as<std::string>();
-  LogRenderOptions lo;
-  lo.every_s = p.vm["every"].as<double>();
-  if (!(lo.every_s > 0)) throw InputError("--every", 0, "", "must be positive");
-  if (!cameraKindFromName(p.vm["camera"].as<std::string>(), &lo.camera.kind))
-    throw InputError("--camera", 0, "", "unknown camera \"" + p.vm["camera"].as<std::string>() +
-                                            "\" (available: chase, fixed, top, fpv)");
-  if (p.vm.count("fov")) {
-    lo.camera.fov_deg = p.vm["fov"].as<double>();
-    if (!(lo.camera.fov_deg >= 1 && lo.camera.fov_deg <= 170))
-      throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
-  }
-  const std::string size = p.vm["size"].as<std::string>();
-  if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
-      lo.height < 16 || lo.width > 4096 || lo.height > 4096)
-    throw InputError("--size", 0, "", "expected WIDTHxHEIGHT within 16..4096, got \"" + size + "\"");
-  // The video is yuv420p (what players take), whose chroma is sampled on 2x2 pixels.
-  if (p.vm.count("video") && (lo.width % 2 != 0 || lo.height % 2 != 0))
-    throw InputError("--size", 0, "", "--video needs an even width and height (yuv420p), got \"" + size + "\"");
-  lo.msaa_samples = p.vm["msaa"].as<int>();
-  if (lo.msaa_samples < 0 || lo.msaa_samples > 16)
-    throw InputError("--msaa", 0, "", "expected 0..16 samples");
-  lo.render.shadow = !p.vm.count("no-shadow");
-  lo.render.trail = !p.vm.count("no-trail");
-  lo.render.overlay = !p.vm.count("no-overlay");
-  lo.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>()
-                                 : (fs::path(log_path).parent_path() / "frames").string();
+  const LogRenderOptions lo = renderOptions(p.vm, log_path);
   const ConfigNode where = ConfigNode::parse("vehicle", "--vehicle");
   const VehicleConfig vehicle =
       loadVehicleFile(resolveVehicleFile(p.vm["vehicle"].as<std::string>(), ".", where));
@@ -489,29 +592,7 @@ int renderVerb(const std::vector<std::string>& args) {
   });
   if (bar) bar->finish();
   if (!quiet) std::printf("%zu frames -> %s\n", frames, lo.out_dir.c_str());
-  if (p.vm.count("video")) {
-    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
-      std::cerr << "quadsim render: --video needs ffmpeg, which is not installed (apt-get install "
-                   "ffmpeg); the frames are in "
-                << lo.out_dir << "\n";
-      return kExitRuntime;
-    }
-    auto quote = [](const std::string& s) {
-      std::string q = "'";
-      for (char c : s) q.append(c == '\'' ? "'\\''" : std::string(1, c));
-      return q.append("'");
-    };
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%g", 1.0 / lo.every_s);
-    std::string cmd = "ffmpeg -y -loglevel error -framerate ";
-    cmd.append(rate).append(" -i ").append(quote((fs::path(lo.out_dir) / "frame_%05d.png").string()));
-    cmd.append(" -pix_fmt yuv420p ").append(quote(p.vm["video"].as<std::string>()));
-    if (std::system(cmd.c_str()) != 0) {
-      std::cerr << "quadsim render: ffmpeg failed: " << cmd << "\n";
-      return kExitRuntime;
-    }
-    if (!quiet) std::printf("video -> %s\n", p.vm["video"].as<std::string>().c_str());
-  }
+  if (p.vm.count("video")) return joinFrames(lo, p.vm["video"].as<std::string>(), quiet);
   return kExitOk;
 }
 
@@ -551,8 +632,21 @@ int main(int argc, char** argv) {
   } catch (const RuntimeFailure& e) {
     std::cerr << "quadsim " << verb << ": " << e.what() << "\n";
     return kExitRuntime;
+  } catch (const std::bad_alloc&) {
+    // Every size a file or option sets is bounded at the door; running out of memory means
+    // a bound is missing.
+    std::cerr << "quadsim " << verb << ": out of memory: this is a bug in quadsim (some input is not bounded); "
+                 "please report it with the command line and its files\n";
+    return kExitRuntime;
   } catch (const std::exception& e) {
-    std::cerr << "quadsim " << verb << ": " << e.what() << "\n";
+    // Bad input is an InputError and a failure while running a RuntimeFailure: anything
+    // else reaching here (a library's exception nobody turned into one of them) is a bug.
+    std::cerr << "quadsim " << verb << ": internal error: " << e.what()
+              << "\nThis is a bug in quadsim: please report it with the command line and its files.\n";
+    return kExitRuntime;
+  } catch (...) {
+    std::cerr << "quadsim " << verb << ": internal error: an exception of unknown type\n"
+                 "This is a bug in quadsim: please report it with the command line and its files.\n";
     return kExitRuntime;
   }
 }

@@ -126,6 +126,35 @@ TEST(CliRun, YamlSyntaxErrorExitsTwoWithALine) {
   EXPECT_TRUE(contains(r.err, ": YAML syntax error: ")) << r.err;
 }
 
+TEST(CliRun, AnOutputFolderThatCannotBeIsBadInput) {
+  // It was "internal error: filesystem error: cannot create directories" (exit 3), after
+  // the set-up; now refused before the run starts.
+  TempDir dir;
+  writeFile(dir.path() / "taken", "a file where the folder would go");
+  const Result file = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", dir.str("taken"), "--quiet"});
+  EXPECT_EQ(file.exit_code, 2);
+  EXPECT_EQ(firstLine(file.err), "--out: " + dir.str("taken") + " exists and is not a folder");
+  const Result longer = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", dir.str(std::string(256, 'o')), "--quiet"});
+  EXPECT_EQ(longer.exit_code, 2);
+  EXPECT_EQ(firstLine(longer.err), "--out: \"oooooooooooooooo...\" is 256 bytes long, more than the 255 a file name may have");
+}
+
+TEST(CliRun, AJoystickNeedsAPacedRunAndAFlightControllerBeforeTheRunStarts) {
+  TempDir dir;
+  const Result unpaced = quadsim({"run", "scenarios/takeoff_hover_land.yaml", "--out", dir.str("a"), "--quiet",
+                                  "--joystick", "/dev/input/js9"});
+  EXPECT_EQ(unpaced.exit_code, 2);
+  EXPECT_EQ(firstLine(unpaced.err), "--joystick: a pilot needs a paced run: add --realtime");
+  EXPECT_FALSE(fs::exists(dir.path() / "a"));
+  const Result open_loop = quadsim({"run", "scenarios/open_loop_hop.yaml", "--out", dir.str("b"), "--quiet",
+                                    "--realtime", "--joystick", "/dev/input/js9"});
+  EXPECT_EQ(open_loop.exit_code, 2);
+  EXPECT_EQ(firstLine(open_loop.err),
+            "scenarios/open_loop_hop.yaml:9: controller.type: a pilot (--joystick) needs a flight controller (cascaded "
+            "or pd), not open_loop");
+  EXPECT_FALSE(fs::exists(dir.path() / "b"));
+}
+
 TEST(CliRun, MissingScenarioFileIsNamed) {
   const Result r = quadsim({"run", "scenarios/no_such_flight.yaml", "--quiet"});
   EXPECT_EQ(r.exit_code, 2);
@@ -250,6 +279,12 @@ TEST(CliCheck, BadVehicleExitsTwoAndNamesTheCulprit) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(contains(r.out, ": rotors[2].spin: expected cw or ccw, got \"cc\"")) << r.out;
   EXPECT_EQ(r.out.rfind("bad " + bad + ":", 0), 0u) << r.out;
+}
+
+TEST(CliCheck, ACampaignPlanIsCheckedWithEveryCase) {
+  const Result r = quadsim({"check", "scenarios/campaigns/motor_loss_sweep.yaml"});
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out, "ok  scenarios/campaigns/motor_loss_sweep.yaml (campaign plan, 44 cases)\n");
 }
 
 TEST(CliCheck, MissingFileExitsTwo) {

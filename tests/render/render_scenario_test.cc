@@ -256,9 +256,16 @@ TEST(SnapshotBadInput, BrokenModelIsExitTwoNamingThePathAndAssimpsReason) {
                                    "timeline:\n  - {at_s: 0, snapshot: {file: a.png}}\n");
   const test::Result r = quadsim({"run", dir.str("x.yaml"), "--quiet", "--out", dir.str("out")});
   EXPECT_EQ(r.exit_code, 2);
-  const std::string expected = source("tests/render/data/broken.ac") + ": model: assimp cannot read it: ";
+  // The scenario's vehicle line is the culprit; the model file and assimp's reason follow.
+  const std::string expected = dir.str("x.yaml") + ":2: vehicle: the snapshots cannot draw iris: " +
+                               source("tests/render/data/broken.ac") + ": model: assimp cannot read it: ";
   EXPECT_EQ(r.err.rfind(expected, 0), 0u) << r.err;
   EXPECT_GT(r.err.size(), expected.size() + 5);
+  EXPECT_FALSE(fs::exists(dir.path() / "out")) << "refused before the run made its folder";
+  // quadsim check reads the model too, and refuses the file with the same line.
+  const test::Result check = quadsim({"check", dir.str("x.yaml")});
+  EXPECT_EQ(check.exit_code, 2);
+  EXPECT_EQ(check.out.rfind("bad " + expected, 0), 0u) << check.out;
   // Without a snapshot the model is never read and the run is fine.
   writeFile(dir.path() / "y.yaml", "name: y\nvehicle: v.yaml\nduration_s: 0.1\ncontroller: {type: open_loop}\n");
   EXPECT_EQ(quadsim({"run", dir.str("y.yaml"), "--quiet", "--out", dir.str("out2")}).exit_code, 0);
