@@ -3,5 +3,6 @@ quadsim_add_test_suite(app_tests
   cli_test.cc
   flight_test.cc
   campaign_test.cc
+  bad_input_corpus_test.cc
 )
 add_dependencies(app_tests quadsim)

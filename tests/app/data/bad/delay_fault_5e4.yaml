@@ -1,0 +1,7 @@
+# Bad input: quadsim check and quadsim run must both refuse it with this line
+# (tests/app/bad_input_corpus_test.cc; FILE is this file, DIR its folder).
+# expect: FILE:7: timeline[0].fault.delay_s: must be at most 10 s (a delay keeps every physics tick of its span in a buffer), got 5e4
+vehicle: iris
+duration_s: 1
+timeline:
+  - {at_s: 0.5, fault: {sensor: imu, kind: delay, delay_s: 5e4}}

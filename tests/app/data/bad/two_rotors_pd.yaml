@@ -1,0 +1,6 @@
+# Bad input: quadsim check and quadsim run must both refuse it with this line
+# (tests/app/bad_input_corpus_test.cc; FILE is this file, DIR its folder).
+# expect: FILE:4: vehicle: the pd controller cannot fly two_rotors: rotor geometry cannot control thrust, roll, pitch and yaw independently (allocation rank 2 < 4); controller type open_loop flies any airframe
+vehicle: two_rotors.vehicle.yaml
+duration_s: 1
+controller: {type: pd}
