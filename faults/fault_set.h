@@ -14,6 +14,8 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "engine/core/geodetic.h"
@@ -148,6 +150,8 @@ class FaultSet : public FaultSchedule {
   std::optional<LocalEnuFrame> gps_frame_;
 
   std::vector<Entry> entries_;
+  std::unordered_set<std::string> names_;             // of entries_, for unique names
+  std::unordered_map<std::string, int> next_suffix_;  // per base name: the next _N to try
   std::vector<size_t> order_;  // entries in activation order
   std::vector<FaultEvent> pending_;
   std::vector<FiredFault> fired_;

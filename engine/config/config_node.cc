@@ -1,9 +1,9 @@
 #include "engine/config/config_node.h"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include "engine/config/input_file.h"
 #include "engine/core/errors.h"
 
 namespace quadsim {
@@ -17,20 +17,68 @@ int markLine(const YAML::Node& node) {
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
 
+std::string hexByte(unsigned char b) {
+  static const char* kDigits = "0123456789abcdef";
+  return std::string("0x") + kDigits[b >> 4] + kDigits[b & 15];
+}
+
+}  // namespace
+
+// No overlong forms, no surrogates, nothing above U+10FFFF.
+size_t firstInvalidUtf8(std::string_view s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    size_t len = 0;
+    unsigned char lo = 0x80, hi = 0xbf;  // allowed range of the second byte
+    if (b < 0x80) {
+      len = 1;
+    } else if (b >= 0xc2 && b <= 0xdf) {
+      len = 2;
+    } else if (b >= 0xe0 && b <= 0xef) {
+      len = 3;
+      if (b == 0xe0) lo = 0xa0;  // overlong
+      if (b == 0xed) hi = 0x9f;  // surrogates
+    } else if (b >= 0xf0 && b <= 0xf4) {
+      len = 4;
+      if (b == 0xf0) lo = 0x90;  // overlong
+      if (b == 0xf4) hi = 0x8f;  // above U+10FFFF
+    } else {
+      return i;
+    }
+    if (i + len > s.size()) return i;
+    for (size_t k = 1; k < len; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if (c < (k == 1 ? lo : 0x80) || c > (k == 1 ? hi : 0xbf)) return i;
+    }
+    i += len;
+  }
+  return std::string_view::npos;
+}
+
+namespace {
+
+// Deepest nesting a --set value may have (the scenario format nests four levels).
+constexpr int kMaxSetDepth = 32;
+
 // A copy of `node` whose parts carry no source mark: values set with --set must not
-// claim a line of the scenario file.
-YAML::Node unmarkedCopy(const YAML::Node& node) {
+// claim a line of the scenario file. An alias to an enclosing node (`&a [*a]`) makes the
+// value a cycle: the depth bound refuses it instead of recursing until the stack overflows.
+YAML::Node unmarkedCopy(const YAML::Node& node, const std::string& path, int depth = 0) {
+  if (depth > kMaxSetDepth)
+    throw InputError("--set", 0, path,
+                     "value nests deeper than " + std::to_string(kMaxSetDepth) + " levels (an alias to itself?)");
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
       return YAML::Node(node.Scalar());
     case YAML::NodeType::Sequence: {
       YAML::Node out(YAML::NodeType::Sequence);
-      for (const auto& item : node) out.push_back(unmarkedCopy(item));
+      for (const auto& item : node) out.push_back(unmarkedCopy(item, path, depth + 1));
       return out;
     }
     case YAML::NodeType::Map: {
       YAML::Node out(YAML::NodeType::Map);
-      for (const auto& kv : node) out[kv.first.Scalar()] = unmarkedCopy(kv.second);
+      for (const auto& kv : node) out[kv.first.Scalar()] = unmarkedCopy(kv.second, path, depth + 1);
       return out;
     }
     default:
@@ -44,12 +92,16 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
                        std::string key_path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(key_path)) {}
 
+ConfigNode& ConfigNode::operator=(const ConfigNode& other) {
+  node_.reset(other.node_);
+  file_ = other.file_;
+  path_ = other.path_;
+  fallback_line_ = other.fallback_line_;
+  return *this;
+}
+
 ConfigNode ConfigNode::loadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "", "cannot open file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path);
+  return parse(readInputFile(path, kMaxYamlFileBytes, "YAML file"), path);
 }
 
 ConfigNode ConfigNode::parse(const std::string& text, const std::string& file) {
@@ -88,7 +140,10 @@ void ConfigNode::fail(const std::string& problem) const {
 
 ConfigNode ConfigNode::child(std::string_view key, const YAML::Node& node,
                              int parent_line) const {
-  ConfigNode out(node, file_, path_.empty() ? std::string(key) : path_ + "." + std::string(key));
+  // An absent key is a node of its own, undefined but valid: yaml-cpp's stand-in for a
+  // missing key throws InvalidNode from every accessor but IsDefined.
+  ConfigNode out(node.IsDefined() ? node : YAML::Node(YAML::NodeType::Undefined), file_,
+                 path_.empty() ? std::string(key) : path_ + "." + std::string(key));
   // An absent key is reported at its parent's line; a present node without a mark of its
   // own was set on the command line and has no line.
   out.fallback_line_ = node.IsDefined() ? 0 : parent_line;
@@ -101,6 +156,7 @@ void ConfigNode::expectMap(std::initializer_list<std::string_view> allowed) cons
 
 void ConfigNode::expectMap(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) fail("expected a map, got " + describe());
+  std::vector<std::pair<std::string, int>> seen;  // keys so far and their lines
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
     bool known = false;
@@ -111,19 +167,33 @@ void ConfigNode::expectMap(const std::vector<std::string>& allowed) const {
       ConfigNode bad = child(key, kv.first, line());
       bad.fail("unknown key (allowed: " + list + ")");
     }
+    // YAML forbids a key twice in one map; yaml-cpp keeps both and reads the first. Every
+    // key before the second one is allowed and distinct, so this scan is short.
+    for (const auto& [other, other_line] : seen) {
+      if (other != key) continue;
+      const std::string first = other_line > 0 ? "first on line " + std::to_string(other_line) : "first";
+      child(key, kv.first, line()).fail("given twice (" + first + ")");
+    }
+    seen.emplace_back(key, markLine(kv.first));
   }
+}
+
+YAML::Node ConfigNode::lookup(std::string_view key) const {
+  // By the keys' text: yaml-cpp's operator[] does the same, but builds a stringstream for
+  // every key it does not find (most lookups: has() asks for each optional key).
+  for (auto it = node_.begin(); it != node_.end(); ++it)
+    if (it->first.IsScalar() && it->first.Scalar() == key) return it->second;
+  return YAML::Node(YAML::NodeType::Undefined);
 }
 
 bool ConfigNode::has(std::string_view key) const {
   if (!node_.IsMap()) return false;
-  const YAML::Node& n = node_;
-  return n[std::string(key)].IsDefined();
+  return lookup(key).IsDefined();
 }
 
 ConfigNode ConfigNode::get(std::string_view key) const {
   if (!node_.IsMap()) fail("expected a map, got " + describe());
-  const YAML::Node& n = node_;
-  return child(key, n[std::string(key)], line());
+  return child(key, lookup(key), line());
 }
 
 ConfigNode ConfigNode::require(std::string_view key) const {
@@ -184,7 +254,28 @@ bool ConfigNode::asBool() const {
 
 std::string ConfigNode::asString() const {
   if (!node_.IsScalar()) fail("expected a string, got " + describe());
-  return node_.Scalar();
+  const std::string& s = node_.Scalar();
+  if (const size_t bad = firstInvalidUtf8(s); bad != std::string_view::npos)
+    fail("is not valid UTF-8 (byte " + hexByte(static_cast<unsigned char>(s[bad])) + " at offset " +
+         std::to_string(bad) + "): quadsim's files and outputs are UTF-8 text");
+  return s;
+}
+
+std::string ConfigNode::asFileName() const {
+  const std::string s = asString();
+  if (s.empty()) fail("must not be empty");
+  if (s == "." || s == "..") fail("\"" + s + "\" cannot be a file name");
+  if (s.size() > kMaxFileNameBytes)
+    fail("is " + std::to_string(s.size()) + " bytes long, more than the " + std::to_string(kMaxFileNameBytes) +
+         " a file name may have (it names the output folder)");
+  for (size_t i = 0; i < s.size(); ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c == '/') fail("\"" + s + "\" holds a '/': it must be a single file name (it names the output folder)");
+    if (c < 0x20 || c == 0x7f)
+      fail("holds the control character " + hexByte(c) + " at offset " + std::to_string(i) +
+           ": it must be a plain file name (it names the output folder)");
+  }
+  return s;
 }
 
 std::vector<double> ConfigNode::asDoubles() const {
@@ -245,6 +336,17 @@ double ConfigNode::inRange(double lo, double hi) const {
   return v;
 }
 
+double ConfigNode::nonNegativeSeconds() const {
+  const double v = nonNegative();
+  if (v > kMaxTime_s) fail("must be at most 1e7 s (115 days), got " + node_.Scalar());
+  return v;
+}
+
+double ConfigNode::positiveSeconds() const {
+  positive();
+  return nonNegativeSeconds();
+}
+
 void applyOverride(YAML::Node& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -252,7 +354,7 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
   const std::string path = assignment.substr(0, eq);
   YAML::Node value;
   try {
-    value = unmarkedCopy(YAML::Load(assignment.substr(eq + 1)));
+    value = unmarkedCopy(YAML::Load(assignment.substr(eq + 1)), path);
   } catch (const YAML::Exception& e) {
     throw InputError("--set", 0, path, "value is not valid YAML: " + e.msg);
   }

@@ -57,7 +57,7 @@ struct CollisionConfig {
 
 struct CrashConfig {
   double impact_speed_mps = 3.0;
-  double tilt_deg = 80.0;
+  double tilt_rad = 80.0 * 3.14159265358979323846 / 180.0;  // file key crash.tilt_deg
 };
 
 /// 3D model used for rendering (looked up in assets/).

@@ -273,13 +273,14 @@ void Simulation::contacts(SimVehicle& v) {
       facts_.touchdowns.push_back({time_s(), impact_mps, -v.v_before_W_.z(), bounce});
       event(bounce ? "bounce" : "touchdown", "at " + formatNumber(impact_mps) + " m/s");
     }
-    const double tilt_deg = radToDeg(tiltOf(v.truth_.q_WB));
+    const double tilt_rad = tiltOf(v.truth_.q_WB);
     std::string reason;
     if ((onset || new_obstacle) && impact_mps > limit.impact_speed_mps) {
       reason = "impact at " + formatNumber(impact_mps) + " m/s" + (with.empty() ? "" : " with " + with) + " (limit " +
                formatNumber(limit.impact_speed_mps) + ")";
-    } else if (tilt_deg > limit.tilt_deg) {
-      reason = "tilt " + formatNumber(tilt_deg) + " deg on contact (limit " + formatNumber(limit.tilt_deg) + ")";
+    } else if (tilt_rad > limit.tilt_rad) {
+      reason = "tilt " + formatNumber(radToDeg(tilt_rad)) + " deg on contact (limit " + formatNumber(radToDeg(limit.tilt_rad)) +
+               ")";
     }
     if (!reason.empty()) {
       facts_.crash = CrashRecord{time_s(), reason, impact_mps, v.truth_.w_WB_B.z()};

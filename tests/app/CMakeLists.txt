@@ -4,5 +4,6 @@ quadsim_add_test_suite(app_tests
   flight_test.cc
   campaign_test.cc
   run_outputs_test.cc
+  bad_input_corpus_test.cc
 )
 add_dependencies(app_tests quadsim)

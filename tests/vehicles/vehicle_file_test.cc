@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/core/errors.h"
+#include "engine/core/euler.h"
 #include "tests/test_support.h"
 
 namespace quadsim {
@@ -179,7 +180,7 @@ TEST(VehicleParse, GoodVehicleReadsEveryField) {
   EXPECT_EQ(v.collision.box_m, Eigen::Vector3d(0.4, 0.4, 0.1));
   EXPECT_EQ(v.drag_linear_Nspm, Eigen::Vector3d(0.1, 0.1, 0.2));
   EXPECT_EQ(v.drag_quadratic_Nspm2, Eigen::Vector3d::Zero());
-  EXPECT_DOUBLE_EQ(v.crash.tilt_deg, 80);
+  EXPECT_DOUBLE_EQ(v.crash.tilt_rad, degToRad(80));
   ASSERT_EQ(v.rotors.size(), 4u);
   const MotorConfig& m = v.rotors[3].motor;
   EXPECT_DOUBLE_EQ(m.kf_Ns2, 5.84e-6);
@@ -316,6 +317,41 @@ TEST(VehicleBadInput, MissingRequiredKey) {
 TEST(VehicleBadInput, EmptyName) {
   EXPECT_EQ(vehicleError(vehicleText({{1, "name: \"\""}})),
             "vehicles/x.yaml:1: name: must not be empty");
+}
+
+TEST(VehicleBadInput, NameMustBeAFileName) {
+  // Scenarios name a vehicle by its file vehicles/<name>.yaml, and its name reaches
+  // summary.json: one file name, UTF-8.
+  EXPECT_EQ(vehicleError(vehicleText({{1, "name: " + std::string(256, 'v')}})),
+            "vehicles/x.yaml:1: name: is 256 bytes long, more than the 255 a file name may have (it names the "
+            "output folder)");
+  EXPECT_EQ(vehicleError(vehicleText({{1, "name: quads/x"}})),
+            "vehicles/x.yaml:1: name: \"quads/x\" holds a '/': it must be a single file name (it names the output "
+            "folder)");
+  EXPECT_EQ(vehicleError(vehicleText({{1, "name: \"quad\xff\""}})),
+            "vehicles/x.yaml:1: name: is not valid UTF-8 (byte 0xff at offset 4): quadsim's files and outputs are "
+            "UTF-8 text");
+}
+
+TEST(VehicleBadInput, GpsLatencyIsBounded) {
+  // The receiver keeps every tick of its latency: 1e9 s would be a buffer of 1e12 entries.
+  EXPECT_EQ(vehicleError(vehicleText({}, {"sensors: {gps: {latency_s: 1e9}}"})),
+            "vehicles/x.yaml:23: sensors.gps.latency_s: must be at most 10 s (the receiver keeps every physics tick "
+            "of its latency), got 1e9");
+  EXPECT_NO_THROW(parseText(vehicleText({}, {"sensors: {gps: {latency_s: 10}}"})));
+}
+
+TEST(VehicleParse, SensorRatesRememberWhereTheyWereSet) {
+  // Only a scenario knows the physics rate: it checks these and names the vehicle's key.
+  const VehicleFile f = parseVehicleFile(ConfigNode::parse(
+      vehicleText({}, {"sensors:", "  imu: {rate_hz: 500}", "  gps: {latency_s: 0.1}"}), "vehicles/x.yaml"));
+  ASSERT_TRUE(f.sensor_origins.imu_rate.has_value());
+  EXPECT_EQ(f.sensor_origins.imu_rate->line(), 24);
+  EXPECT_EQ(f.sensor_origins.imu_rate->keyPath(), "sensors.imu.rate_hz");
+  ASSERT_TRUE(f.sensor_origins.gps_latency.has_value());
+  EXPECT_EQ(f.sensor_origins.gps_latency->keyPath(), "sensors.gps.latency_s");
+  EXPECT_FALSE(f.sensor_origins.baro_rate.has_value());
+  EXPECT_DOUBLE_EQ(f.sensors.imu.rate_hz, 500);
 }
 
 TEST(VehicleBadInput, InertiaNotPositiveDefinite) {
