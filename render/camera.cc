@@ -77,12 +77,19 @@ CameraConfig parseCamera(const ConfigNode& n) {
     kind(n);
     return c;
   }
-  n.expectMap({"type", "fov_deg", "position_m"});
+  n.expectMap({"type", "fov_deg", "position_m", "target_m"});
   kind(n.require("type"));
   if (n.has("fov_deg")) {
     c.fov_deg = n.get("fov_deg").inRange(1, 170);
   }
   if (n.has("position_m")) c.position_m = n.get("position_m").asVector3();
+  if (n.has("target_m")) {
+    const ConfigNode target = n.get("target_m");
+    if (c.kind != CameraKind::kFixed)
+      target.fail("only a fixed camera takes a target, not a " + cameraName(c.kind) + " camera");
+    c.target_m = target.asVector3();
+    if (c.position_m && (*c.target_m - *c.position_m).norm() < 1e-6) target.fail("equals position_m: no direction to look");
+  }
   return c;
 }
 
@@ -111,6 +118,7 @@ CameraView poseCamera(const CameraConfig& camera, const Eigen::Vector3d& p_WB,
     }
     case CameraKind::kFixed:
       v.eye_W = camera.position_m.value_or(Eigen::Vector3d(-10 * r, -6 * r, 1.7));
+      target = camera.target_m.value_or(p_WB);
       break;
     case CameraKind::kTop:
       v.eye_W = p_WB + camera.position_m.value_or(Eigen::Vector3d(0, 0, 8 * r));

@@ -19,6 +19,9 @@ struct CameraConfig {
   // above; fixed: the observer's world position (ENU); top: offset above the vehicle,
   // world axes; fpv: offset in the body frame (FLU) from the centre of mass.
   std::optional<Eigen::Vector3d> position_m;
+  // fixed only: the world point (ENU) it looks at, a camera on a tripod; unset, it turns to
+  // follow the vehicle.
+  std::optional<Eigen::Vector3d> target_m;
 };
 
 /// A camera posed for one frame: OpenGL view and projection matrices.
@@ -36,7 +39,8 @@ struct CameraView {
 CameraView poseCamera(const CameraConfig& camera, const Eigen::Vector3d& p_WB,
                       const Eigen::Quaterniond& q_WB, double size_m, int width, int height);
 
-/// Reads `chase` or `{type: chase, fov_deg: 60, position_m: [x, y, z]}`; throws InputError.
+/// Reads `chase` or `{type: fixed, fov_deg: 60, position_m: [x, y, z], target_m: [x, y, z]}`
+/// (target_m for a fixed camera only); throws InputError.
 CameraConfig parseCamera(const ConfigNode& n);
 /// chase, fixed, top, fpv.
 std::string cameraName(CameraKind kind);

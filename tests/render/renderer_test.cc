@@ -276,8 +276,50 @@ TEST(Camera, ParsesNamesAndMapsAndRejectsUnknownOnes) {
     parseCamera(n.get("d"));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "x.yaml:4: d.fov: unknown key (allowed: type, fov_deg, position_m)");
+    EXPECT_STREQ(e.what(), "x.yaml:4: d.fov: unknown key (allowed: type, fov_deg, position_m, target_m)");
   }
+}
+
+TEST(Camera, FixedCameraTakesATargetAndOnlyIt) {
+  const ConfigNode n = ConfigNode::parse(
+      "a: {type: fixed, position_m: [1, 2, 3], target_m: [4, 5, 0]}\n"
+      "b: {type: chase, target_m: [4, 5, 0]}\n"
+      "c: {type: fixed, position_m: [1, 2, 3], target_m: [1, 2, 3]}\n", "x.yaml");
+  const CameraConfig a = parseCamera(n.get("a"));
+  EXPECT_EQ(*a.target_m, Eigen::Vector3d(4, 5, 0));
+  try {
+    parseCamera(n.get("b"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:2: b.target_m: only a fixed camera takes a target, not a chase camera");
+  }
+  try {
+    parseCamera(n.get("c"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:3: c.target_m: equals position_m: no direction to look");
+  }
+}
+
+TEST(Camera, FixedCameraWithATargetLooksAtItWhereverTheVehicleIs) {
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(0, -6, 8);
+  cam.target_m = Eigen::Vector3d(2, 1, 0);
+  for (const Eigen::Vector3d& p_WB : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(5, -3, 12)}) {
+    const CameraView v = poseCamera(cam, p_WB, Eigen::Quaterniond::Identity(), 0.4, 640, 480);
+    EXPECT_EQ(v.eye_W, *cam.position_m);
+    const auto px = v.project(*cam.target_m);
+    ASSERT_TRUE(px.has_value());
+    EXPECT_NEAR(px->x(), 320, 1e-6);
+    EXPECT_NEAR(px->y(), 240, 1e-6);
+  }
+  // Without a target it follows the vehicle.
+  cam.target_m.reset();
+  const Eigen::Vector3d p_WB(5, -3, 12);
+  const auto px = poseCamera(cam, p_WB, Eigen::Quaterniond::Identity(), 0.4, 640, 480).project(p_WB);
+  EXPECT_NEAR(px->x(), 320, 1e-6);
+  EXPECT_NEAR(px->y(), 240, 1e-6);
 }
 
 TEST(Camera, ImagesAreNotMirrored) {
