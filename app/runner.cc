@@ -29,7 +29,8 @@ constexpr double kMetricRate_hz = 100;  // metrics sample truth and set point at
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-// The timeline's snapshots, drawn by the rendering plugin, with the trail of the log rows.
+// The timeline's snapshots, drawn by the rendering plugin, with the trail of the log rows
+// and the world's obstacles.
 // The plugin opens and the model loads when this is made (a bad model file is bad input
 // before anything runs); the GL context only at the first snapshot. It reads the state,
 // never writes it.
@@ -39,7 +40,7 @@ class Snapshots : public SnapshotHook, public Observer {
       : specs_(sc.snapshots),
         faults_(faults),
         trail_due_(sc.ticksPerLogRow()),
-        sink_(renderPlugin().snapshots(sc.vehicle, dir)) {}
+        sink_(renderPlugin().snapshots(sc.vehicle, SceneConfig{sc.world.obstacles}, dir)) {}
 
   std::string take(size_t index, const Simulation& sim) override {
     const SnapshotSpec& spec = specs_.at(index);

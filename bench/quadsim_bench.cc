@@ -194,7 +194,7 @@ void renderBench(const std::string& src, const fs::path& out) {
   const double plain_s = medianSeconds(30, [&] { image = renderer.render(s, chase, 640, 480, no_shadow); });
   double no_msaa_s = 0;
   {
-    quadsim::Renderer aliased(model, 640, 480, 0);
+    quadsim::Renderer aliased(model, {}, 640, 480, 0);
     aliased.render(s, chase, 640, 480);  // throw-away: JIT
     no_msaa_s = medianSeconds(30, [&] { aliased.render(s, chase, 640, 480); });
   }

@@ -117,7 +117,7 @@ size_t renderLogFrames(const LoggedFlight& flight, const Model& model, const Log
     if (name.rfind("frame_", 0) == 0 && (e.path().extension() == ".png" || e.path().extension() == ".tmp"))
       fs::remove(e.path());
   }
-  Renderer renderer(model, options.width, options.height, options.msaa_samples);
+  Renderer renderer(model, options.scene, options.width, options.height, options.msaa_samples);
   std::vector<Eigen::Vector3d> trail;
   size_t next_trail = 0;
   std::future<void> writing;

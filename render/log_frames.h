@@ -9,6 +9,7 @@
 #include "engine/physics/vehicle_config.h"
 #include "render/camera.h"
 #include "render/renderer.h"
+#include "render/scene.h"
 
 namespace quadsim {
 
@@ -26,6 +27,7 @@ LoggedFlight readLoggedFlight(const std::string& log_path, const VehicleConfig& 
 struct LogRenderOptions {
   double every_s = 0.05;  // one frame per this much simulated time
   CameraConfig camera;
+  SceneConfig scene;  // the run's obstacles
   int width = 640;
   int height = 480;
   RenderOptions render;

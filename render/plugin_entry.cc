@@ -8,8 +8,9 @@ namespace {
 
 class Plugin final : public RenderPlugin {
  public:
-  std::unique_ptr<SnapshotSink> snapshots(const VehicleConfig& vehicle, std::string out_dir) override {
-    return std::make_unique<Snapshotter>(vehicle, std::move(out_dir));
+  std::unique_ptr<SnapshotSink> snapshots(const VehicleConfig& vehicle, const SceneConfig& scene,
+                                          std::string out_dir) override {
+    return std::make_unique<Snapshotter>(vehicle, scene, std::move(out_dir));
   }
   size_t renderLog(const std::string& log_path, const VehicleConfig& vehicle, const LogRenderOptions& options,
                    const std::function<void(size_t, size_t)>& progress) override {

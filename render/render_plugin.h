@@ -13,6 +13,7 @@
 #include "engine/physics/vehicle_config.h"
 #include "render/log_frames.h"
 #include "render/renderer.h"
+#include "render/scene.h"
 #include "render/snapshot.h"
 
 namespace quadsim {
@@ -32,9 +33,11 @@ class RenderPlugin {
  public:
   virtual ~RenderPlugin() = default;
   /// Loads the vehicle's model now (InputError naming the model file and assimp's reason);
-  /// the GL context is made at the first take().
-  virtual std::unique_ptr<SnapshotSink> snapshots(const VehicleConfig& vehicle, std::string out_dir) = 0;
-  /// `quadsim render`: reads log_path, writes the frames, returns how many.
+  /// the GL context is made at the first take(). Every snapshot shows `scene`'s obstacles.
+  virtual std::unique_ptr<SnapshotSink> snapshots(const VehicleConfig& vehicle, const SceneConfig& scene,
+                                                  std::string out_dir) = 0;
+  /// `quadsim render`: reads log_path, writes the frames (with options.scene), returns how
+  /// many.
   virtual size_t renderLog(const std::string& log_path, const VehicleConfig& vehicle,
                            const LogRenderOptions& options,
                            const std::function<void(size_t, size_t)>& progress) = 0;
@@ -44,9 +47,10 @@ class RenderPlugin {
 /// changes) and the sizes of the types that cross. The loader refuses a plugin built from
 /// other sources (an older build tree, another checkout).
 inline std::string renderPluginAbi() {
-  std::string abi = "quadsim-render-1";
+  std::string abi = "quadsim-render-2";
   for (size_t n : {sizeof(VehicleConfig), sizeof(RotorConfig), sizeof(SnapshotSpec), sizeof(FrameState),
-                   sizeof(LogRenderOptions), sizeof(CameraConfig), sizeof(RenderOptions)})
+                   sizeof(LogRenderOptions), sizeof(CameraConfig), sizeof(RenderOptions), sizeof(SceneConfig),
+                   sizeof(BoxObstacle)})
     abi.append(":").append(std::to_string(n));
   return abi;
 }

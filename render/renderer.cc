@@ -190,6 +190,40 @@ Eigen::Matrix4d groundShadowMatrix(const Eigen::Vector3d& L) {
   return m;
 }
 
+// A unit cube centred on the origin as the mesh shader's vertices (x, y, z, nx, ny, nz, r, g,
+// b): two triangles per face, each face with its own normal so the edges stay sharp.
+std::vector<float> unitCube(const Eigen::Vector3f& rgb) {
+  std::vector<float> v;
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.0f, 1.0f}) {
+      Eigen::Vector3f n = Eigen::Vector3f::Zero();
+      n[axis] = side;
+      // Two axes across the face, ordered so the triangles wind counter-clockwise seen from outside.
+      Eigen::Vector3f u = Eigen::Vector3f::Zero(), w = Eigen::Vector3f::Zero();
+      u[(axis + 1) % 3] = 0.5f;
+      w[(axis + 2) % 3] = 0.5f * side;
+      const Eigen::Vector3f c = 0.5f * n;
+      const Eigen::Vector3f corners[4] = {c - u - w, c + u - w, c + u + w, c - u + w};
+      for (int k : {0, 1, 2, 0, 2, 3}) {
+        v.insert(v.end(), corners[k].data(), corners[k].data() + 3);
+        v.insert(v.end(), n.data(), n.data() + 3);
+        v.insert(v.end(), rgb.data(), rgb.data() + 3);
+      }
+    }
+  return v;
+}
+
+// World from unit-cube coordinates for an obstacle: scaled to its edges, yawed, moved.
+Eigen::Matrix4d boxWorld(const BoxObstacle& box) {
+  const Eigen::Affine3d m = Eigen::Translation3d(box.p_WO) *
+                            Eigen::AngleAxisd(box.yaw_rad, Eigen::Vector3d::UnitZ()) *
+                            Eigen::Scaling(box.size_m);
+  return m.matrix();
+}
+
+// The obstacles' colour, linear RGB: a warm concrete, apart from the grass and the sky.
+const Eigen::Vector3f kBoxRgb(0.50f, 0.36f, 0.24f);
+
 }  // namespace
 
 struct Renderer::Gl {
@@ -203,6 +237,7 @@ struct Renderer::Gl {
     int channel = -1;
   };
   std::vector<Part> parts;
+  Part box;  // the unit cube every obstacle is drawn from
   // The multisampled frame the scene is drawn into, resolved into OSMesa's buffer.
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
   int fbo_w = 0, fbo_h = 0;
@@ -234,7 +269,7 @@ struct Renderer::Gl {
 
 Eigen::Vector3d Renderer::sunDirection() { return Eigen::Vector3d(0.30, 0.20, -1.0).normalized(); }
 
-Renderer::Renderer(const Model& model, int width, int height, int msaa_samples)
+Renderer::Renderer(const Model& model, const SceneConfig& scene, int width, int height, int msaa_samples)
     : model_(model),
       context_(std::make_unique<OsMesaContext>(width, height)),
       gl_(std::make_unique<Gl>()) {
@@ -254,24 +289,28 @@ Renderer::Renderer(const Model& model, int width, int height, int msaa_samples)
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
 
-  for (const ModelPart& part : model.parts()) {
+  // Meshes in the mesh shader's layout: position, normal, colour.
+  auto meshPart = [](const std::vector<float>& vertices, int channel) {
     Gl::Part p;
-    p.channel = part.channel;
-    p.count = static_cast<GLsizei>(part.vertexCount());
+    p.channel = channel;
+    p.count = static_cast<GLsizei>(vertices.size() / 9);
     glGenVertexArrays(1, &p.vao);
     glBindVertexArray(p.vao);
     glGenBuffers(1, &p.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, p.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(part.vertices.size() * sizeof(float)),
-                 part.vertices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
+                 GL_STATIC_DRAW);
     const GLsizei stride = 9 * sizeof(float);
     for (GLuint a = 0; a < 3; ++a) {
       glEnableVertexAttribArray(a);
       glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, stride,
                             reinterpret_cast<const void*>(static_cast<uintptr_t>(a * 3 * sizeof(float))));
     }
-    g.parts.push_back(p);
-  }
+    return p;
+  };
+  for (const ModelPart& part : model.parts()) g.parts.push_back(meshPart(part.vertices, part.channel));
+  g.box = meshPart(unitCube(kBoxRgb), -1);
+  for (const BoxObstacle& box : scene.obstacles) box_world_.push_back(boxWorld(box));
 
   glGenVertexArrays(1, &g.line_vao);
   glBindVertexArray(g.line_vao);
@@ -365,16 +404,34 @@ Image Renderer::render(const FrameState& state, const CameraConfig& camera, int 
     }
   };
 
-  // Planar shadow: the vehicle flattened along the sunlight marks the stencil, then the
-  // ground is drawn again there with the sun blocked (lighting stays in linear light).
-  if (options.vehicle && options.shadow) {
+  auto drawBoxes = [&](const Eigen::Matrix4d& pre) {
+    glUseProgram(g.mesh);
+    setVec3(g.mesh, "u_sun", sun);
+    setVec3(g.mesh, "u_eye", view_.eye_W);
+    glBindVertexArray(g.box.vao);
+    for (const Eigen::Matrix4d& world : box_world_) {
+      setMat(g.mesh, "u_world", world);
+      setMat(g.mesh, "u_mvp", vp * pre * world);
+      glDrawArrays(GL_TRIANGLES, 0, g.box.count);
+    }
+  };
+
+  // The obstacles before the shadows: where a box stands in front of the ground, its depth
+  // keeps the shadowed ground from being drawn over it.
+  drawBoxes(Eigen::Matrix4d::Identity());
+
+  // Planar shadows (on the ground only): the vehicle and the boxes flattened along the
+  // sunlight mark the stencil, then the ground is drawn again there with the sun blocked
+  // (lighting stays in linear light).
+  if (options.shadow && (options.vehicle || !box_world_.empty())) {
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_ALWAYS, 1, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     glDepthMask(GL_FALSE);
     glDisable(GL_DEPTH_TEST);
-    drawVehicle(groundShadowMatrix(sun));
+    if (options.vehicle) drawVehicle(groundShadowMatrix(sun));
+    drawBoxes(groundShadowMatrix(sun));
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glStencilFunc(GL_EQUAL, 1, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);

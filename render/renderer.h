@@ -1,5 +1,6 @@
-// Draws a frame (DESIGN.md §7): sky gradient, checkered ground, the vehicle posed from its
-// state with each rotor turned by its angle, its planar shadow, a trail and a text overlay.
+// Draws a frame (DESIGN.md §7): sky gradient, checkered ground, the world's box obstacles,
+// the vehicle posed from its state with each rotor turned by its angle, the planar shadows of
+// both, a trail and a text overlay.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -10,6 +11,7 @@
 #include "render/camera.h"
 #include "render/model.h"
 #include "render/png_writer.h"
+#include "render/scene.h"
 
 namespace quadsim {
 
@@ -30,7 +32,7 @@ struct RenderOptions {
   bool shadow = true;
   bool trail = true;
   bool overlay = true;
-  bool vehicle = true;  // false draws the empty scene (tests compare with and without)
+  bool vehicle = true;  // false draws the scene without the vehicle (tests compare both)
 };
 
 /// Owns the GL context, the model's buffers and the shaders. Creating one creates the
@@ -40,7 +42,9 @@ class Renderer {
   /// Throws RuntimeFailure when no GL 3.3 context can be made or a shader fails. The overlay
   /// font is loaded at the first frame with an overlay (render() throws then if it is missing).
   /// `msaa_samples` antialiasing samples per pixel (0 = none, at most what Mesa offers).
-  Renderer(const Model& model, int width = 640, int height = 480, int msaa_samples = 4);
+  /// `scene`'s obstacles are drawn in every frame.
+  Renderer(const Model& model, const SceneConfig& scene = {}, int width = 640, int height = 480,
+           int msaa_samples = 4);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -57,6 +61,7 @@ class Renderer {
  private:
   struct Gl;
   const Model& model_;
+  std::vector<Eigen::Matrix4d> box_world_;  // world from unit-cube coordinates, per obstacle
   std::unique_ptr<OsMesaContext> context_;
   std::unique_ptr<Gl> gl_;
   std::unique_ptr<TextOverlay> text_;

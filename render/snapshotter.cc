@@ -7,13 +7,13 @@
 namespace quadsim {
 namespace fs = std::filesystem;
 
-Snapshotter::Snapshotter(const VehicleConfig& vehicle, std::string out_dir)
-    : model_(Model::load(vehicle)), out_dir_(std::move(out_dir)) {}
+Snapshotter::Snapshotter(const VehicleConfig& vehicle, SceneConfig scene, std::string out_dir)
+    : model_(Model::load(vehicle)), scene_(std::move(scene)), out_dir_(std::move(out_dir)) {}
 
 Snapshotter::~Snapshotter() = default;
 
 std::string Snapshotter::take(const SnapshotSpec& spec, FrameState state) {
-  if (!renderer_) renderer_ = std::make_unique<Renderer>(model_, spec.width, spec.height);
+  if (!renderer_) renderer_ = std::make_unique<Renderer>(model_, scene_, spec.width, spec.height);
   state.trail_W = trail_;
   state.trail_W.push_back(state.p_WB);
   RenderOptions options;

@@ -16,16 +16,18 @@
 namespace quadsim {
 
 /// Constructing one loads the model (InputError naming the model file and assimp's reason
-/// when it cannot); the GL context is created at the first take().
+/// when it cannot); the GL context is created at the first take(). Every snapshot shows
+/// `scene`'s obstacles.
 class Snapshotter : public SnapshotSink {
  public:
-  Snapshotter(const VehicleConfig& vehicle, std::string out_dir);
+  Snapshotter(const VehicleConfig& vehicle, SceneConfig scene, std::string out_dir);
   ~Snapshotter() override;
   void addTrailPoint(const Eigen::Vector3d& p_W) override { trail_.push_back(p_W); }
   std::string take(const SnapshotSpec& spec, FrameState state) override;
 
  private:
   Model model_;
+  SceneConfig scene_;
   std::string out_dir_;
   std::unique_ptr<Renderer> renderer_;
   std::vector<Eigen::Vector3d> trail_;

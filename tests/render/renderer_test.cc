@@ -1,7 +1,7 @@
 // Image facts of rendered frames (render/renderer.h), not exact pixels: the size, sky above
-// and ground below, the vehicle where the camera's projection of its position says, its
-// shadow where the sunlight puts it, .ac and .obj silhouettes that agree, identical bytes
-// on a rerun.
+// and ground below, the vehicle and the obstacles where the camera's projection of their
+// positions says, their shadows where the sunlight puts them, .ac and .obj silhouettes that
+// agree, identical bytes on a rerun.
 #include "render/renderer.h"
 
 #include <gtest/gtest.h>
@@ -230,6 +230,97 @@ TEST_F(RendererTest, OverlayWritesTextInTheTopLeftCorner) {
   for (int y = 40; y < 75 && !red; ++y)
     for (int x = 0; x < 300 && !red; ++x) red = text.at(x, y)[0] > 200 && text.at(x, y)[1] < 140;
   EXPECT_TRUE(red);
+}
+
+// Brightness of a pixel (sum of the three channels).
+int brightness(const Image& img, const Eigen::Vector2d& px) {
+  const uint8_t* p = img.at(static_cast<int>(px.x()), static_cast<int>(px.y()));
+  return p[0] + p[1] + p[2];
+}
+
+TEST_F(RendererTest, ObstaclePixelsAreWhereItsPositionProjectsAndItIsLit) {
+  // GIVEN a box on the ground east of the vehicle, seen from the south-west and above
+  SceneConfig scene;
+  BoxObstacle box;
+  box.size_m = {0.8, 0.8, 1.0};
+  box.p_WO = {2.5, 1.5, 0.5};
+  scene.obstacles = {box};
+  Renderer with_box(*model_, scene);
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(-4, -4, 4);
+  RenderOptions o = bare();
+  o.vehicle = false;
+  o.shadow = false;
+  const FrameState s = hovering(1.0);
+  // WHEN the same frame is drawn with and without it
+  const Image a = with_box.render(s, cam, 640, 480, o);
+  const Image b = renderer_->render(s, cam, 640, 480, o);
+  // THEN the changed pixels gather around the projection of its centre, which is drawn
+  const auto px = with_box.lastView().project(box.p_WO);
+  ASSERT_TRUE(px.has_value());
+  size_t n = 0;
+  const std::vector<bool> m = mask(a, b);
+  const Eigen::Vector2d c = centroid(m, 640, &n);
+  EXPECT_GT(n, 500u);
+  // A box's outline is centrally symmetric; perspective moves its centroid by a few pixels.
+  EXPECT_LT((c - *px).norm(), 15.0) << "centroid " << c.transpose() << " vs " << px->transpose();
+  EXPECT_TRUE(m[static_cast<size_t>(std::lround(px->y())) * 640 + std::lround(px->x())]);
+  // AND it is lit: the top face, which faces the sun, is brighter than the west face, which
+  // sunlight grazes (sun direction (0.3, 0.2, -1): cos 0.94 against 0.28).
+  const auto top = with_box.lastView().project(box.p_WO + Eigen::Vector3d(0, 0, 0.5));
+  const auto west = with_box.lastView().project(box.p_WO + Eigen::Vector3d(-0.4, 0, 0));
+  ASSERT_TRUE(top && west);
+  EXPECT_GT(brightness(a, *top), brightness(a, *west) + 60);
+  // AND its colour is neither grass nor sky: red above green above blue.
+  const uint8_t* face = a.at(static_cast<int>(west->x()), static_cast<int>(west->y()));
+  EXPECT_GT(face[0], face[1] + 10);
+  EXPECT_GT(face[1], face[2] + 5);
+}
+
+TEST_F(RendererTest, ObstacleShadowLiesOnTheGroundAlongTheSunlight) {
+  // GIVEN a box floating 2.5 m up (nothing stops a scenario from placing one there), so its
+  // shadow lies apart from its footprint
+  SceneConfig scene;
+  BoxObstacle box;
+  box.size_m = {0.6, 0.6, 0.6};
+  box.p_WO = {1.0, 1.0, 2.5};
+  box.yaw_rad = 0.5;
+  scene.obstacles = {box};
+  Renderer with_box(*model_, scene);
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(6, -4, 6);
+  cam.target_m = Eigen::Vector3d(1.5, 1.3, 0.5);
+  RenderOptions lit = bare();
+  lit.vehicle = false;
+  lit.shadow = false;
+  RenderOptions shadowed = lit;
+  shadowed.shadow = true;
+  const FrameState s = hovering(1.0);
+  const Image no_shadow = with_box.render(s, cam, 640, 480, lit);
+  const Image shadow = with_box.render(s, cam, 640, 480, shadowed);
+  // THEN the darkened pixels centre on where sunlight through the box's centre meets z = 0
+  // (a parallel projection of a box is centrally symmetric about its centre's projection)
+  const Eigen::Vector3d L = Renderer::sunDirection();
+  const Eigen::Vector3d on_ground = box.p_WO - (box.p_WO.z() / L.z()) * L;
+  const auto px = with_box.lastView().project(on_ground);
+  ASSERT_TRUE(px.has_value());
+  std::vector<bool> darker(static_cast<size_t>(640) * 480);
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const uint8_t* p = shadow.at(x, y);
+      const uint8_t* q = no_shadow.at(x, y);
+      darker[static_cast<size_t>(y) * 640 + x] = p[0] + p[1] + p[2] + 30 < q[0] + q[1] + q[2];
+    }
+  size_t n = 0;
+  const Eigen::Vector2d c = centroid(darker, 640, &n);
+  EXPECT_GT(n, 300u);
+  EXPECT_LT((c - *px).norm(), 15.0) << "shadow centroid " << c.transpose() << " vs " << px->transpose();
+  EXPECT_TRUE(darker[static_cast<size_t>(std::lround(px->y())) * 640 + std::lround(px->x())]);
+  // AND the box itself is not darkened: the shadow falls on the ground only.
+  const auto box_px = with_box.lastView().project(box.p_WO);
+  EXPECT_EQ(differing(shadow, no_shadow, static_cast<int>(box_px->x()), static_cast<int>(box_px->y())), 0);
 }
 
 TEST_F(RendererTest, SameFrameGivesTheSamePngBytes) {
