@@ -30,7 +30,7 @@ nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 // The timeline's snapshots, drawn by the rendering plugin, with the trail of the log rows
-// and the world's obstacles.
+// and the world's obstacles; one taken at or after the crash is marked with its reason.
 // The plugin opens and the model loads when this is made (a bad model file is bad input
 // before anything runs); the GL context only at the first snapshot. It reads the state,
 // never writes it.
@@ -51,6 +51,7 @@ class Snapshots : public SnapshotHook, public Observer {
     frame.q_WB = v.truth().q_WB;
     for (size_t i = 0; i < v.body().rotorCount(); ++i) frame.rotor_angle_rad.push_back(v.body().rotor(i).state().angle_rad);
     frame.active_faults = faults_.activeDescriptions(sim.tick());  // as the log's flags at this tick
+    if (sim.facts().crash) frame.crash_reason = sim.facts().crash->reason;
     try {
       sink_->take(spec, frame);
     } catch (const RuntimeFailure& failure) {

@@ -126,6 +126,11 @@ size_t renderLogFrames(const LoggedFlight& flight, const Model& model, const Log
     const size_t stride = std::max<size_t>(1, flight.rows.size() / 4000);
     for (; next_trail <= picks[f]; next_trail += stride) trail.push_back(flight.rows[next_trail].p_WB);
     FrameState s = flight.rows[picks[f]];
+    // Frame f stands for the flight from its time to the next frame's: marked from the frame
+    // whose span holds the crash on, and at the log's last row (a run ended by its crash).
+    const double next_frame_s = t0 + static_cast<double>(f + 1) * options.every_s;
+    if (options.crash && (next_frame_s > options.crash->t_s + 1e-9 || picks[f] + 1 == flight.rows.size()))
+      s.crash_reason = options.crash->reason;
     s.trail_W = trail;
     s.trail_W.push_back(s.p_WB);
     Image image = renderer.render(s, options.camera, options.width, options.height, options.render);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,10 +25,17 @@ struct LoggedFlight {
 /// the file and line for a missing column, a short row or a rotor count that does not match.
 LoggedFlight readLoggedFlight(const std::string& log_path, const VehicleConfig& vehicle);
 
+/// The crash of a logged run (summary.json's "crash"), marked on the frames it shows.
+struct CrashMark {
+  double t_s = 0;
+  std::string reason;
+};
+
 struct LogRenderOptions {
   double every_s = 0.05;  // one frame per this much simulated time
   CameraConfig camera;
-  SceneConfig scene;  // the run's obstacles
+  SceneConfig scene;               // the run's obstacles
+  std::optional<CrashMark> crash;  // frames at or after it carry the CRASH banner
   int width = 640;
   int height = 480;
   RenderOptions render;
@@ -36,7 +44,10 @@ struct LogRenderOptions {
 };
 
 /// Writes out_dir/frame_00000.png, ... (the first row at or after each multiple of every_s)
-/// and returns how many; `progress(done, total)` after each frame.
+/// and returns how many; `progress(done, total)` after each frame. With options.crash, the
+/// CRASH banner is on the frame whose interval (its time to the next frame's) holds the
+/// crash and on every later one, and on a frame of the log's last row (a run that ends on
+/// its crash logs no row at the crash tick unless it falls on one).
 size_t renderLogFrames(const LoggedFlight& flight, const Model& model, const LogRenderOptions& options,
                        const std::function<void(size_t, size_t)>& progress = {});
 

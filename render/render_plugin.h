@@ -24,8 +24,9 @@ class SnapshotSink {
   virtual ~SnapshotSink() = default;
   /// Adds a point to the trajectory trail (call at a fixed rate).
   virtual void addTrailPoint(const Eigen::Vector3d& p_W) = 0;
-  /// Renders `state` (its trail replaced by the recorded one) and writes the PNG; returns
-  /// the path written. Throws RuntimeFailure when rendering or writing fails.
+  /// Renders `state` (its trail replaced by the recorded one; a crash_reason marks it as a
+  /// crash picture) and writes the PNG; returns the path written. Throws RuntimeFailure when
+  /// rendering or writing fails.
   virtual std::string take(const SnapshotSpec& spec, FrameState state) = 0;
 };
 
@@ -36,8 +37,8 @@ class RenderPlugin {
   /// the GL context is made at the first take(). Every snapshot shows `scene`'s obstacles.
   virtual std::unique_ptr<SnapshotSink> snapshots(const VehicleConfig& vehicle, const SceneConfig& scene,
                                                   std::string out_dir) = 0;
-  /// `quadsim render`: reads log_path, writes the frames (with options.scene), returns how
-  /// many.
+  /// `quadsim render`: reads log_path, writes the frames (with options.scene and
+  /// options.crash), returns how many.
   virtual size_t renderLog(const std::string& log_path, const VehicleConfig& vehicle,
                            const LogRenderOptions& options,
                            const std::function<void(size_t, size_t)>& progress) = 0;
@@ -50,7 +51,7 @@ inline std::string renderPluginAbi() {
   std::string abi = "quadsim-render-2";
   for (size_t n : {sizeof(VehicleConfig), sizeof(RotorConfig), sizeof(SnapshotSpec), sizeof(FrameState),
                    sizeof(LogRenderOptions), sizeof(CameraConfig), sizeof(RenderOptions), sizeof(SceneConfig),
-                   sizeof(BoxObstacle)})
+                   sizeof(BoxObstacle), sizeof(CrashMark)})
     abi.append(":").append(std::to_string(n));
   return abi;
 }

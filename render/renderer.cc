@@ -493,6 +493,7 @@ Image Renderer::render(const FrameState& state, const CameraConfig& camera, int 
     // The font is loaded at the first overlay: frames without text need no font installed.
     if (!text_) text_ = std::make_unique<TextOverlay>();
     text_->draw(lines, std::max(10, height / 32), &image);
+    if (!state.crash_reason.empty()) text_->drawBanner("CRASH: " + state.crash_reason, std::max(12, height / 22), &image);
   }
   return image;
 }

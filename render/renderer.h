@@ -1,6 +1,6 @@
 // Draws a frame (DESIGN.md §7): sky gradient, checkered ground, the world's box obstacles,
 // the vehicle posed from its state with each rotor turned by its angle, the planar shadows of
-// both, a trail and a text overlay.
+// both, a trail and a text overlay (with a CRASH banner once the vehicle has crashed).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -26,6 +26,7 @@ struct FrameState {
   std::vector<double> rotor_angle_rad;     // per channel, about the rotor's axis
   std::vector<std::string> active_faults;  // overlay lines
   std::vector<Eigen::Vector3d> trail_W;    // past positions, oldest first
+  std::string crash_reason;  // set once the vehicle has crashed: the overlay's "CRASH: <reason>"
 };
 
 struct RenderOptions {

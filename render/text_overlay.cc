@@ -46,25 +46,48 @@ void TextOverlay::draw(const std::vector<Line>& lines, int pixel_size, Image* im
       uint8_t* p = image->at(x, y);
       for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>(p[c] * 45 / 100);
     }
-  for (size_t i = 0; i < lines.size(); ++i) {
-    int pen_x = pad;
-    const int baseline = pad + ascender + line_h * static_cast<int>(i);
-    for (char ch : lines[i].text) {
-      if (FT_Load_Char(face, static_cast<unsigned char>(ch), FT_LOAD_RENDER) != 0) continue;
-      const FT_GlyphSlot g = face->glyph;
-      const FT_Bitmap& bm = g->bitmap;
-      for (unsigned row = 0; row < bm.rows; ++row)
-        for (unsigned col = 0; col < bm.width; ++col) {
-          const int x = pen_x + g->bitmap_left + static_cast<int>(col);
-          const int y = baseline - g->bitmap_top + static_cast<int>(row);
-          if (x < 0 || y < 0 || x >= image->width || y >= image->height) continue;
-          const int a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col];
-          uint8_t* p = image->at(x, y);
-          for (int c = 0; c < 3; ++c)
-            p[c] = static_cast<uint8_t>((p[c] * (255 - a) + lines[i].rgb[c] * a) / 255);
-        }
-      pen_x += static_cast<int>(g->advance.x >> 6);
+  for (size_t i = 0; i < lines.size(); ++i)
+    drawText(lines[i].text, lines[i].rgb, pad, pad + ascender + line_h * static_cast<int>(i), image);
+}
+
+int TextOverlay::drawBanner(const std::string& text, int pixel_size, Image* image) {
+  FT_Face face = static_cast<FT_Face>(face_);
+  FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(pixel_size));
+  const int line_h = static_cast<int>(face->size->metrics.height >> 6);
+  const int ascender = static_cast<int>(face->size->metrics.ascender >> 6);
+  const int advance = static_cast<int>(face->size->metrics.max_advance >> 6);  // monospaced
+  const int pad = std::max(2, pixel_size / 3);
+  const int band_h = std::min(image->height, 2 * pad + line_h);
+  const int top = image->height - band_h;
+  // The band: 80% of a strong red over the frame, so the scene still shows through a little.
+  constexpr int kRed[3] = {200, 24, 24};
+  for (int y = top; y < image->height; ++y)
+    for (int x = 0; x < image->width; ++x) {
+      uint8_t* p = image->at(x, y);
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>((p[c] * 20 + kRed[c] * 80) / 100);
     }
+  const int text_w = advance * static_cast<int>(text.size());
+  drawText(text, {255, 255, 255}, std::max(pad, (image->width - text_w) / 2), top + pad + ascender, image);
+  return band_h;
+}
+
+void TextOverlay::drawText(const std::string& text, const std::array<uint8_t, 3>& rgb, int pen_x, int baseline,
+                           Image* image) {
+  FT_Face face = static_cast<FT_Face>(face_);
+  for (char ch : text) {
+    if (FT_Load_Char(face, static_cast<unsigned char>(ch), FT_LOAD_RENDER) != 0) continue;
+    const FT_GlyphSlot g = face->glyph;
+    const FT_Bitmap& bm = g->bitmap;
+    for (unsigned row = 0; row < bm.rows; ++row)
+      for (unsigned col = 0; col < bm.width; ++col) {
+        const int x = pen_x + g->bitmap_left + static_cast<int>(col);
+        const int y = baseline - g->bitmap_top + static_cast<int>(row);
+        if (x < 0 || y < 0 || x >= image->width || y >= image->height) continue;
+        const int a = bm.buffer[row * static_cast<unsigned>(bm.pitch) + col];
+        uint8_t* p = image->at(x, y);
+        for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>((p[c] * (255 - a) + rgb[c] * a) / 255);
+      }
+    pen_x += static_cast<int>(g->advance.x >> 6);
   }
 }
 

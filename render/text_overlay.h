@@ -26,10 +26,16 @@ class TextOverlay {
   };
   /// Draws `lines` in a translucent dark box at the top-left corner, `pixel_size` high.
   void draw(const std::vector<Line>& lines, int pixel_size, Image* image);
+  /// Draws `text` in white, centred on a red band across the bottom of the image (the crash
+  /// mark), `pixel_size` high. Returns the band's height in pixels.
+  int drawBanner(const std::string& text, int pixel_size, Image* image);
 
   static constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf";
 
  private:
+  // Blends one line's glyphs into the image, the pen starting at (pen_x, baseline).
+  void drawText(const std::string& text, const std::array<uint8_t, 3>& rgb, int pen_x, int baseline, Image* image);
+
   void* library_ = nullptr;  // FT_Library
   void* face_ = nullptr;     // FT_Face
 };

@@ -208,6 +208,56 @@ TEST(Snapshot, RendererIsAPluginOpenedOnlyForSnapshots) {
                            ": not a quadsim renderer plugin\n");
 }
 
+constexpr const char* kObstacleFixture = "tests/render/data/obstacle_crash.yaml";
+
+// The fixture's crash camera.
+CameraConfig fixtureCamera() {
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(2.5, -6.5, 3);
+  cam.target_m = Eigen::Vector3d(3.8, 0, 1.2);
+  return cam;
+}
+
+// The obstacles' colour under the sun: red above green above blue, neither grass nor sky.
+bool isBox(const uint8_t* p) { return p[0] > p[1] + 10 && p[1] > p[2] + 5; }
+
+TEST(Snapshot, CrashIntoABoxShowsTheBoxAndIsMarked) {
+  TempDir dir;
+  const test::Result r = quadsim({"run", kObstacleFixture, "--quiet", "--out", dir.str("run")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The crash snapshot fires in the crash's tick.
+  const std::string events = readFile(dir.path() / "run" / "events.csv");
+  const size_t crash = events.find(",crash,");
+  ASSERT_NE(crash, std::string::npos) << events;
+  const std::string t_crash = events.substr(events.rfind('\n', crash) + 1, crash - events.rfind('\n', crash) - 1);
+  EXPECT_NE(events.find(t_crash + ",snapshot,crash.png (fixed camera)"), std::string::npos) << events;
+  const Image img = readPng(dir.str("run/crash.png"));
+  ASSERT_EQ(img.width, 640);
+  // The box is drawn where its south and west faces project (the camera has a target: it does not
+  // depend on the vehicle's pose).
+  const CameraView view = poseCamera(fixtureCamera(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), 0.3,
+                                     640, 480);
+  for (const Eigen::Vector3d& on_face : {Eigen::Vector3d(4, -1.5, 1.0), Eigen::Vector3d(4.3, -1.5, 2.5), Eigen::Vector3d(3.5, -1.2, 0.6)}) {
+    const Eigen::Vector2d px = *view.project(on_face);
+    SCOPED_TRACE(px.transpose());
+    EXPECT_TRUE(isBox(img.at(static_cast<int>(px.x()), static_cast<int>(px.y()))));
+  }
+  // Its shadow darkens the ground east of it: sunlight (0.3, 0.2, -1) casts the east face's
+  // top edge (x 4.5, y -1.5 .. 1.5, z 3) 0.9 m east and 0.6 m north, so (5.2, -0.6) is in
+  // shadow and (5.2, -2.5), south of it on a checker cell of the same shade, in the sun.
+  const auto pixel = [&](const Eigen::Vector3d& p_W) {
+    const Eigen::Vector2d px = *view.project(p_W);
+    const uint8_t* p = img.at(static_cast<int>(px.x()), static_cast<int>(px.y()));
+    return p[0] + p[1] + p[2];
+  };
+  EXPECT_LT(pixel({5.2, -0.6, 0}) + 60, pixel({5.2, -2.5, 0}));
+  // The crash mark: a red band across the bottom row.
+  int red = 0;
+  for (int x = 0; x < 640; ++x) red += img.at(x, 479)[0] > 150 && img.at(x, 479)[1] < 80 && img.at(x, 479)[2] < 80;
+  EXPECT_GT(red, 600);
+}
+
 // ------------------------------------------------------------------------------ bad input
 
 std::string runError(const std::string& timeline_line, const std::string& vehicle = "iris") {

@@ -1,7 +1,7 @@
 // Image facts of rendered frames (render/renderer.h), not exact pixels: the size, sky above
 // and ground below, the vehicle and the obstacles where the camera's projection of their
-// positions says, their shadows where the sunlight puts them, .ac and .obj silhouettes that
-// agree, identical bytes on a rerun.
+// positions says, their shadows where the sunlight puts them, the crash banner, .ac and .obj
+// silhouettes that agree, identical bytes on a rerun.
 #include "render/renderer.h"
 
 #include <gtest/gtest.h>
@@ -321,6 +321,44 @@ TEST_F(RendererTest, ObstacleShadowLiesOnTheGroundAlongTheSunlight) {
   // AND the box itself is not darkened: the shadow falls on the ground only.
   const auto box_px = with_box.lastView().project(box.p_WO);
   EXPECT_EQ(differing(shadow, no_shadow, static_cast<int>(box_px->x()), static_cast<int>(box_px->y())), 0);
+}
+
+TEST_F(RendererTest, CrashFrameCarriesARedBannerWithTheReason) {
+  CameraConfig cam;
+  RenderOptions o = bare();
+  o.overlay = true;
+  FrameState s = hovering(2);
+  const Image plain = renderer_->render(s, cam, 640, 480, o);
+  s.crash_reason = "impact at 4.9 m/s (limit 3)";
+  const Image crash = renderer_->render(s, cam, 640, 480, o);
+  s.crash_reason = "tilt 95 deg on contact (limit 80)";
+  const Image other = renderer_->render(s, cam, 640, 480, o);
+  // THEN only a band at the bottom changes, all across the frame, red
+  int top_changed = 0, band_top = 480;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x)
+      if (differing(plain, crash, x, y) > 0) band_top = std::min(band_top, y);
+  for (int y = 0; y < band_top; ++y)
+    for (int x = 0; x < 640; ++x) top_changed += differing(plain, crash, x, y) > 0;
+  EXPECT_EQ(top_changed, 0);
+  EXPECT_GT(band_top, 400) << "a band, not a wash over the frame";
+  EXPECT_LT(band_top, 470) << "tall enough for a line of text";
+  int red = 0, white = 0, others_differ = 0;
+  for (int y = band_top; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const uint8_t* p = crash.at(x, y);
+      red += p[0] > 150 && p[1] < 80 && p[2] < 80;
+      white += p[0] > 200 && p[1] > 200 && p[2] > 200;
+      others_differ += differing(crash, other, x, y) > 0;
+    }
+  const int band_pixels = (480 - band_top) * 640;
+  EXPECT_GT(red, band_pixels * 3 / 4);
+  // AND it holds text: white glyphs, and another reason draws other glyphs.
+  EXPECT_GT(white, 300);
+  EXPECT_GT(others_differ, 300);
+  // AND without the overlay nothing is written, the crash mark included.
+  RenderOptions silent = bare();
+  EXPECT_EQ(renderer_->render(s, cam, 640, 480, silent).rgba, renderer_->render(hovering(2), cam, 640, 480, silent).rgba);
 }
 
 TEST_F(RendererTest, SameFrameGivesTheSamePngBytes) {
