@@ -233,6 +233,14 @@ nlohmann::json crashJson(const std::optional<CrashRecord>& crash) {
           {"yaw_rate_radps", crash->yaw_rate_radps}};
 }
 
+// The world's obstacles with the scenario's keys, for `quadsim render` to draw.
+nlohmann::json worldJson(const WorldConfig& world) {
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const BoxObstacle& o : world.obstacles)
+    obstacles.push_back({{"box_m", vec(o.size_m)}, {"position_m", vec(o.p_WO)}, {"yaw_deg", radToDeg(o.yaw_rad)}});
+  return {{"obstacles", obstacles}};
+}
+
 nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunReport& report, size_t events,
                            nlohmann::json metrics, nlohmann::json expectations) {
   const bool interrupted = !run.sim.status().stopped.empty() && !run.sim.status().failed;
@@ -267,6 +275,7 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
   if (report.exit_code == 3) summary["error"] = report.error;
   if (interrupted) summary["interrupted"] = {{"reason", report.error}, {"at_s", report.sim_time_s}};
   summary["home"] = {{"lat_deg", sc.home.lat_deg}, {"lon_deg", sc.home.lon_deg}, {"alt_m", sc.home.alt_m}};
+  summary["world"] = worldJson(sc.world);
   run.hooks.addSummary(&summary);
   if (run.external) summary["link"] = run.external->counters().toJson();
   return summary;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "render/camera.h"
@@ -256,6 +257,10 @@ TEST(Snapshot, CrashIntoABoxShowsTheBoxAndIsMarked) {
   int red = 0;
   for (int x = 0; x < 640; ++x) red += img.at(x, 479)[0] > 150 && img.at(x, 479)[1] < 80 && img.at(x, 479)[2] < 80;
   EXPECT_GT(red, 600);
+  // summary.json carries the box for `quadsim render`, with the scenario's keys.
+  const nlohmann::json summary = nlohmann::json::parse(readFile(dir.path() / "run" / "summary.json"));
+  EXPECT_EQ(summary["world"]["obstacles"], nlohmann::json::parse(
+                                               R"([{"box_m": [1, 3, 3], "position_m": [4, 0, 1.5], "yaw_deg": 0}])"));
 }
 
 // ------------------------------------------------------------------------------ bad input
