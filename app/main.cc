@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "engine/config/config_node.h"
 #include "engine/core/errors.h"
 #include "render/render_plugin.h"
+#include "render/run_summary.h"
 #include "vehicles/vehicle_file.h"
 
 namespace po = boost::program_options;
@@ -452,17 +454,99 @@ int replaySticksVerb(const std::vector<std::string>& args) {
 }
 
 
+// The camera of `quadsim render` from --camera and --fov.
+CameraConfig renderCamera(const po::variables_map& vm) {
+  CameraConfig camera;
+  const std::string kind = vm["camera"].as<std::string>();
+  if (!cameraKindFromName(kind, &camera.kind))
+    throw InputError("--camera", 0, "", "unknown camera \"" + kind + "\" (available: chase, fixed, top, fpv)");
+  if (vm.count("fov")) {
+    camera.fov_deg = vm["fov"].as<double>();
+    if (!(camera.fov_deg >= 1 && camera.fov_deg <= 170))
+      throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
+  }
+  return camera;
+}
+
+// The frames' options from the command line (the run's obstacles and crash come later).
+LogRenderOptions renderOptions(const po::variables_map& vm, const std::string& log_path) {
+  LogRenderOptions lo;
+  lo.every_s = vm["every"].as<double>();
+  if (!(lo.every_s > 0)) throw InputError("--every", 0, "", "must be positive");
+  lo.camera = renderCamera(vm);
+  const std::string size = vm["size"].as<std::string>();
+  if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
+      lo.height < 16 || lo.width > 4096 || lo.height > 4096)
+    throw InputError("--size", 0, "", "expected WIDTHxHEIGHT within 16..4096, got \"" + size + "\"");
+  // The video is yuv420p (what players take), whose chroma is sampled on 2x2 pixels.
+  if (vm.count("video") && (lo.width % 2 != 0 || lo.height % 2 != 0))
+    throw InputError("--size", 0, "", "--video needs an even width and height (yuv420p), got \"" + size + "\"");
+  lo.msaa_samples = vm["msaa"].as<int>();
+  if (lo.msaa_samples < 0 || lo.msaa_samples > 16)
+    throw InputError("--msaa", 0, "", "expected 0..16 samples");
+  lo.render.shadow = !vm.count("no-shadow");
+  lo.render.trail = !vm.count("no-trail");
+  lo.render.overlay = !vm.count("no-overlay");
+  lo.out_dir = vm.count("out") ? vm["out"].as<std::string>() : (fs::path(log_path).parent_path() / "frames").string();
+  return lo;
+}
+
+// The vehicle a log was flown with: the one its run's summary.json names, or --vehicle. A
+// --vehicle of another vehicle than the run's is refused (its frames would show a flight
+// that never happened); one of the same vehicle (another file of it, say with another
+// model) overrides the run's file.
+VehicleConfig renderVehicle(const po::variables_map& vm, const std::optional<RunSummary>& run) {
+  if (vm.count("vehicle")) {
+    const std::string arg = vm["vehicle"].as<std::string>();
+    const ConfigNode where = ConfigNode::parse("vehicle", "--vehicle");
+    const std::string file = resolveVehicleFile(arg, ".", where);
+    VehicleConfig vehicle = loadVehicleFile(file);
+    if (run && vehicle.name != run->vehicle)
+      throw InputError("--vehicle", 0, "",
+                       "\"" + arg + "\" is vehicle " + vehicle.name + ", but the run flew " + run->vehicle + " (" +
+                           run->path + "); leave --vehicle out to draw the run's vehicle");
+    return vehicle;
+  }
+  if (!run)
+    throw InputError("--vehicle", 0, "",
+                     "no summary.json beside the log names its vehicle: give --vehicle NAME or FILE");
+  if (!fs::is_regular_file(run->vehicle_file))
+    throw InputError(run->path, 0, "vehicle_file",
+                     "no vehicle file " + run->vehicle_file + " (vehicle " + run->vehicle +
+                         "): give --vehicle NAME or FILE");
+  return loadVehicleFile(run->vehicle_file);
+}
+
+// Joins the frames into `video` with ffmpeg at the flight's pace; throws RuntimeFailure.
+void makeVideo(const LogRenderOptions& lo, const std::string& video) {
+  auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q.append(c == '\'' ? "'\\''" : std::string(1, c));
+    return q.append("'");
+  };
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%g", 1.0 / lo.every_s);
+  std::string cmd = "ffmpeg -y -loglevel error -framerate ";
+  cmd.append(rate).append(" -i ").append(quote((fs::path(lo.out_dir) / "frame_%05d.png").string()));
+  cmd.append(" -pix_fmt yuv420p ").append(quote(video));
+  if (std::system(cmd.c_str()) != 0) throw RuntimeFailure("ffmpeg failed: " + cmd);
+}
+
 int renderVerb(const std::vector<std::string>& args) {
   po::options_description opts(
-      "usage: quadsim render LOG.csv --vehicle NAME [options]\n\n"
+      "usage: quadsim render LOG.csv [options]\n\n"
       "Draws the flight in LOG.csv (a run's log) off-screen, one PNG frame per --every\n"
       "seconds of simulated time: OUT/frame_00000.png, ... (frame_*.png files an earlier\n"
-      "render left in OUT are removed first). Rotor angles are integrated from the logged\n"
-      "rotor speeds. With --video FILE the frames are joined by ffmpeg, when it\n"
-      "is installed (Debian package ffmpeg).\n"
+      "render left in OUT are removed first). The vehicle, the world's obstacles and the\n"
+      "crash come from the run's summary.json beside the log; frames from the crash on\n"
+      "carry a CRASH banner. Rotor angles are integrated from the logged rotor speeds.\n"
+      "With --video FILE the frames are joined by ffmpeg, when it is installed (Debian\n"
+      "package ffmpeg).\n"
       "\noptions");
   opts.add_options()("help,h", "show this help")(
-      "vehicle", po::value<std::string>(), "the vehicle flown: a name from vehicles/ or a file (required)")(
+      "vehicle", po::value<std::string>(),
+      "the vehicle flown: a name from vehicles/ or a file (default: the run's, from summary.json; "
+      "another vehicle than the run's is refused)")(
       "every", po::value<double>()->default_value(0.05, "0.05"), "seconds of flight between frames")(
       "camera", po::value<std::string>()->default_value("chase"), "chase, fixed, top or fpv")(
       "fov", po::value<double>(), "vertical field of view in degrees (default 60)")(
@@ -478,40 +562,14 @@ int renderVerb(const std::vector<std::string>& args) {
     std::cerr << "quadsim render: missing LOG.csv (see quadsim render --help)\n";
     return kExitBadInput;
   }
-  if (!p.vm.count("vehicle")) {
-    std::cerr << "quadsim render: missing --vehicle NAME (see quadsim render --help)\n";
-    return kExitBadInput;
-  }
   const std::string log_path = p.vm["log"].as<std::string>();
-  LogRenderOptions lo;
-  lo.every_s = p.vm["every"].as<double>();
-  if (!(lo.every_s > 0)) throw InputError("--every", 0, "", "must be positive");
-  if (!cameraKindFromName(p.vm["camera"].as<std::string>(), &lo.camera.kind))
-    throw InputError("--camera", 0, "", "unknown camera \"" + p.vm["camera"].as<std::string>() +
-                                            "\" (available: chase, fixed, top, fpv)");
-  if (p.vm.count("fov")) {
-    lo.camera.fov_deg = p.vm["fov"].as<double>();
-    if (!(lo.camera.fov_deg >= 1 && lo.camera.fov_deg <= 170))
-      throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
+  LogRenderOptions lo = renderOptions(p.vm, log_path);
+  const std::optional<RunSummary> run = readRunSummary(log_path);
+  const VehicleConfig vehicle = renderVehicle(p.vm, run);
+  if (run) {
+    lo.scene = run->scene;
+    lo.crash = run->crash;
   }
-  const std::string size = p.vm["size"].as<std::string>();
-  if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
-      lo.height < 16 || lo.width > 4096 || lo.height > 4096)
-    throw InputError("--size", 0, "", "expected WIDTHxHEIGHT within 16..4096, got \"" + size + "\"");
-  // The video is yuv420p (what players take), whose chroma is sampled on 2x2 pixels.
-  if (p.vm.count("video") && (lo.width % 2 != 0 || lo.height % 2 != 0))
-    throw InputError("--size", 0, "", "--video needs an even width and height (yuv420p), got \"" + size + "\"");
-  lo.msaa_samples = p.vm["msaa"].as<int>();
-  if (lo.msaa_samples < 0 || lo.msaa_samples > 16)
-    throw InputError("--msaa", 0, "", "expected 0..16 samples");
-  lo.render.shadow = !p.vm.count("no-shadow");
-  lo.render.trail = !p.vm.count("no-trail");
-  lo.render.overlay = !p.vm.count("no-overlay");
-  lo.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>()
-                                 : (fs::path(log_path).parent_path() / "frames").string();
-  const ConfigNode where = ConfigNode::parse("vehicle", "--vehicle");
-  const VehicleConfig vehicle =
-      loadVehicleFile(resolveVehicleFile(p.vm["vehicle"].as<std::string>(), ".", where));
   const bool quiet = p.vm.count("quiet") > 0;
   std::unique_ptr<ProgressBar> bar;
   const size_t frames = renderPlugin().renderLog(log_path, vehicle, lo, [&](size_t done, size_t total) {
@@ -527,20 +585,7 @@ int renderVerb(const std::vector<std::string>& args) {
                 << lo.out_dir << "\n";
       return kExitRuntime;
     }
-    auto quote = [](const std::string& s) {
-      std::string q = "'";
-      for (char c : s) q.append(c == '\'' ? "'\\''" : std::string(1, c));
-      return q.append("'");
-    };
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%g", 1.0 / lo.every_s);
-    std::string cmd = "ffmpeg -y -loglevel error -framerate ";
-    cmd.append(rate).append(" -i ").append(quote((fs::path(lo.out_dir) / "frame_%05d.png").string()));
-    cmd.append(" -pix_fmt yuv420p ").append(quote(p.vm["video"].as<std::string>()));
-    if (std::system(cmd.c_str()) != 0) {
-      std::cerr << "quadsim render: ffmpeg failed: " << cmd << "\n";
-      return kExitRuntime;
-    }
+    makeVideo(lo, p.vm["video"].as<std::string>());
     if (!quiet) std::printf("video -> %s\n", p.vm["video"].as<std::string>().c_str());
   }
   return kExitOk;

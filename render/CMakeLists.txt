@@ -2,7 +2,8 @@
 # makes every GL call silently do nothing (shared/reference/rendering.md).
 #
 # Three parts (render/render_plugin.h says why):
-#   quadsim_render_spec    no GL: cameras, the snapshot action; linked into quadsim
+#   quadsim_render_spec    no GL: cameras, the snapshot action, a run's summary.json for
+#                          `quadsim render`; linked into quadsim
 #   quadsim_render         the renderer (OSMesa, assimp, FreeType, libpng); linked only into
 #                          the plugin and the render tests
 #   quadsim_render_plugin  libquadsim_render.so, opened with dlopen by quadsim_render_loader
@@ -11,9 +12,9 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
 pkg_check_modules(LIBPNG REQUIRED IMPORTED_TARGET libpng)
 
-add_library(quadsim_render_spec camera.cc sanitizer_hooks.cc snapshot.cc)
+add_library(quadsim_render_spec camera.cc run_summary.cc sanitizer_hooks.cc snapshot.cc)
 target_include_directories(quadsim_render_spec PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(quadsim_render_spec PUBLIC quadsim_engine PRIVATE quadsim_warnings)
+target_link_libraries(quadsim_render_spec PUBLIC quadsim_engine PRIVATE nlohmann_json::nlohmann_json quadsim_warnings)
 set_target_properties(quadsim_render_spec PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(quadsim_render

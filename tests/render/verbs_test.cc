@@ -1,7 +1,10 @@
-// `quadsim render LOG.csv` (frames from a log) and tools/plot.py (plots of a run folder).
+// `quadsim render LOG.csv` (frames from a log, drawn with what the run folder's summary.json
+// says: vehicle, obstacles, crash) and tools/plot.py (plots of a run folder).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include "render/png_writer.h"
 #include "tests/render/render_env.h"
@@ -17,18 +20,21 @@ const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new test::RenderEnv
 
 constexpr const char* kFixture = "tests/render/data/motor_off_on_ground.yaml";
 
+std::string frameName(int i) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.png", i);
+  return name;
+}
+
 TEST(RenderVerb, WritesOneNumberedFramePerIntervalOfTheLog) {
   TempDir dir;
   ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
-  const test::Result r = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--every", "0.2",
-                                  "--camera", "top", "--size", "320x240", "--out", dir.str("frames")});
+  // No --vehicle: the run's summary.json names it.
+  const test::Result r = quadsim({"render", dir.str("run/log.csv"), "--every", "0.2", "--camera", "top", "--size",
+                                  "320x240", "--out", dir.str("frames")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The log spans 0 .. 1.6 s: frames at 0, 0.2, ..., 1.6 s.
-  for (int i = 0; i <= 8; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05d.png", i);
-    ASSERT_TRUE(fs::exists(dir.path() / "frames" / name)) << name;
-  }
+  for (int i = 0; i <= 8; ++i) ASSERT_TRUE(fs::exists(dir.path() / "frames" / frameName(i))) << frameName(i);
   EXPECT_FALSE(fs::exists(dir.path() / "frames" / "frame_00009.png"));
   const Image last = readPng(dir.str("frames/frame_00008.png"));
   EXPECT_EQ(last.width, 320);
@@ -37,45 +43,77 @@ TEST(RenderVerb, WritesOneNumberedFramePerIntervalOfTheLog) {
 
   // A second render into the same folder replaces the first one's frames (a video made of
   // the numbered run must not pick up stale ones).
-  const test::Result again = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--every", "0.8",
-                                      "--size", "16x16", "--quiet", "--out", dir.str("frames")});
+  const test::Result again = quadsim({"render", dir.str("run/log.csv"), "--every", "0.8", "--size", "16x16",
+                                      "--quiet", "--out", dir.str("frames")});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_TRUE(fs::exists(dir.path() / "frames" / "frame_00002.png"));
   EXPECT_FALSE(fs::exists(dir.path() / "frames" / "frame_00003.png"));
 
   // Frames closer than the log's rows (100 Hz) repeat rows, so the frames keep the flight's
   // pace: 1.6 s at 200 frames/s is 321 frames, not one per row (161).
-  const test::Result fine = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--every", "0.005",
-                                     "--size", "16x16", "--no-shadow", "--out", dir.str("fine")});
+  const test::Result fine = quadsim({"render", dir.str("run/log.csv"), "--every", "0.005", "--size", "16x16",
+                                     "--no-shadow", "--out", dir.str("fine")});
   ASSERT_EQ(fine.exit_code, 0) << fine.err;
   EXPECT_NE(fine.out.find("321 frames -> "), std::string::npos) << fine.out;
+}
+
+TEST(RenderVerb, VehicleComesFromTheRunAndAnotherOneIsRefused) {
+  TempDir dir;
+  ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  // GIVEN a run of the iris: another vehicle would draw a flight that never happened
+  const test::Result hexa = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "hexa", "--out", dir.str("f")});
+  EXPECT_EQ(hexa.exit_code, 2);
+  EXPECT_EQ(hexa.err, "--vehicle: \"hexa\" is vehicle hexa, but the run flew iris (" + dir.str("run/summary.json") +
+                          "); leave --vehicle out to draw the run's vehicle\n");
+  EXPECT_FALSE(fs::exists(dir.path() / "f"));
+  // The same vehicle, by name or from a file, overrides the run's file.
+  for (const char* vehicle : {"iris", "vehicles/iris.yaml"}) {
+    const test::Result same = quadsim({"render", dir.str("run/log.csv"), "--vehicle", vehicle, "--every", "0.8",
+                                       "--size", "16x16", "--quiet", "--out", dir.str("same")});
+    EXPECT_EQ(same.exit_code, 0) << vehicle << ": " << same.err;
+  }
+  // A log without its summary.json needs --vehicle, and takes any whose rotors it logged.
+  fs::create_directories(dir.path() / "bare");
+  fs::copy_file(dir.path() / "run" / "log.csv", dir.path() / "bare" / "log.csv");
+  const test::Result none = quadsim({"render", dir.str("bare/log.csv"), "--out", dir.str("g")});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_EQ(none.err, "--vehicle: no summary.json beside the log names its vehicle: give --vehicle NAME or FILE\n");
+  EXPECT_EQ(quadsim({"render", dir.str("bare/log.csv"), "--vehicle", "iris", "--every", "0.8", "--size", "16x16",
+                     "--quiet", "--out", dir.str("g")}).exit_code, 0);
+  const test::Result six = quadsim({"render", dir.str("bare/log.csv"), "--vehicle", "hexa"});
+  EXPECT_EQ(six.exit_code, 2);
+  EXPECT_EQ(six.err, dir.str("bare/log.csv") + ":1: omega4_radps: column missing (is this a quadsim log.csv?)\n");
+  // A summary.json whose vehicle file has gone says so and how to go on.
+  std::string summary = test::readFile(dir.path() / "run" / "summary.json");
+  const std::string key = "\"vehicle_file\": \"";
+  const size_t at = summary.find(key) + key.size();
+  summary.replace(at, summary.find('"', at) - at, "/nowhere/iris.yaml");
+  test::writeFile(dir.path() / "run" / "summary.json", summary);
+  const test::Result gone = quadsim({"render", dir.str("run/log.csv"), "--out", dir.str("h")});
+  EXPECT_EQ(gone.exit_code, 2);
+  EXPECT_EQ(gone.err, dir.str("run/summary.json") +
+                          ": vehicle_file: no vehicle file /nowhere/iris.yaml (vehicle iris): give --vehicle NAME or FILE\n");
 }
 
 TEST(RenderVerb, BadArgumentsAreExitTwo) {
   TempDir dir;
   ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
-  const test::Result no_vehicle = quadsim({"render", dir.str("run/log.csv")});
-  EXPECT_EQ(no_vehicle.exit_code, 2);
-  EXPECT_EQ(no_vehicle.err, "quadsim render: missing --vehicle NAME (see quadsim render --help)\n");
-  const test::Result camera = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--camera", "orbit"});
+  const std::string log = dir.str("run/log.csv");
+  const test::Result camera = quadsim({"render", log, "--camera", "orbit"});
   EXPECT_EQ(camera.exit_code, 2);
   EXPECT_EQ(camera.err, "--camera: unknown camera \"orbit\" (available: chase, fixed, top, fpv)\n");
-  const test::Result odd = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--size", "641x480",
-                                    "--video", dir.str("f.mp4")});
+  const test::Result odd = quadsim({"render", log, "--size", "641x480", "--video", dir.str("f.mp4")});
   EXPECT_EQ(odd.exit_code, 2);
   EXPECT_EQ(odd.err, "--size: --video needs an even width and height (yuv420p), got \"641x480\"\n");
   EXPECT_FALSE(fs::exists(dir.path() / "run" / "frames"));  // refused before any frame is drawn
-  const test::Result hexa = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "hexa"});
-  EXPECT_EQ(hexa.exit_code, 2);
-  EXPECT_EQ(hexa.err, dir.str("run/log.csv") + ":1: omega4_radps: column missing (is this a quadsim log.csv?)\n");
 }
 
 TEST(RenderVerb, VideoNeedsFfmpegAndSaysSo) {
   if (std::system("command -v ffmpeg >/dev/null 2>&1") == 0) GTEST_SKIP() << "ffmpeg is installed";
   TempDir dir;
   ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
-  const test::Result r = quadsim({"render", dir.str("run/log.csv"), "--vehicle", "iris", "--every", "0.8",
-                                  "--quiet", "--out", dir.str("f"), "--video", dir.str("f.mp4")});
+  const test::Result r = quadsim({"render", dir.str("run/log.csv"), "--every", "0.8", "--quiet", "--out",
+                                  dir.str("f"), "--video", dir.str("f.mp4")});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(r.err, "quadsim render: --video needs ffmpeg, which is not installed (apt-get install ffmpeg); "
                    "the frames are in " + dir.str("f") + "\n");
