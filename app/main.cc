@@ -454,7 +454,17 @@ int replaySticksVerb(const std::vector<std::string>& args) {
 }
 
 
-// The camera of `quadsim render` from --camera and --fov.
+// An X,Y,Z option of `quadsim render` (metres, world ENU).
+Eigen::Vector3d vectorOption(const std::string& option, const std::string& text) {
+  Eigen::Vector3d v;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v.x(), &v.y(), &v.z(), &tail) != 3 || !v.allFinite())
+    throw InputError(option, 0, "", "expected X,Y,Z in metres, got \"" + text + "\"");
+  return v;
+}
+
+// The camera of `quadsim render` from --camera, --fov, --camera-position and --camera-target
+// (the keys type, fov_deg, position_m and target_m of a snapshot's camera).
 CameraConfig renderCamera(const po::variables_map& vm) {
   CameraConfig camera;
   const std::string kind = vm["camera"].as<std::string>();
@@ -464,6 +474,15 @@ CameraConfig renderCamera(const po::variables_map& vm) {
     camera.fov_deg = vm["fov"].as<double>();
     if (!(camera.fov_deg >= 1 && camera.fov_deg <= 170))
       throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
+  }
+  if (vm.count("camera-position"))
+    camera.position_m = vectorOption("--camera-position", vm["camera-position"].as<std::string>());
+  if (vm.count("camera-target")) {
+    if (camera.kind != CameraKind::kFixed)
+      throw InputError("--camera-target", 0, "", "only the fixed camera takes a target, not --camera " + kind);
+    camera.target_m = vectorOption("--camera-target", vm["camera-target"].as<std::string>());
+    if (camera.position_m && (*camera.target_m - *camera.position_m).norm() < 1e-6)
+      throw InputError("--camera-target", 0, "", "equals --camera-position: no direction to look");
   }
   return camera;
 }
@@ -549,6 +568,11 @@ int renderVerb(const std::vector<std::string>& args) {
       "another vehicle than the run's is refused)")(
       "every", po::value<double>()->default_value(0.05, "0.05"), "seconds of flight between frames")(
       "camera", po::value<std::string>()->default_value("chase"), "chase, fixed, top or fpv")(
+      "camera-position", po::value<std::string>(),
+      "X,Y,Z metres: fixed: where it stands (world ENU); chase: offset in the heading frame; top: "
+      "offset above; fpv: offset in the body frame")(
+      "camera-target", po::value<std::string>(),
+      "X,Y,Z metres, world ENU: the point a fixed camera looks at (default: it follows the vehicle)")(
       "fov", po::value<double>(), "vertical field of view in degrees (default 60)")(
       "size", po::value<std::string>()->default_value("640x480"), "frame size WIDTHxHEIGHT")(
       "out,o", po::value<std::string>(), "folder for the frames (default: frames/ next to LOG)")(

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "render/camera.h"
 #include "render/png_writer.h"
 #include "tests/render/render_env.h"
 #include "tests/test_support.h"
@@ -25,6 +26,10 @@ std::string frameName(int i) {
   std::snprintf(name, sizeof name, "frame_%05d.png", i);
   return name;
 }
+
+// Sky is blue above all, grass green above all (renderer_test.cc checks the same facts).
+bool isSky(const uint8_t* p) { return p[2] > p[0] + 40 && p[2] > p[1]; }
+bool isGrass(const uint8_t* p) { return p[1] > p[0] + 20 && p[1] > p[2] + 20; }
 
 TEST(RenderVerb, WritesOneNumberedFramePerIntervalOfTheLog) {
   TempDir dir;
@@ -95,6 +100,74 @@ TEST(RenderVerb, VehicleComesFromTheRunAndAnotherOneIsRefused) {
                           ": vehicle_file: no vehicle file /nowhere/iris.yaml (vehicle iris): give --vehicle NAME or FILE\n");
 }
 
+TEST(RenderVerb, CameraPositionAndTargetPlaceTheFixedCamera) {
+  TempDir dir;
+  ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  auto firstFrame = [&](const std::string& out, std::vector<std::string> camera) {
+    std::vector<std::string> args = {"render", dir.str("run/log.csv"), "--every", "2", "--size", "160x120",
+                                     "--no-overlay", "--quiet", "--out", dir.str(out), "--camera", "fixed"};
+    args.insert(args.end(), camera.begin(), camera.end());
+    const test::Result r = quadsim(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return readPng(dir.str(out + "/frame_00000.png"));
+  };
+  // How many pixels of a row are sky, and how many grass (grid lines are neither).
+  auto count = [](const Image& img, int y, bool (*is)(const uint8_t*)) {
+    int n = 0;
+    for (int x = 0; x < img.width; ++x) n += is(img.at(x, y));
+    return n;
+  };
+  // The default observer stands 1.7 m up looking at the vehicle on the ground: the top row
+  // is sky.
+  const Image standing = firstFrame("default", {});
+  EXPECT_EQ(count(standing, 0, isSky), 160);
+  // 8 m up and 6 m south, looking at the origin (53 degrees down, the view's upper edge 23
+  // degrees down): ground from top to bottom.
+  const Image down = firstFrame("down", {"--camera-position", "0,-6,8", "--camera-target", "0,0,0"});
+  for (int y : {0, 100}) {  // (the bottom row falls on the grid line at y = -5 m)
+    EXPECT_EQ(count(down, y, isSky), 0) << y;
+    EXPECT_GT(count(down, y, isGrass), 120) << y;
+  }
+  // Low and looking up at a point 9 m above the vehicle: sky from top to bottom.
+  const Image up = firstFrame("up", {"--camera-position", "0,-6,1", "--camera-target", "0,0,10"});
+  for (int y : {0, 119}) EXPECT_EQ(count(up, y, isSky), 160) << y;
+}
+
+TEST(RenderVerb, FramesShowTheRunsObstaclesAndMarkTheCrash) {
+  TempDir dir;
+  ASSERT_EQ(quadsim({"run", "tests/render/data/obstacle_crash.yaml", "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  const test::Result r = quadsim({"render", dir.str("run/log.csv"), "--every", "0.5", "--camera", "fixed",
+                                  "--camera-position", "2.5,-6.5,3", "--camera-target", "3.8,0,1.2", "--quiet",
+                                  "--out", dir.str("f")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<Image> frames;
+  for (int i = 0; fs::exists(dir.path() / "f" / frameName(i)); ++i) frames.push_back(readPng(dir.str("f/" + frameName(i))));
+  ASSERT_GE(frames.size(), 3u);
+  // The box's south face where it projects (the camera has a target: the vehicle's pose
+  // does not move it), in the first frame as in the last.
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(2.5, -6.5, 3);
+  cam.target_m = Eigen::Vector3d(3.8, 0, 1.2);
+  const CameraView view = poseCamera(cam, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), 0.3, 640, 480);
+  const Eigen::Vector2d face = *view.project(Eigen::Vector3d(4, -1.5, 1.0));
+  for (const Image* img : {&frames.front(), &frames.back()}) {
+    const uint8_t* p = img->at(static_cast<int>(face.x()), static_cast<int>(face.y()));
+    EXPECT_TRUE(p[0] > p[1] + 10 && p[1] > p[2] + 5) << int(p[0]) << " " << int(p[1]) << " " << int(p[2]);
+  }
+  // The crash banner (a red bottom row) on the last frame only: the run ended on the crash.
+  auto redBottom = [](const Image& img) {
+    int red = 0;
+    for (int x = 0; x < img.width; ++x) {
+      const uint8_t* p = img.at(x, img.height - 1);
+      red += p[0] > 150 && p[1] < 80 && p[2] < 80;
+    }
+    return red > img.width * 9 / 10;
+  };
+  EXPECT_TRUE(redBottom(frames.back()));
+  for (size_t i = 0; i + 1 < frames.size(); ++i) EXPECT_FALSE(redBottom(frames[i])) << frameName(static_cast<int>(i));
+}
+
 TEST(RenderVerb, BadArgumentsAreExitTwo) {
   TempDir dir;
   ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
@@ -106,6 +179,17 @@ TEST(RenderVerb, BadArgumentsAreExitTwo) {
   EXPECT_EQ(odd.exit_code, 2);
   EXPECT_EQ(odd.err, "--size: --video needs an even width and height (yuv420p), got \"641x480\"\n");
   EXPECT_FALSE(fs::exists(dir.path() / "run" / "frames"));  // refused before any frame is drawn
+  const test::Result position = quadsim({"render", log, "--camera", "fixed", "--camera-position", "1,2"});
+  EXPECT_EQ(position.exit_code, 2);
+  EXPECT_EQ(position.err, "--camera-position: expected X,Y,Z in metres, got \"1,2\"\n");
+  const test::Result target = quadsim({"render", log, "--camera-target", "0,0,0"});
+  EXPECT_EQ(target.exit_code, 2);
+  EXPECT_EQ(target.err, "--camera-target: only the fixed camera takes a target, not --camera chase\n");
+  const test::Result same = quadsim({"render", log, "--camera", "fixed", "--camera-position", "1,2,3",
+                                     "--camera-target", "1,2,3"});
+  EXPECT_EQ(same.exit_code, 2);
+  EXPECT_EQ(same.err, "--camera-target: equals --camera-position: no direction to look\n");
+  EXPECT_FALSE(fs::exists(dir.path() / "run" / "frames"));
 }
 
 TEST(RenderVerb, VideoNeedsFfmpegAndSaysSo) {
