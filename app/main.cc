@@ -559,8 +559,8 @@ int renderVerb(const std::vector<std::string>& args) {
       "render left in OUT are removed first). The vehicle, the world's obstacles and the\n"
       "crash come from the run's summary.json beside the log; frames from the crash on\n"
       "carry a CRASH banner. Rotor angles are integrated from the logged rotor speeds.\n"
-      "With --video FILE the frames are joined by ffmpeg, when it is installed (Debian\n"
-      "package ffmpeg).\n"
+      "With --video FILE the frames are joined by ffmpeg (Debian package ffmpeg), which\n"
+      "is looked for before any frame is drawn.\n"
       "\noptions");
   opts.add_options()("help,h", "show this help")(
       "vehicle", po::value<std::string>(),
@@ -588,6 +588,11 @@ int renderVerb(const std::vector<std::string>& args) {
   }
   const std::string log_path = p.vm["log"].as<std::string>();
   LogRenderOptions lo = renderOptions(p.vm, log_path);
+  if (p.vm.count("video") && std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
+    std::cerr << "quadsim render: --video needs ffmpeg, which is not installed (apt-get install ffmpeg); "
+                 "no frame drawn (leave out --video for the frames alone)\n";
+    return kExitRuntime;
+  }
   const std::optional<RunSummary> run = readRunSummary(log_path);
   const VehicleConfig vehicle = renderVehicle(p.vm, run);
   if (run) {
@@ -603,12 +608,6 @@ int renderVerb(const std::vector<std::string>& args) {
   if (bar) bar->finish();
   if (!quiet) std::printf("%zu frames -> %s\n", frames, lo.out_dir.c_str());
   if (p.vm.count("video")) {
-    if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
-      std::cerr << "quadsim render: --video needs ffmpeg, which is not installed (apt-get install "
-                   "ffmpeg); the frames are in "
-                << lo.out_dir << "\n";
-      return kExitRuntime;
-    }
     makeVideo(lo, p.vm["video"].as<std::string>());
     if (!quiet) std::printf("video -> %s\n", p.vm["video"].as<std::string>().c_str());
   }

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "render/camera.h"
@@ -20,6 +21,23 @@ using test::TempDir;
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new test::RenderEnvironment);
 
 constexpr const char* kFixture = "tests/render/data/motor_off_on_ground.yaml";
+
+// Sets an environment variable for a scope (the quadsim child inherits it).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (old_) setenv(name_, old_->c_str(), 1);
+    else unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
 
 std::string frameName(int i) {
   char name[32];
@@ -192,16 +210,19 @@ TEST(RenderVerb, BadArgumentsAreExitTwo) {
   EXPECT_FALSE(fs::exists(dir.path() / "run" / "frames"));
 }
 
-TEST(RenderVerb, VideoNeedsFfmpegAndSaysSo) {
-  if (std::system("command -v ffmpeg >/dev/null 2>&1") == 0) GTEST_SKIP() << "ffmpeg is installed";
+TEST(RenderVerb, VideoWithoutFfmpegFailsBeforeAnyFrame) {
   TempDir dir;
   ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  // GIVEN a PATH with no ffmpeg on it (an empty folder; quadsim itself is run by its path)
+  fs::create_directories(dir.path() / "empty");
+  const ScopedEnv path("PATH", dir.str("empty"));
   const test::Result r = quadsim({"render", dir.str("run/log.csv"), "--every", "0.8", "--quiet", "--out",
                                   dir.str("f"), "--video", dir.str("f.mp4")});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(r.err, "quadsim render: --video needs ffmpeg, which is not installed (apt-get install ffmpeg); "
-                   "the frames are in " + dir.str("f") + "\n");
-  EXPECT_TRUE(fs::exists(dir.path() / "f" / "frame_00000.png"));
+                   "no frame drawn (leave out --video for the frames alone)\n");
+  EXPECT_FALSE(fs::exists(dir.path() / "f"));
+  EXPECT_FALSE(fs::exists(dir.path() / "f.mp4"));
 }
 
 TEST(PlotTool, WritesTheFourPlotsOfARun) {
