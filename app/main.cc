@@ -603,7 +603,7 @@ int renderVerb(const std::vector<std::string>& args) {
   std::unique_ptr<ProgressBar> bar;
   const size_t frames = renderPlugin().renderLog(log_path, vehicle, lo, [&](size_t done, size_t total) {
     if (!bar) bar = std::make_unique<ProgressBar>("render", total, !quiet);
-    bar->update(done, 0, 0);
+    bar->update(done, "frames");
   });
   if (bar) bar->finish();
   if (!quiet) std::printf("%zu frames -> %s\n", frames, lo.out_dir.c_str());

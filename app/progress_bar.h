@@ -1,5 +1,6 @@
-// A progress bar for many jobs on a terminal (`quadsim campaign`): cases done / total,
-// failures so far, elapsed time. Silent when stderr is not a TTY.
+// A progress bar for many jobs on a terminal: cases done / total, failures so far and
+// elapsed time (`quadsim campaign`), or items done / total (`quadsim render`'s frames).
+// Silent when stderr is not a TTY.
 #pragma once
 
 #include <chrono>
@@ -18,6 +19,8 @@ class ProgressBar {
 
   /// Redraws the bar: `done` finished jobs, `failed` of them not passing, `running` now.
   void update(size_t done, size_t failed, size_t running);
+  /// Redraws the bar for items that cannot fail: "12/40 frames, 3 s" for unit "frames".
+  void update(size_t done, const char* unit);
   /// Clears the bar.
   void finish();
 

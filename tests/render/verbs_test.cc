@@ -225,6 +225,24 @@ TEST(RenderVerb, VideoWithoutFfmpegFailsBeforeAnyFrame) {
   EXPECT_FALSE(fs::exists(dir.path() / "f.mp4"));
 }
 
+TEST(RenderVerb, ProgressLineCountsFrames) {
+  // The bar shows only on a terminal: script(1) from util-linux gives quadsim one.
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script (util-linux) is not installed";
+  TempDir dir;
+  ASSERT_EQ(quadsim({"run", kFixture, "--quiet", "--out", dir.str("run")}).exit_code, 0);
+  std::string render = test::shellQuote(QUADSIM_BINARY);
+  const std::vector<std::string> args = {"render", dir.str("run/log.csv"), "--every", "0.4", "--size", "32x32",
+                                         "--out", dir.str("f")};
+  for (const std::string& a : args) render.append(" ").append(test::shellQuote(a));
+  const std::string cmd = "script -qec " + test::shellQuote(render) + " /dev/null >" +
+                          test::shellQuote(dir.str("tty.txt")) + " 2>&1 </dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::readFile(dir.path() / "tty.txt");
+  const std::string tty = test::readFile(dir.path() / "tty.txt");
+  EXPECT_NE(tty.find("5/5 frames"), std::string::npos) << tty;
+  EXPECT_EQ(tty.find("cases"), std::string::npos) << tty;
+  EXPECT_EQ(tty.find("not passing"), std::string::npos) << tty;
+}
+
 TEST(PlotTool, WritesTheFourPlotsOfARun) {
   // Debian's python3-matplotlib (tools/debian-packages.txt) lives under /usr/bin/python3.
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
