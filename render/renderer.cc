@@ -224,6 +224,19 @@ Eigen::Matrix4d boxWorld(const BoxObstacle& box) {
 // The obstacles' colour, linear RGB: a warm concrete, apart from the grass and the sky.
 const Eigen::Vector3f kBoxRgb(0.50f, 0.36f, 0.24f);
 
+// The image of OSMesa's buffer, whose row 0 is the bottom row; PNG wants the top row first.
+Image flippedImage(const std::vector<uint8_t>& px, int width, int height) {
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgba.resize(static_cast<size_t>(width) * height * 4);
+  const size_t row_bytes = static_cast<size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::memcpy(&image.rgba[static_cast<size_t>(y) * row_bytes], &px[static_cast<size_t>(height - 1 - y) * row_bytes],
+                row_bytes);
+  return image;
+}
+
 }  // namespace
 
 struct Renderer::Gl {
@@ -264,6 +277,35 @@ struct Renderer::Gl {
       throw RuntimeFailure("GL: the multisampled framebuffer is incomplete");
     fbo_w = w;
     fbo_h = h;
+  }
+
+  // The trajectory as a line strip through the points, world ENU.
+  void drawTrail(const std::vector<Eigen::Vector3d>& trail_W, const Eigen::Matrix4d& vp) {
+    std::vector<float> pts;
+    pts.reserve(trail_W.size() * 3);
+    for (const Eigen::Vector3d& p : trail_W)
+      for (int i = 0; i < 3; ++i) pts.push_back(static_cast<float>(p[i]));
+    glUseProgram(line);
+    setMat(line, "u_vp", vp);
+    setVec3(line, "u_color", Eigen::Vector3d(0.9, 0.75, 0.05));
+    glBindVertexArray(line_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(trail_W.size()));
+  }
+
+  // Resolves the samples into OSMesa's buffer; llvmpipe works lazily until glFinish.
+  void resolve(int w, int h) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glFinish();
+    if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "0x%04x", err);
+      throw RuntimeFailure(std::string("GL error ") + hex + " while rendering a frame");
+    }
   }
 };
 
@@ -443,59 +485,28 @@ Image Renderer::render(const FrameState& state, const CameraConfig& camera, int 
 
   if (options.vehicle) drawVehicle(Eigen::Matrix4d::Identity());
 
-  if (options.trail && state.trail_W.size() >= 2) {
-    std::vector<float> pts;
-    pts.reserve(state.trail_W.size() * 3);
-    for (const Eigen::Vector3d& p : state.trail_W)
-      for (int i = 0; i < 3; ++i) pts.push_back(static_cast<float>(p[i]));
-    glUseProgram(g.line);
-    setMat(g.line, "u_vp", vp);
-    setVec3(g.line, "u_color", Eigen::Vector3d(0.9, 0.75, 0.05));
-    glBindVertexArray(g.line_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(),
-                 GL_STREAM_DRAW);
-    glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(state.trail_W.size()));
-  }
+  if (options.trail && state.trail_W.size() >= 2) g.drawTrail(state.trail_W, vp);
   glBindVertexArray(0);
+  g.resolve(width, height);
 
-  // Resolve the samples into OSMesa's buffer; llvmpipe works lazily until glFinish.
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glFinish();
-  if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
-    char hex[16];
-    std::snprintf(hex, sizeof hex, "0x%04x", err);
-    throw RuntimeFailure(std::string("GL error ") + hex + " while rendering a frame");
-  }
-
-  // OSMesa's row 0 is the bottom row; PNG wants the top row first.
-  Image image;
-  image.width = width;
-  image.height = height;
-  image.rgba.resize(static_cast<size_t>(width) * height * 4);
-  const std::vector<uint8_t>& px = context_->pixels();
-  const size_t row_bytes = static_cast<size_t>(width) * 4;
-  for (int y = 0; y < height; ++y)
-    std::memcpy(&image.rgba[static_cast<size_t>(y) * row_bytes],
-                &px[static_cast<size_t>(height - 1 - y) * row_bytes], row_bytes);
-
-  if (options.overlay) {
-    const Eigen::Vector3d rpy = eulerFromQuat(state.q_WB);
-    char l1[96], l2[96];
-    std::snprintf(l1, sizeof l1, "t %7.2f s   alt %6.2f m", state.t_s, state.p_WB.z());
-    std::snprintf(l2, sizeof l2, "roll %6.1f  pitch %6.1f  yaw %6.1f deg", radToDeg(rpy[0]),
-                  radToDeg(rpy[1]), radToDeg(rpy[2]));
-    std::vector<TextOverlay::Line> lines = {{l1}, {l2}};
-    for (const std::string& f : state.active_faults) lines.push_back({"FAULT " + f, {255, 90, 70}});
-    // The font is loaded at the first overlay: frames without text need no font installed.
-    if (!text_) text_ = std::make_unique<TextOverlay>();
-    text_->draw(lines, std::max(10, height / 32), &image);
-    if (!state.crash_reason.empty()) text_->drawBanner("CRASH: " + state.crash_reason, std::max(12, height / 22), &image);
-  }
+  Image image = flippedImage(context_->pixels(), width, height);
+  if (options.overlay) drawOverlay(state, &image);
   return image;
+}
+
+void Renderer::drawOverlay(const FrameState& state, Image* image) {
+  const Eigen::Vector3d rpy = eulerFromQuat(state.q_WB);
+  char l1[96], l2[96];
+  std::snprintf(l1, sizeof l1, "t %7.2f s   alt %6.2f m", state.t_s, state.p_WB.z());
+  std::snprintf(l2, sizeof l2, "roll %6.1f  pitch %6.1f  yaw %6.1f deg", radToDeg(rpy[0]), radToDeg(rpy[1]),
+                radToDeg(rpy[2]));
+  std::vector<TextOverlay::Line> lines = {{l1}, {l2}};
+  for (const std::string& f : state.active_faults) lines.push_back({"FAULT " + f, {255, 90, 70}});
+  // The font is loaded at the first overlay: frames without text need no font installed.
+  if (!text_) text_ = std::make_unique<TextOverlay>();
+  text_->draw(lines, std::max(10, image->height / 32), image);
+  if (!state.crash_reason.empty())
+    text_->drawBanner("CRASH: " + state.crash_reason, std::max(12, image->height / 22), image);
 }
 
 }  // namespace quadsim

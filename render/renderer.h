@@ -61,6 +61,8 @@ class Renderer {
 
  private:
   struct Gl;
+  // The top-left text (time, altitude, attitude, faults) and the crash band, into `image`.
+  void drawOverlay(const FrameState& state, Image* image);
   const Model& model_;
   std::vector<Eigen::Matrix4d> box_world_;  // world from unit-cube coordinates, per obstacle
   std::unique_ptr<OsMesaContext> context_;
