@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <new>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "engine/core/errors.h"
 #include "realtime/udp_sender.h"
 #include "render/render_plugin.h"
+#include "render/run_summary.h"
 #include "vehicles/vehicle_file.h"
 
 namespace po = boost::program_options;
@@ -94,7 +96,7 @@ void printPacing(const PacingStats& p, double real_time_factor) {
 void checkSnapshotModel(const ScenarioConfig& sc) {
   if (sc.snapshots.empty()) return;
   try {
-    renderPlugin().snapshots(sc.vehicle, "");
+    renderPlugin().snapshots(sc.vehicle, SceneConfig{sc.world.obstacles}, "");
   } catch (const InputError& e) {
     throw InputError(sc.file, sc.vehicle_line, "vehicle", "the snapshots cannot draw " + sc.vehicle.name + ": " + e.what());
   }
@@ -527,19 +529,45 @@ int replaySticksVerb(const std::vector<std::string>& args) {
 }
 
 
-// The options of `quadsim render`, each checked (exit 2 naming the option).
+// An X,Y,Z option of `quadsim render` (metres, world ENU).
+Eigen::Vector3d vectorOption(const std::string& option, const std::string& text) {
+  Eigen::Vector3d v;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &v.x(), &v.y(), &v.z(), &tail) != 3 || !v.allFinite())
+    throw InputError(option, 0, "", "expected X,Y,Z in metres, got \"" + text + "\"");
+  return v;
+}
+
+// The camera of `quadsim render` from --camera, --fov, --camera-position and --camera-target
+// (the keys type, fov_deg, position_m and target_m of a snapshot's camera).
+CameraConfig renderCamera(const po::variables_map& vm) {
+  CameraConfig camera;
+  const std::string kind = vm["camera"].as<std::string>();
+  if (!cameraKindFromName(kind, &camera.kind))
+    throw InputError("--camera", 0, "", "unknown camera \"" + kind + "\" (available: chase, fixed, top, fpv)");
+  if (vm.count("fov")) {
+    camera.fov_deg = vm["fov"].as<double>();
+    if (!(camera.fov_deg >= 1 && camera.fov_deg <= 170))
+      throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
+  }
+  if (vm.count("camera-position"))
+    camera.position_m = vectorOption("--camera-position", vm["camera-position"].as<std::string>());
+  if (vm.count("camera-target")) {
+    if (camera.kind != CameraKind::kFixed)
+      throw InputError("--camera-target", 0, "", "only the fixed camera takes a target, not --camera " + kind);
+    camera.target_m = vectorOption("--camera-target", vm["camera-target"].as<std::string>());
+    if (camera.position_m && (*camera.target_m - *camera.position_m).norm() < 1e-6)
+      throw InputError("--camera-target", 0, "", "equals --camera-position: no direction to look");
+  }
+  return camera;
+}
+
+// The frames' options from the command line (the run's obstacles and crash come later).
 LogRenderOptions renderOptions(const po::variables_map& vm, const std::string& log_path) {
   LogRenderOptions lo;
   lo.every_s = vm["every"].as<double>();
   if (!(lo.every_s > 0)) throw InputError("--every", 0, "", "must be positive");
-  if (!cameraKindFromName(vm["camera"].as<std::string>(), &lo.camera.kind))
-    throw InputError("--camera", 0, "", "unknown camera \"" + vm["camera"].as<std::string>() +
-                                            "\" (available: chase, fixed, top, fpv)");
-  if (vm.count("fov")) {
-    lo.camera.fov_deg = vm["fov"].as<double>();
-    if (!(lo.camera.fov_deg >= 1 && lo.camera.fov_deg <= 170))
-      throw InputError("--fov", 0, "", "must be within [1, 170] degrees");
-  }
+  lo.camera = renderCamera(vm);
   const std::string size = vm["size"].as<std::string>();
   if (std::sscanf(size.c_str(), "%dx%d", &lo.width, &lo.height) != 2 || lo.width < 16 ||
       lo.height < 16 || lo.width > 4096 || lo.height > 4096)
@@ -557,14 +585,34 @@ LogRenderOptions renderOptions(const po::variables_map& vm, const std::string& l
   return lo;
 }
 
-// Joins the frames into `video` with ffmpeg; exit 3 when ffmpeg is missing or fails.
-int joinFrames(const LogRenderOptions& lo, const std::string& video, bool quiet) {
-  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
-    std::cerr << "quadsim render: --video needs ffmpeg, which is not installed (apt-get install "
-                 "ffmpeg); the frames are in "
-              << lo.out_dir << "\n";
-    return kExitRuntime;
+// The vehicle a log was flown with: the one its run's summary.json names, or --vehicle. A
+// --vehicle of another vehicle than the run's is refused (its frames would show a flight
+// that never happened); one of the same vehicle (another file of it, say with another
+// model) overrides the run's file.
+VehicleConfig renderVehicle(const po::variables_map& vm, const std::optional<RunSummary>& run) {
+  if (vm.count("vehicle")) {
+    const std::string arg = vm["vehicle"].as<std::string>();
+    const ConfigNode where = ConfigNode::parse("vehicle", "--vehicle");
+    const std::string file = resolveVehicleFile(arg, ".", where);
+    VehicleConfig vehicle = loadVehicleFile(file);
+    if (run && vehicle.name != run->vehicle)
+      throw InputError("--vehicle", 0, "",
+                       "\"" + arg + "\" is vehicle " + vehicle.name + ", but the run flew " + run->vehicle + " (" +
+                           run->path + "); leave --vehicle out to draw the run's vehicle");
+    return vehicle;
   }
+  if (!run)
+    throw InputError("--vehicle", 0, "",
+                     "no summary.json beside the log names its vehicle: give --vehicle NAME or FILE");
+  if (!fs::is_regular_file(run->vehicle_file))
+    throw InputError(run->path, 0, "vehicle_file",
+                     "no vehicle file " + run->vehicle_file + " (vehicle " + run->vehicle +
+                         "): give --vehicle NAME or FILE");
+  return loadVehicleFile(run->vehicle_file);
+}
+
+// Joins the frames into `video` with ffmpeg at the flight's pace; throws RuntimeFailure.
+void makeVideo(const LogRenderOptions& lo, const std::string& video) {
   auto quote = [](const std::string& s) {
     std::string q = "'";
     for (char c : s) q.append(c == '\'' ? "'\\''" : std::string(1, c));
@@ -575,27 +623,31 @@ int joinFrames(const LogRenderOptions& lo, const std::string& video, bool quiet)
   std::string cmd = "ffmpeg -y -loglevel error -framerate ";
   cmd.append(rate).append(" -i ").append(quote((fs::path(lo.out_dir) / "frame_%05d.png").string()));
   cmd.append(" -pix_fmt yuv420p ").append(quote(video));
-  if (std::system(cmd.c_str()) != 0) {
-    std::cerr << "quadsim render: ffmpeg failed: " << cmd << "\n";
-    return kExitRuntime;
-  }
-  if (!quiet) std::printf("video -> %s\n", video.c_str());
-  return kExitOk;
+  if (std::system(cmd.c_str()) != 0) throw RuntimeFailure("ffmpeg failed: " + cmd);
 }
 
 int renderVerb(const std::vector<std::string>& args) {
   po::options_description opts(
-      "usage: quadsim render LOG.csv --vehicle NAME [options]\n\n"
+      "usage: quadsim render LOG.csv [options]\n\n"
       "Draws the flight in LOG.csv (a run's log) off-screen, one PNG frame per --every\n"
       "seconds of simulated time: OUT/frame_00000.png, ... (frame_*.png files an earlier\n"
-      "render left in OUT are removed first). Rotor angles are integrated from the logged\n"
-      "rotor speeds. With --video FILE the frames are joined by ffmpeg, when it\n"
-      "is installed (Debian package ffmpeg).\n"
+      "render left in OUT are removed first). The vehicle, the world's obstacles and the\n"
+      "crash come from the run's summary.json beside the log; frames from the crash on\n"
+      "carry a CRASH banner. Rotor angles are integrated from the logged rotor speeds.\n"
+      "With --video FILE the frames are joined by ffmpeg (Debian package ffmpeg), which\n"
+      "is looked for before any frame is drawn.\n"
       "\noptions");
   opts.add_options()("help,h", "show this help")(
-      "vehicle", po::value<std::string>(), "the vehicle flown: a name from vehicles/ or a file (required)")(
+      "vehicle", po::value<std::string>(),
+      "the vehicle flown: a name from vehicles/ or a file (default: the run's, from summary.json; "
+      "another vehicle than the run's is refused)")(
       "every", po::value<double>()->default_value(0.05, "0.05"), "seconds of flight between frames")(
       "camera", po::value<std::string>()->default_value("chase"), "chase, fixed, top or fpv")(
+      "camera-position", po::value<std::string>(),
+      "X,Y,Z metres: fixed: where it stands (world ENU); chase: offset in the heading frame; top: "
+      "offset above; fpv: offset in the body frame")(
+      "camera-target", po::value<std::string>(),
+      "X,Y,Z metres, world ENU: the point a fixed camera looks at (default: it follows the vehicle)")(
       "fov", po::value<double>(), "vertical field of view in degrees (default 60)")(
       "size", po::value<std::string>()->default_value("640x480"), "frame size WIDTHxHEIGHT")(
       "out,o", po::value<std::string>(), "folder for the frames (default: frames/ next to LOG)")(
@@ -609,24 +661,31 @@ int renderVerb(const std::vector<std::string>& args) {
     std::cerr << "quadsim render: missing LOG.csv (see quadsim render --help)\n";
     return kExitBadInput;
   }
-  if (!p.vm.count("vehicle")) {
-    std::cerr << "quadsim render: missing --vehicle NAME (see quadsim render --help)\n";
-    return kExitBadInput;
-  }
   const std::string log_path = p.vm["log"].as<std::string>();
-  const LogRenderOptions lo = renderOptions(p.vm, log_path);
-  const ConfigNode where = ConfigNode::parse("vehicle", "--vehicle");
-  const VehicleConfig vehicle =
-      loadVehicleFile(resolveVehicleFile(p.vm["vehicle"].as<std::string>(), ".", where));
+  LogRenderOptions lo = renderOptions(p.vm, log_path);
+  if (p.vm.count("video") && std::system("command -v ffmpeg >/dev/null 2>&1") != 0) {
+    std::cerr << "quadsim render: --video needs ffmpeg, which is not installed (apt-get install ffmpeg); "
+                 "no frame drawn (leave out --video for the frames alone)\n";
+    return kExitRuntime;
+  }
+  const std::optional<RunSummary> run = readRunSummary(log_path);
+  const VehicleConfig vehicle = renderVehicle(p.vm, run);
+  if (run) {
+    lo.scene = run->scene;
+    lo.crash = run->crash;
+  }
   const bool quiet = p.vm.count("quiet") > 0;
   std::unique_ptr<ProgressBar> bar;
   const size_t frames = renderPlugin().renderLog(log_path, vehicle, lo, [&](size_t done, size_t total) {
     if (!bar) bar = std::make_unique<ProgressBar>("render", total, !quiet);
-    bar->update(done, 0, 0);
+    bar->update(done, "frames");
   });
   if (bar) bar->finish();
   if (!quiet) std::printf("%zu frames -> %s\n", frames, lo.out_dir.c_str());
-  if (p.vm.count("video")) return joinFrames(lo, p.vm["video"].as<std::string>(), quiet);
+  if (p.vm.count("video")) {
+    makeVideo(lo, p.vm["video"].as<std::string>());
+    if (!quiet) std::printf("video -> %s\n", p.vm["video"].as<std::string>().c_str());
+  }
   return kExitOk;
 }
 

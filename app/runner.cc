@@ -29,7 +29,8 @@ constexpr double kMetricRate_hz = 100;  // metrics sample truth and set point at
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-// The timeline's snapshots, drawn by the rendering plugin, with the trail of the log rows.
+// The timeline's snapshots, drawn by the rendering plugin, with the trail of the log rows
+// and the world's obstacles; one taken at or after the crash is marked with its reason.
 // The plugin opens and the model loads when this is made (a bad model file is bad input
 // before anything runs); the GL context only at the first snapshot. It reads the state,
 // never writes it.
@@ -39,7 +40,7 @@ class Snapshots : public SnapshotHook, public Observer {
       : specs_(sc.snapshots),
         faults_(faults),
         trail_due_(sc.ticksPerLogRow()),
-        sink_(renderPlugin().snapshots(sc.vehicle, dir)) {}
+        sink_(renderPlugin().snapshots(sc.vehicle, SceneConfig{sc.world.obstacles}, dir)) {}
 
   std::string take(size_t index, const Simulation& sim) override {
     const SnapshotSpec& spec = specs_.at(index);
@@ -50,6 +51,7 @@ class Snapshots : public SnapshotHook, public Observer {
     frame.q_WB = v.truth().q_WB;
     for (size_t i = 0; i < v.body().rotorCount(); ++i) frame.rotor_angle_rad.push_back(v.body().rotor(i).state().angle_rad);
     frame.active_faults = faults_.activeDescriptions(sim.tick());  // as the log's flags at this tick
+    if (sim.facts().crash) frame.crash_reason = sim.facts().crash->reason;
     try {
       sink_->take(spec, frame);
     } catch (const RuntimeFailure& failure) {
@@ -231,6 +233,14 @@ nlohmann::json crashJson(const std::optional<CrashRecord>& crash) {
           {"yaw_rate_radps", crash->yaw_rate_radps}};
 }
 
+// What was in the world, with the scenario's keys (quadsim render draws it again from here).
+nlohmann::json worldJson(const WorldConfig& world) {
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const BoxObstacle& o : world.obstacles)
+    obstacles.push_back({{"box_m", vec(o.size_m)}, {"position_m", vec(o.p_WO)}, {"yaw_deg", radToDeg(o.yaw_rad)}});
+  return {{"ground", world.ground}, {"obstacles", obstacles}};
+}
+
 nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunReport& report, size_t events,
                            nlohmann::json metrics, nlohmann::json expectations) {
   const bool interrupted = !run.sim.status().stopped.empty() && !run.sim.status().failed;
@@ -265,11 +275,7 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
   if (report.exit_code == 3) summary["error"] = report.error;
   if (interrupted) summary["interrupted"] = {{"reason", report.error}, {"at_s", report.sim_time_s}};
   summary["home"] = {{"lat_deg", sc.home.lat_deg}, {"lon_deg", sc.home.lon_deg}, {"alt_m", sc.home.alt_m}};
-  // What was in the world (quadsim render draws it again from here).
-  nlohmann::json obstacles = nlohmann::json::array();
-  for (const BoxObstacle& o : sc.world.obstacles)
-    obstacles.push_back({{"size_m", vec(o.size_m)}, {"position_m", vec(o.p_WO)}, {"yaw_deg", radToDeg(o.yaw_rad)}});
-  summary["world"] = {{"ground", sc.world.ground}, {"obstacles", obstacles}};
+  summary["world"] = worldJson(sc.world);
   run.hooks.addSummary(&summary);
   if (run.external) summary["link"] = run.external->counters().toJson();
   return summary;

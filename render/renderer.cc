@@ -190,6 +190,53 @@ Eigen::Matrix4d groundShadowMatrix(const Eigen::Vector3d& L) {
   return m;
 }
 
+// A unit cube centred on the origin as the mesh shader's vertices (x, y, z, nx, ny, nz, r, g,
+// b): two triangles per face, each face with its own normal so the edges stay sharp.
+std::vector<float> unitCube(const Eigen::Vector3f& rgb) {
+  std::vector<float> v;
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.0f, 1.0f}) {
+      Eigen::Vector3f n = Eigen::Vector3f::Zero();
+      n[axis] = side;
+      // Two axes across the face, ordered so the triangles wind counter-clockwise seen from outside.
+      Eigen::Vector3f u = Eigen::Vector3f::Zero(), w = Eigen::Vector3f::Zero();
+      u[(axis + 1) % 3] = 0.5f;
+      w[(axis + 2) % 3] = 0.5f * side;
+      const Eigen::Vector3f c = 0.5f * n;
+      const Eigen::Vector3f corners[4] = {c - u - w, c + u - w, c + u + w, c - u + w};
+      for (int k : {0, 1, 2, 0, 2, 3}) {
+        v.insert(v.end(), corners[k].data(), corners[k].data() + 3);
+        v.insert(v.end(), n.data(), n.data() + 3);
+        v.insert(v.end(), rgb.data(), rgb.data() + 3);
+      }
+    }
+  return v;
+}
+
+// World from unit-cube coordinates for an obstacle: scaled to its edges, yawed, moved.
+Eigen::Matrix4d boxWorld(const BoxObstacle& box) {
+  const Eigen::Affine3d m = Eigen::Translation3d(box.p_WO) *
+                            Eigen::AngleAxisd(box.yaw_rad, Eigen::Vector3d::UnitZ()) *
+                            Eigen::Scaling(box.size_m);
+  return m.matrix();
+}
+
+// The obstacles' colour, linear RGB: a warm concrete, apart from the grass and the sky.
+const Eigen::Vector3f kBoxRgb(0.50f, 0.36f, 0.24f);
+
+// The image of OSMesa's buffer, whose row 0 is the bottom row; PNG wants the top row first.
+Image flippedImage(const std::vector<uint8_t>& px, int width, int height) {
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.rgba.resize(static_cast<size_t>(width) * height * 4);
+  const size_t row_bytes = static_cast<size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)
+    std::memcpy(&image.rgba[static_cast<size_t>(y) * row_bytes], &px[static_cast<size_t>(height - 1 - y) * row_bytes],
+                row_bytes);
+  return image;
+}
+
 }  // namespace
 
 struct Renderer::Gl {
@@ -203,6 +250,7 @@ struct Renderer::Gl {
     int channel = -1;
   };
   std::vector<Part> parts;
+  Part box;  // the unit cube every obstacle is drawn from
   // The multisampled frame the scene is drawn into, resolved into OSMesa's buffer.
   GLuint fbo = 0, color_rb = 0, depth_rb = 0;
   int fbo_w = 0, fbo_h = 0;
@@ -230,11 +278,40 @@ struct Renderer::Gl {
     fbo_w = w;
     fbo_h = h;
   }
+
+  // The trajectory as a line strip through the points, world ENU.
+  void drawTrail(const std::vector<Eigen::Vector3d>& trail_W, const Eigen::Matrix4d& vp) {
+    std::vector<float> pts;
+    pts.reserve(trail_W.size() * 3);
+    for (const Eigen::Vector3d& p : trail_W)
+      for (int i = 0; i < 3; ++i) pts.push_back(static_cast<float>(p[i]));
+    glUseProgram(line);
+    setMat(line, "u_vp", vp);
+    setVec3(line, "u_color", Eigen::Vector3d(0.9, 0.75, 0.05));
+    glBindVertexArray(line_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, line_vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(trail_W.size()));
+  }
+
+  // Resolves the samples into OSMesa's buffer; llvmpipe works lazily until glFinish.
+  void resolve(int w, int h) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glFinish();
+    if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "0x%04x", err);
+      throw RuntimeFailure(std::string("GL error ") + hex + " while rendering a frame");
+    }
+  }
 };
 
 Eigen::Vector3d Renderer::sunDirection() { return Eigen::Vector3d(0.30, 0.20, -1.0).normalized(); }
 
-Renderer::Renderer(const Model& model, int width, int height, int msaa_samples)
+Renderer::Renderer(const Model& model, const SceneConfig& scene, int width, int height, int msaa_samples)
     : model_(model),
       context_(std::make_unique<OsMesaContext>(width, height)),
       gl_(std::make_unique<Gl>()) {
@@ -254,24 +331,28 @@ Renderer::Renderer(const Model& model, int width, int height, int msaa_samples)
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
 
-  for (const ModelPart& part : model.parts()) {
+  // Meshes in the mesh shader's layout: position, normal, colour.
+  auto meshPart = [](const std::vector<float>& vertices, int channel) {
     Gl::Part p;
-    p.channel = part.channel;
-    p.count = static_cast<GLsizei>(part.vertexCount());
+    p.channel = channel;
+    p.count = static_cast<GLsizei>(vertices.size() / 9);
     glGenVertexArrays(1, &p.vao);
     glBindVertexArray(p.vao);
     glGenBuffers(1, &p.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, p.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(part.vertices.size() * sizeof(float)),
-                 part.vertices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(),
+                 GL_STATIC_DRAW);
     const GLsizei stride = 9 * sizeof(float);
     for (GLuint a = 0; a < 3; ++a) {
       glEnableVertexAttribArray(a);
       glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, stride,
                             reinterpret_cast<const void*>(static_cast<uintptr_t>(a * 3 * sizeof(float))));
     }
-    g.parts.push_back(p);
-  }
+    return p;
+  };
+  for (const ModelPart& part : model.parts()) g.parts.push_back(meshPart(part.vertices, part.channel));
+  g.box = meshPart(unitCube(kBoxRgb), -1);
+  for (const BoxObstacle& box : scene.obstacles) box_world_.push_back(boxWorld(box));
 
   glGenVertexArrays(1, &g.line_vao);
   glBindVertexArray(g.line_vao);
@@ -365,16 +446,34 @@ Image Renderer::render(const FrameState& state, const CameraConfig& camera, int 
     }
   };
 
-  // Planar shadow: the vehicle flattened along the sunlight marks the stencil, then the
-  // ground is drawn again there with the sun blocked (lighting stays in linear light).
-  if (options.vehicle && options.shadow) {
+  auto drawBoxes = [&](const Eigen::Matrix4d& pre) {
+    glUseProgram(g.mesh);
+    setVec3(g.mesh, "u_sun", sun);
+    setVec3(g.mesh, "u_eye", view_.eye_W);
+    glBindVertexArray(g.box.vao);
+    for (const Eigen::Matrix4d& world : box_world_) {
+      setMat(g.mesh, "u_world", world);
+      setMat(g.mesh, "u_mvp", vp * pre * world);
+      glDrawArrays(GL_TRIANGLES, 0, g.box.count);
+    }
+  };
+
+  // The obstacles before the shadows: where a box stands in front of the ground, its depth
+  // keeps the shadowed ground from being drawn over it.
+  drawBoxes(Eigen::Matrix4d::Identity());
+
+  // Planar shadows (on the ground only): the vehicle and the boxes flattened along the
+  // sunlight mark the stencil, then the ground is drawn again there with the sun blocked
+  // (lighting stays in linear light).
+  if (options.shadow && (options.vehicle || !box_world_.empty())) {
     glEnable(GL_STENCIL_TEST);
     glStencilFunc(GL_ALWAYS, 1, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     glDepthMask(GL_FALSE);
     glDisable(GL_DEPTH_TEST);
-    drawVehicle(groundShadowMatrix(sun));
+    if (options.vehicle) drawVehicle(groundShadowMatrix(sun));
+    drawBoxes(groundShadowMatrix(sun));
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glStencilFunc(GL_EQUAL, 1, 0xff);
     glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
@@ -386,58 +485,28 @@ Image Renderer::render(const FrameState& state, const CameraConfig& camera, int 
 
   if (options.vehicle) drawVehicle(Eigen::Matrix4d::Identity());
 
-  if (options.trail && state.trail_W.size() >= 2) {
-    std::vector<float> pts;
-    pts.reserve(state.trail_W.size() * 3);
-    for (const Eigen::Vector3d& p : state.trail_W)
-      for (int i = 0; i < 3; ++i) pts.push_back(static_cast<float>(p[i]));
-    glUseProgram(g.line);
-    setMat(g.line, "u_vp", vp);
-    setVec3(g.line, "u_color", Eigen::Vector3d(0.9, 0.75, 0.05));
-    glBindVertexArray(g.line_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, g.line_vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(pts.size() * sizeof(float)), pts.data(),
-                 GL_STREAM_DRAW);
-    glDrawArrays(GL_LINE_STRIP, 0, static_cast<GLsizei>(state.trail_W.size()));
-  }
+  if (options.trail && state.trail_W.size() >= 2) g.drawTrail(state.trail_W, vp);
   glBindVertexArray(0);
+  g.resolve(width, height);
 
-  // Resolve the samples into OSMesa's buffer; llvmpipe works lazily until glFinish.
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, g.fbo);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-  glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  glFinish();
-  if (const GLenum err = glGetError(); err != GL_NO_ERROR) {
-    char hex[16];
-    std::snprintf(hex, sizeof hex, "0x%04x", err);
-    throw RuntimeFailure(std::string("GL error ") + hex + " while rendering a frame");
-  }
-
-  // OSMesa's row 0 is the bottom row; PNG wants the top row first.
-  Image image;
-  image.width = width;
-  image.height = height;
-  image.rgba.resize(static_cast<size_t>(width) * height * 4);
-  const std::vector<uint8_t>& px = context_->pixels();
-  const size_t row_bytes = static_cast<size_t>(width) * 4;
-  for (int y = 0; y < height; ++y)
-    std::memcpy(&image.rgba[static_cast<size_t>(y) * row_bytes],
-                &px[static_cast<size_t>(height - 1 - y) * row_bytes], row_bytes);
-
-  if (options.overlay) {
-    const Eigen::Vector3d rpy = eulerFromQuat(state.q_WB);
-    char l1[96], l2[96];
-    std::snprintf(l1, sizeof l1, "t %7.2f s   alt %6.2f m", state.t_s, state.p_WB.z());
-    std::snprintf(l2, sizeof l2, "roll %6.1f  pitch %6.1f  yaw %6.1f deg", radToDeg(rpy[0]),
-                  radToDeg(rpy[1]), radToDeg(rpy[2]));
-    std::vector<TextOverlay::Line> lines = {{l1}, {l2}};
-    for (const std::string& f : state.active_faults) lines.push_back({"FAULT " + f, {255, 90, 70}});
-    // The font is loaded at the first overlay: frames without text need no font installed.
-    if (!text_) text_ = std::make_unique<TextOverlay>();
-    text_->draw(lines, std::max(10, height / 32), &image);
-  }
+  Image image = flippedImage(context_->pixels(), width, height);
+  if (options.overlay) drawOverlay(state, &image);
   return image;
+}
+
+void Renderer::drawOverlay(const FrameState& state, Image* image) {
+  const Eigen::Vector3d rpy = eulerFromQuat(state.q_WB);
+  char l1[96], l2[96];
+  std::snprintf(l1, sizeof l1, "t %7.2f s   alt %6.2f m", state.t_s, state.p_WB.z());
+  std::snprintf(l2, sizeof l2, "roll %6.1f  pitch %6.1f  yaw %6.1f deg", radToDeg(rpy[0]), radToDeg(rpy[1]),
+                radToDeg(rpy[2]));
+  std::vector<TextOverlay::Line> lines = {{l1}, {l2}};
+  for (const std::string& f : state.active_faults) lines.push_back({"FAULT " + f, {255, 90, 70}});
+  // The font is loaded at the first overlay: frames without text need no font installed.
+  if (!text_) text_ = std::make_unique<TextOverlay>();
+  text_->draw(lines, std::max(10, image->height / 32), image);
+  if (!state.crash_reason.empty())
+    text_->drawBanner("CRASH: " + state.crash_reason, std::max(12, image->height / 22), image);
 }
 
 }  // namespace quadsim

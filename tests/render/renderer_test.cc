@@ -1,7 +1,7 @@
 // Image facts of rendered frames (render/renderer.h), not exact pixels: the size, sky above
-// and ground below, the vehicle where the camera's projection of its position says, its
-// shadow where the sunlight puts it, .ac and .obj silhouettes that agree, identical bytes
-// on a rerun.
+// and ground below, the vehicle and the obstacles where the camera's projection of their
+// positions says, their shadows where the sunlight puts them, the crash banner, .ac and .obj
+// silhouettes that agree, identical bytes on a rerun.
 #include "render/renderer.h"
 
 #include <gtest/gtest.h>
@@ -230,6 +230,135 @@ TEST_F(RendererTest, OverlayWritesTextInTheTopLeftCorner) {
   EXPECT_TRUE(red);
 }
 
+// Brightness of a pixel (sum of the three channels).
+int brightness(const Image& img, const Eigen::Vector2d& px) {
+  const uint8_t* p = img.at(static_cast<int>(px.x()), static_cast<int>(px.y()));
+  return p[0] + p[1] + p[2];
+}
+
+TEST_F(RendererTest, ObstaclePixelsAreWhereItsPositionProjectsAndItIsLit) {
+  // GIVEN a box on the ground east of the vehicle, seen from the south-west and above
+  SceneConfig scene;
+  BoxObstacle box;
+  box.size_m = {0.8, 0.8, 1.0};
+  box.p_WO = {2.5, 1.5, 0.5};
+  scene.obstacles = {box};
+  Renderer with_box(*model_, scene);
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(-4, -4, 4);
+  RenderOptions o = bare();
+  o.vehicle = false;
+  o.shadow = false;
+  const FrameState s = hovering(1.0);
+  // WHEN the same frame is drawn with and without it
+  const Image a = with_box.render(s, cam, 640, 480, o);
+  const Image b = renderer_->render(s, cam, 640, 480, o);
+  // THEN the changed pixels gather around the projection of its centre, which is drawn
+  const auto px = with_box.lastView().project(box.p_WO);
+  ASSERT_TRUE(px.has_value());
+  size_t n = 0;
+  const std::vector<bool> m = mask(a, b);
+  const Eigen::Vector2d c = centroid(m, 640, &n);
+  EXPECT_GT(n, 500u);
+  // A box's outline is centrally symmetric; perspective moves its centroid by a few pixels.
+  EXPECT_LT((c - *px).norm(), 15.0) << "centroid " << c.transpose() << " vs " << px->transpose();
+  EXPECT_TRUE(m[static_cast<size_t>(std::lround(px->y())) * 640 + std::lround(px->x())]);
+  // AND it is lit: the top face, which faces the sun, is brighter than the west face, which
+  // sunlight grazes (sun direction (0.3, 0.2, -1): cos 0.94 against 0.28).
+  const auto top = with_box.lastView().project(box.p_WO + Eigen::Vector3d(0, 0, 0.5));
+  const auto west = with_box.lastView().project(box.p_WO + Eigen::Vector3d(-0.4, 0, 0));
+  ASSERT_TRUE(top && west);
+  EXPECT_GT(brightness(a, *top), brightness(a, *west) + 60);
+  // AND its colour is neither grass nor sky: red above green above blue.
+  const uint8_t* face = a.at(static_cast<int>(west->x()), static_cast<int>(west->y()));
+  EXPECT_GT(face[0], face[1] + 10);
+  EXPECT_GT(face[1], face[2] + 5);
+}
+
+TEST_F(RendererTest, ObstacleShadowLiesOnTheGroundAlongTheSunlight) {
+  // GIVEN a box floating 2.5 m up (nothing stops a scenario from placing one there), so its
+  // shadow lies apart from its footprint
+  SceneConfig scene;
+  BoxObstacle box;
+  box.size_m = {0.6, 0.6, 0.6};
+  box.p_WO = {1.0, 1.0, 2.5};
+  box.yaw_rad = 0.5;
+  scene.obstacles = {box};
+  Renderer with_box(*model_, scene);
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(6, -4, 6);
+  cam.target_m = Eigen::Vector3d(1.5, 1.3, 0.5);
+  RenderOptions lit = bare();
+  lit.vehicle = false;
+  lit.shadow = false;
+  RenderOptions shadowed = lit;
+  shadowed.shadow = true;
+  const FrameState s = hovering(1.0);
+  const Image no_shadow = with_box.render(s, cam, 640, 480, lit);
+  const Image shadow = with_box.render(s, cam, 640, 480, shadowed);
+  // THEN the darkened pixels centre on where sunlight through the box's centre meets z = 0
+  // (a parallel projection of a box is centrally symmetric about its centre's projection)
+  const Eigen::Vector3d L = Renderer::sunDirection();
+  const Eigen::Vector3d on_ground = box.p_WO - (box.p_WO.z() / L.z()) * L;
+  const auto px = with_box.lastView().project(on_ground);
+  ASSERT_TRUE(px.has_value());
+  std::vector<bool> darker(static_cast<size_t>(640) * 480);
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const uint8_t* p = shadow.at(x, y);
+      const uint8_t* q = no_shadow.at(x, y);
+      darker[static_cast<size_t>(y) * 640 + x] = p[0] + p[1] + p[2] + 30 < q[0] + q[1] + q[2];
+    }
+  size_t n = 0;
+  const Eigen::Vector2d c = centroid(darker, 640, &n);
+  EXPECT_GT(n, 300u);
+  EXPECT_LT((c - *px).norm(), 15.0) << "shadow centroid " << c.transpose() << " vs " << px->transpose();
+  EXPECT_TRUE(darker[static_cast<size_t>(std::lround(px->y())) * 640 + std::lround(px->x())]);
+  // AND the box itself is not darkened: the shadow falls on the ground only.
+  const auto box_px = with_box.lastView().project(box.p_WO);
+  EXPECT_EQ(differing(shadow, no_shadow, static_cast<int>(box_px->x()), static_cast<int>(box_px->y())), 0);
+}
+
+TEST_F(RendererTest, CrashFrameCarriesARedBannerWithTheReason) {
+  CameraConfig cam;
+  RenderOptions o = bare();
+  o.overlay = true;
+  FrameState s = hovering(2);
+  const Image plain = renderer_->render(s, cam, 640, 480, o);
+  s.crash_reason = "impact at 4.9 m/s (limit 3)";
+  const Image crash = renderer_->render(s, cam, 640, 480, o);
+  s.crash_reason = "tilt 95 deg on contact (limit 80)";
+  const Image other = renderer_->render(s, cam, 640, 480, o);
+  // THEN only a band at the bottom changes, all across the frame, red
+  int top_changed = 0, band_top = 480;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x)
+      if (differing(plain, crash, x, y) > 0) band_top = std::min(band_top, y);
+  for (int y = 0; y < band_top; ++y)
+    for (int x = 0; x < 640; ++x) top_changed += differing(plain, crash, x, y) > 0;
+  EXPECT_EQ(top_changed, 0);
+  EXPECT_GT(band_top, 400) << "a band, not a wash over the frame";
+  EXPECT_LT(band_top, 470) << "tall enough for a line of text";
+  int red = 0, white = 0, others_differ = 0;
+  for (int y = band_top; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const uint8_t* p = crash.at(x, y);
+      red += p[0] > 150 && p[1] < 80 && p[2] < 80;
+      white += p[0] > 200 && p[1] > 200 && p[2] > 200;
+      others_differ += differing(crash, other, x, y) > 0;
+    }
+  const int band_pixels = (480 - band_top) * 640;
+  EXPECT_GT(red, band_pixels * 3 / 4);
+  // AND it holds text: white glyphs, and another reason draws other glyphs.
+  EXPECT_GT(white, 300);
+  EXPECT_GT(others_differ, 300);
+  // AND without the overlay nothing is written, the crash mark included.
+  RenderOptions silent = bare();
+  EXPECT_EQ(renderer_->render(s, cam, 640, 480, silent).rgba, renderer_->render(hovering(2), cam, 640, 480, silent).rgba);
+}
+
 TEST_F(RendererTest, SameFrameGivesTheSamePngBytes) {
   CameraConfig cam;
   const FrameState s = hovering(2);
@@ -274,8 +403,50 @@ TEST(Camera, ParsesNamesAndMapsAndRejectsUnknownOnes) {
     parseCamera(n.get("d"));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "x.yaml:4: d.fov: unknown key (allowed: type, fov_deg, position_m)");
+    EXPECT_STREQ(e.what(), "x.yaml:4: d.fov: unknown key (allowed: type, fov_deg, position_m, target_m)");
   }
+}
+
+TEST(Camera, FixedCameraTakesATargetAndOnlyIt) {
+  const ConfigNode n = ConfigNode::parse(
+      "a: {type: fixed, position_m: [1, 2, 3], target_m: [4, 5, 0]}\n"
+      "b: {type: chase, target_m: [4, 5, 0]}\n"
+      "c: {type: fixed, position_m: [1, 2, 3], target_m: [1, 2, 3]}\n", "x.yaml");
+  const CameraConfig a = parseCamera(n.get("a"));
+  EXPECT_EQ(*a.target_m, Eigen::Vector3d(4, 5, 0));
+  try {
+    parseCamera(n.get("b"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:2: b.target_m: only a fixed camera takes a target, not a chase camera");
+  }
+  try {
+    parseCamera(n.get("c"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:3: c.target_m: equals position_m: no direction to look");
+  }
+}
+
+TEST(Camera, FixedCameraWithATargetLooksAtItWhereverTheVehicleIs) {
+  CameraConfig cam;
+  cam.kind = CameraKind::kFixed;
+  cam.position_m = Eigen::Vector3d(0, -6, 8);
+  cam.target_m = Eigen::Vector3d(2, 1, 0);
+  for (const Eigen::Vector3d& p_WB : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(5, -3, 12)}) {
+    const CameraView v = poseCamera(cam, p_WB, Eigen::Quaterniond::Identity(), 0.4, 640, 480);
+    EXPECT_EQ(v.eye_W, *cam.position_m);
+    const auto px = v.project(*cam.target_m);
+    ASSERT_TRUE(px.has_value());
+    EXPECT_NEAR(px->x(), 320, 1e-6);
+    EXPECT_NEAR(px->y(), 240, 1e-6);
+  }
+  // Without a target it follows the vehicle.
+  cam.target_m.reset();
+  const Eigen::Vector3d p_WB(5, -3, 12);
+  const auto px = poseCamera(cam, p_WB, Eigen::Quaterniond::Identity(), 0.4, 640, 480).project(p_WB);
+  EXPECT_NEAR(px->x(), 320, 1e-6);
+  EXPECT_NEAR(px->y(), 240, 1e-6);
 }
 
 TEST(Camera, ImagesAreNotMirrored) {
