@@ -60,6 +60,7 @@ add_subdirectory(app)
 add_subdirectory(tests)
 add_subdirectory(bench)
 add_subdirectory(fc)
+add_subdirectory(examples)
 
 # The shipped data: vehicle and scenario files, models, the FlightGear aircraft, the plot script.
 install(DIRECTORY vehicles/ DESTINATION ${QUADSIM_INSTALL_DATADIR}/vehicles

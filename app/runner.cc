@@ -24,8 +24,6 @@ namespace quadsim {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr double kMetricRate_hz = 100;  // metrics sample truth and set point at this rate
-
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 

@@ -44,6 +44,8 @@ RULES = {
     "fc": ENGINE_ALL | {"hil", "app/scenario"},
     "bench": ENGINE_ALL | {"vehicles", "faults", "hil", "realtime", "render", "monitor",
                            "app/scenario", "app"},
+    # In-process controller examples build a Simulation as the runner does.
+    "examples": ENGINE_ALL | {"vehicles", "app/scenario"},
     "tests": None,  # may include anything
 }
 

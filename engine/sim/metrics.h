@@ -14,6 +14,9 @@
 
 namespace quadsim {
 
+/// The rate at which a run samples its metrics (truth against set point and estimate).
+constexpr double kMetricRate_hz = 100;
+
 /// One `expect:` entry: a metric over an optional window compared with a bound.
 struct Expectation {
   enum class Op { kBelow, kAbove, kEquals, kWithin };
