@@ -30,6 +30,7 @@ add_subdirectory(render)
 add_subdirectory(tools)
 add_subdirectory(install)
 add_subdirectory(architecture)
+add_subdirectory(docs)
 
 # Every scenario file is a test case: its run must exit 0 (its expectations hold).
 # Campaign plans (campaigns/) are not scenarios: each gets a test that validates every case.
