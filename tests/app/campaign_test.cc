@@ -228,6 +228,21 @@ TEST(CampaignPlanTest, BadPlansNameFileLineAndKey) {
   }
 }
 
+// --- the shipped sweep -------------------------------------------------------------------
+
+const char* kShippedSweep = "scenarios/campaigns/motor_loss_sweep.yaml";
+
+TEST(ShippedSweepTest, ItsBaseScenarioIsAShippedScenarioThatPassesOnItsOwn) {
+  // The base lives in scenarios/ (so it is installed with the plan and `ctest -L scenario`
+  // flies it), not in tests/.
+  const CampaignPlan plan = loadCampaignPlan(test::sourcePath(kShippedSweep));
+  ASSERT_EQ(plan.scenario_paths.size(), 1u);
+  const fs::path base = fs::weakly_canonical(plan.scenario_paths[0]);
+  EXPECT_EQ(base, fs::weakly_canonical(test::sourcePath("scenarios/hover_motor_loss.yaml")));
+  const Result r = quadsim({"check", base.string()});
+  EXPECT_EQ(r.out, "ok  " + base.string() + " (scenario)\n");
+}
+
 // --- running ----------------------------------------------------------------------------
 
 TEST(CampaignRunTest, SpawnFailureIsAnErrorVerdict) {
