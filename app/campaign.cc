@@ -96,10 +96,13 @@ size_t columnOf(const CampaignTable& t, const std::string& name) {
   return static_cast<size_t>(it - t.header.begin());
 }
 
-// Counts verdicts and sets the exit code: an error outranks a failure.
+// Counts verdicts and the cases whose verdict is not the expected one, and sets the exit
+// code: an error outranks a deviation.
 void tally(const CampaignTable& t, CampaignReport* r) {
   const size_t v = columnOf(t, "verdict");
+  const size_t e = columnOf(t, "expected");
   for (const auto& row : t.rows) {
+    if (row[v] != row[e]) ++r->unexpected;
     if (row[v] == "pass") {
       ++r->pass;
     } else if (row[v] == "fail") {
@@ -108,7 +111,7 @@ void tally(const CampaignTable& t, CampaignReport* r) {
       ++r->error;
     }
   }
-  r->exit_code = r->error > 0 ? kExitError : (r->fail > 0 ? kExitFail : kExitOk);
+  r->exit_code = r->error > 0 ? kExitError : (r->unexpected > 0 ? kExitFail : kExitOk);
 }
 
 void writeOutputs(const CampaignTable& t, const std::vector<size_t>& indices, const fs::path& dir) {
@@ -241,11 +244,12 @@ std::string campaignMarkdown(const CampaignTable& t) {
   }
   out.append("\n").append(rule).append("\n");
   const size_t v = columnOf(t, "verdict");
+  const size_t e = columnOf(t, "expected");
   for (const auto& r : t.rows) {
     out.append("|");
     for (size_t i = 0; i < r.size(); ++i) {
-      // Verdicts other than pass stand out.
-      const bool loud = i == v && r[i] != "pass";
+      // Verdicts other than the expected one stand out.
+      const bool loud = i == v && r[i] != r[e];
       out.append(" ").append(loud ? "**" : "").append(cell(r[i])).append(loud ? "**" : "").append(" |");
     }
     out.append("\n");
@@ -256,35 +260,40 @@ std::string campaignMarkdown(const CampaignTable& t) {
       .append(std::to_string(t.rows.size())).append(" cases: ")
       .append(std::to_string(counts.pass)).append(" pass, ")
       .append(std::to_string(counts.fail)).append(" fail, ")
-      .append(std::to_string(counts.error)).append(" error\n");
+      .append(std::to_string(counts.error)).append(" error; ")
+      .append(counts.unexpected == 0 ? "all" : std::to_string(counts.unexpected) + " not")
+      .append(" as expected\n");
   return out;
 }
 
-CampaignReport runCampaign(const CampaignPlan& plan, const CampaignOptions& options) {
-  QUADSIM_DEMAND(options.jobs >= 1);
-  QUADSIM_DEMAND(options.shard_count >= 1 && options.shard_index >= 1 &&
-                 options.shard_index <= options.shard_count);
-  // Everything is checked before the first child starts.
-  const std::vector<CampaignCase> all = enumerateCases(plan);
-  const std::vector<uint64_t> seeds = validateCases(plan, all);
-  const std::vector<CampaignCase> cases = shardCases(all, options.shard_index, options.shard_count);
+namespace {
 
-  const fs::path out_dir(options.out_dir);
+// Empties (or makes) each case's folder, so a stale summary.json can never be read as this
+// run's.
+void prepareCaseFolders(const fs::path& out_dir, const std::vector<CampaignCase>& cases) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw RuntimeFailure("cannot create " + out_dir.string() + ": " + ec.message());
-  // A case folder starts empty, so a stale summary.json can never be read as this run's.
   for (const CampaignCase& c : cases) {
     const fs::path dir = out_dir / c.id;
     fs::remove_all(dir, ec);
     fs::create_directories(dir, ec);
     if (ec) throw RuntimeFailure("cannot create " + dir.string() + ": " + ec.message());
   }
+}
 
-  // Run: keep up to `jobs` children going; results land in case order whatever finishes first.
-  const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<int> exit_codes(cases.size(), kExitError);
-  std::vector<std::string> spawn_errors(cases.size());
+// What the children of a shard gave, by slot in the shard's case list.
+struct ChildResults {
+  std::vector<int> exit_codes;
+  std::vector<std::string> spawn_errors;  // empty unless the child could not start
+};
+
+// Keeps up to `jobs` children going; results land by slot whatever finishes first. The
+// progress bar counts as not passing every case whose verdict is not its expected one.
+ChildResults runChildren(const CampaignPlan& plan, const std::vector<CampaignCase>& cases,
+                         const CampaignOptions& options, const fs::path& out_dir) {
+  ChildResults res{std::vector<int>(cases.size(), kExitError), std::vector<std::string>(cases.size())};
+  auto unexpected = [&](size_t slot) { return verdictOf(res.exit_codes[slot]) != cases[slot].expected; };
   std::map<pid_t, size_t> running;
   size_t next = 0, done = 0, not_passing = 0;
   ProgressBar bar(plan.name, cases.size(), options.progress);
@@ -293,7 +302,7 @@ CampaignReport runCampaign(const CampaignPlan& plan, const CampaignOptions& opti
     while (next < cases.size() && running.size() < options.jobs) {
       const CampaignCase& c = cases[next];
       const pid_t pid = spawnCase(options.binary, plan.scenario_paths[c.scenario], out_dir / c.id,
-                                  c.overrides, &spawn_errors[next]);
+                                  c.overrides, &res.spawn_errors[next]);
       if (pid < 0) {
         ++done;
         ++not_passing;
@@ -312,13 +321,78 @@ CampaignReport runCampaign(const CampaignPlan& plan, const CampaignOptions& opti
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;  // not one of ours
-    exit_codes[it->second] = exitCodeOf(status);
-    if (exit_codes[it->second] != kExitOk) ++not_passing;
+    res.exit_codes[it->second] = exitCodeOf(status);
+    if (unexpected(it->second)) ++not_passing;
     running.erase(it);
     ++done;
     bar.update(done, not_passing, running.size());
   }
   bar.finish();
+  return res;
+}
+
+// The header of campaign.csv for a plan.
+std::vector<std::string> campaignHeader(const CampaignPlan& plan) {
+  std::vector<std::string> header = {"case", "id", "scenario"};
+  for (const PlanAxis& a : plan.axes) header.push_back(a.label);
+  header.insert(header.end(), {"seed", "exit_code", "expected", "verdict"});
+  header.insert(header.end(), plan.metrics.begin(), plan.metrics.end());
+  return header;
+}
+
+// One case's row of campaign.csv from its folder; a case that deviates from its expected
+// verdict adds "<id>: expected E, got V[: first line of its run.log]" to *problems.
+std::vector<std::string> caseRow(const CampaignPlan& plan, const CampaignCase& c, uint64_t seed,
+                                 const fs::path& dir, int code, std::string why,
+                                 std::vector<std::string>* problems) {
+  nlohmann::json metrics;
+  const std::string summary_text = readText(dir / "summary.json");
+  if (!summary_text.empty()) {
+    try {
+      metrics = nlohmann::json::parse(summary_text).at("metrics");
+    } catch (const nlohmann::json::exception& e) {
+      metrics = nlohmann::json();
+      if (code == kExitOk || code == kExitFail) {
+        code = kExitError;
+        why = "unreadable summary.json: " + std::string(e.what());
+      }
+    }
+  } else if (code == kExitOk || code == kExitFail) {
+    code = kExitError;
+    why = "the run wrote no summary.json";
+  }
+  std::vector<std::string> row = {std::to_string(c.index), c.id, plan.scenarios[c.scenario]};
+  for (size_t a = 0; a < plan.axes.size(); ++a) row.push_back(plan.axes[a].values[c.value_index[a]]);
+  row.insert(row.end(), {std::to_string(seed), std::to_string(code), c.expected, verdictOf(code)});
+  for (const std::string& m : plan.metrics)
+    row.push_back(metrics.is_object() && metrics.contains(m) ? metricText(metrics[m]) : "");
+  if (verdictOf(code) != c.expected) {
+    std::string problem = c.id;
+    problem.append(": expected ").append(c.expected).append(", got ").append(verdictOf(code));
+    if (code != kExitOk) {
+      if (why.empty()) why = firstLine(readText(dir / "run.log"));
+      problem.append(": ").append(why);
+    }
+    problems->push_back(problem);
+  }
+  return row;
+}
+
+}  // namespace
+
+CampaignReport runCampaign(const CampaignPlan& plan, const CampaignOptions& options) {
+  QUADSIM_DEMAND(options.jobs >= 1);
+  QUADSIM_DEMAND(options.shard_count >= 1 && options.shard_index >= 1 &&
+                 options.shard_index <= options.shard_count);
+  // Everything is checked before the first child starts.
+  const std::vector<CampaignCase> all = enumerateCases(plan);
+  const std::vector<uint64_t> seeds = validateCases(plan, all);
+  const std::vector<CampaignCase> cases = shardCases(all, options.shard_index, options.shard_count);
+  const fs::path out_dir(options.out_dir);
+  prepareCaseFolders(out_dir, cases);
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  const ChildResults results = runChildren(plan, cases, options, out_dir);
 
   // Collect: one row per case, in case order.
   CampaignTable table;
@@ -327,48 +401,14 @@ CampaignReport runCampaign(const CampaignPlan& plan, const CampaignOptions& opti
   table.total_cases = all.size();
   if (options.shard_count > 1)
     table.shard = std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count);
-  table.header = {"case", "id", "scenario"};
-  for (const PlanAxis& a : plan.axes) table.header.push_back(a.label);
-  table.header.insert(table.header.end(), {"seed", "exit_code", "verdict"});
-  table.header.insert(table.header.end(), plan.metrics.begin(), plan.metrics.end());
+  table.header = campaignHeader(plan);
   CampaignReport report;
   std::vector<size_t> indices;
   for (size_t i = 0; i < cases.size(); ++i) {
     const CampaignCase& c = cases[i];
-    const fs::path dir = out_dir / c.id;
-    int code = exit_codes[i];
-    std::string why = spawn_errors[i];
-    nlohmann::json metrics;
-    const std::string summary_text = readText(dir / "summary.json");
-    if (!summary_text.empty()) {
-      try {
-        metrics = nlohmann::json::parse(summary_text).at("metrics");
-      } catch (const nlohmann::json::exception& e) {
-        metrics = nlohmann::json();
-        if (code == kExitOk || code == kExitFail) {
-          code = kExitError;
-          why = "unreadable summary.json: " + std::string(e.what());
-        }
-      }
-    } else if (code == kExitOk || code == kExitFail) {
-      code = kExitError;
-      why = "the run wrote no summary.json";
-    }
-    std::vector<std::string> row = {std::to_string(c.index), c.id, plan.scenarios[c.scenario]};
-    for (size_t a = 0; a < plan.axes.size(); ++a) row.push_back(plan.axes[a].values[c.value_index[a]]);
-    row.push_back(std::to_string(seeds[c.index]));
-    row.push_back(std::to_string(code));
-    row.push_back(verdictOf(code));
-    for (const std::string& m : plan.metrics)
-      row.push_back(metrics.is_object() && metrics.contains(m) ? metricText(metrics[m]) : "");
-    table.rows.push_back(std::move(row));
+    table.rows.push_back(caseRow(plan, c, seeds[c.index], out_dir / c.id, results.exit_codes[i],
+                                 results.spawn_errors[i], &report.problems));
     indices.push_back(c.index);
-    if (code != kExitOk) {
-      if (why.empty()) why = firstLine(readText(dir / "run.log"));
-      std::string problem = c.id;
-      problem.append(": ").append(verdictOf(code)).append(": ").append(why);
-      report.problems.push_back(problem);
-    }
   }
   writeOutputs(table, indices, out_dir);
   tally(table, &report);
@@ -400,6 +440,10 @@ CampaignReport mergeCampaigns(const std::vector<std::string>& dirs, const std::s
     } catch (const nlohmann::json::exception& e) {
       throw InputError(json_path, 0, "", std::string("not a campaign.json: ") + e.what());
     }
+    for (const char* column : {"expected", "verdict"})
+      if (std::find(t.header.begin(), t.header.end(), column) == t.header.end())
+        throw InputError(json_path, 0, "columns",
+                         std::string("no ") + column + " column (written by an older quadsim? run it again)");
     if (d == 0) {
       merged.plan = t.plan;
       merged.fingerprint = t.fingerprint;
@@ -466,6 +510,9 @@ CampaignReport mergeCampaigns(const std::vector<std::string>& dirs, const std::s
   writeOutputs(merged, indices, fs::path(out_dir));
   CampaignReport report;
   tally(merged, &report);
+  const size_t id = columnOf(merged, "id"), e = columnOf(merged, "expected"), v = columnOf(merged, "verdict");
+  for (const auto& r : merged.rows)
+    if (r[v] != r[e]) report.problems.push_back(r[id] + ": expected " + r[e] + ", got " + r[v]);
   return report;
 }
 

@@ -4,9 +4,10 @@
 //
 // Outputs in the campaign folder: one folder per case (the run's log.csv, events.csv,
 // summary.json and run.log, the child's stdout and stderr); campaign.csv (columns case, id,
-// scenario, one per matrix label, seed, exit_code, verdict, then the plan's metrics; rows in
-// case order; no wall-clock values, so it is byte-identical whatever --jobs is);
-// campaign.md (the same as a table, plus "N cases: P pass, F fail, E error");
+// scenario, one per matrix label, seed, exit_code, expected (the plan's expect_verdict, pass
+// or fail), verdict (pass, fail or error), then the plan's metrics; rows in case order; no
+// wall-clock values, so it is byte-identical whatever --jobs is); campaign.md (the same as a
+// table, plus "N cases: P pass, F fail, E error; all as expected" or "; D not as expected");
 // campaign.json (plan name, fingerprint of the case list, total cases, shard, the cases
 // present), which merge uses to check that shards come from the same plan.
 #pragma once
@@ -39,9 +40,13 @@ struct CampaignTable {
 };
 
 struct CampaignReport {
-  int exit_code = 0;  // 0 every case passed, 1 a case failed, 3 a case errored
-  size_t pass = 0, fail = 0, error = 0;
-  std::vector<std::string> problems;  // "<case id>: <verdict>: <first line of its run.log>"
+  // 0 every case got its expected verdict, 1 a case deviates (a pass expected to fail, or a
+  // fail expected to pass), 3 a case errored.
+  int exit_code = 0;
+  size_t pass = 0, fail = 0, error = 0;  // verdicts as the runs gave them
+  size_t unexpected = 0;                 // cases whose verdict is not the expected one
+  // One per deviating case: "<case id>: expected E, got V[: <first line of its run.log>]".
+  std::vector<std::string> problems;
   double wall_time_s = 0;
 };
 

@@ -9,6 +9,8 @@
 //        label: effectiveness}
 //   seeds: [1, 2]                          # default: each scenario's own seed
 //   metrics: [crashed, max_position_error_m, final_altitude_m]   # default: none
+//   expect_verdict:                        # default: every case is expected to pass
+//     - {when: {effectiveness: {below: 0.5}}, verdict: fail}
 //
 // - `key` is a `quadsim run --set` key path into the scenario; `values` are YAML values
 //   (scalars, or lists/maps written in flow style), `range` is inclusive and computed as
@@ -19,6 +21,12 @@
 //   is `<k, zero-padded to 4>[_<scenario stem, when there are several>]_<label>-<value>...
 //   [_seed-<n>]`, e.g. 0034_channel-1_effectiveness-0.4_seed-1.
 // - `metrics` are names from summary.json's "metrics" (the scenario metrics list).
+// - `expect_verdict` rules say which cases should fail (their scenario's expectations do not
+//   hold, e.g. a crash): `when` maps matrix labels to a condition on the case's value,
+//   `below` and/or `above` a number (open bounds) or `equals` a value; every condition must
+//   hold. The first rule that matches a case gives its expected verdict (pass or fail), no
+//   rule: pass. A condition that no value of its axis meets is refused (a mistyped
+//   boundary). A case whose verdict is the expected one counts as passing.
 #include "app/campaign_plan.h"
 
 #include <yaml-cpp/yaml.h>
@@ -26,6 +34,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -41,8 +50,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Columns of campaign.csv that a matrix label must not take.
-const std::vector<std::string> kFixedColumns = {"case", "id", "scenario", "seed", "exit_code",
-                                                "verdict"};
+const std::vector<std::string> kFixedColumns = {"case",      "id",       "scenario", "seed",
+                                                "exit_code", "expected", "verdict"};
 
 bool validLabel(const std::string& s) {
   if (s.empty()) return false;
@@ -263,10 +272,112 @@ void readPlanSeeds(const ConfigNode& seeds, CampaignPlan* plan) {
   }
 }
 
+// A matrix value as a number, when it is one ("0.4", "1", "-2e3"; not "[0.8, 0.8]").
+bool planValueNumber(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+bool conditionHolds(const VerdictCondition& c, const std::string& value) {
+  double v = 0;
+  const bool numeric = planValueNumber(value, &v);
+  if (c.below && !(numeric && v < *c.below)) return false;
+  if (c.above && !(numeric && v > *c.above)) return false;
+  if (c.equals) {
+    double e = 0;
+    if (numeric && planValueNumber(*c.equals, &e)) return v == e;
+    return value == *c.equals;
+  }
+  return true;
+}
+
+// "below 0.5", "above 0.2 and below 0.5", "equal to 3", as a message says it.
+std::string describeCondition(const VerdictCondition& c) {
+  if (c.equals) return "equal to " + *c.equals;
+  std::string out;
+  if (c.above) out.append("above ").append(formatPlanNumber(*c.above));
+  if (c.above && c.below) out.append(" and ");
+  if (c.below) out.append("below ").append(formatPlanNumber(*c.below));
+  return out;
+}
+
+// `expect_verdict[i].when.<label>`: a condition on one matrix axis, which some value of that
+// axis must meet.
+VerdictCondition readVerdictCondition(const ConfigNode& node, const std::string& label,
+                                      const CampaignPlan& plan) {
+  const auto axis = std::find_if(plan.axes.begin(), plan.axes.end(),
+                                 [&](const PlanAxis& a) { return a.label == label; });
+  if (axis == plan.axes.end()) {
+    std::string labels;
+    for (const PlanAxis& a : plan.axes) labels.append(labels.empty() ? "" : ", ").append(a.label);
+    node.fail("not a matrix label (" + (labels.empty() ? "the plan has no matrix" : "labels: " + labels) + ")");
+  }
+  node.expectMap({"below", "above", "equals"});
+  if (node.keys().empty()) node.fail("needs below, above or equals");
+  VerdictCondition c;
+  c.axis = static_cast<size_t>(axis - plan.axes.begin());
+  if (node.has("below")) c.below = node.get("below").asDouble();
+  if (node.has("above")) c.above = node.get("above").asDouble();
+  if (node.has("equals")) {
+    const ConfigNode e = node.get("equals");
+    if (c.below || c.above) e.fail("cannot be combined with below or above");
+    if (e.isNull()) e.fail("expected a value, got nothing");
+    c.equals = e.yaml().IsScalar() ? e.yaml().Scalar() : flowYaml(e.yaml());
+  }
+  double number = 0;
+  for (const std::string& v : axis->values) {
+    if ((c.below || c.above) && !planValueNumber(v, &number))
+      node.fail(label + " takes \"" + v + "\", not a number: below and above compare numbers");
+  }
+  if (std::none_of(axis->values.begin(), axis->values.end(),
+                   [&](const std::string& v) { return conditionHolds(c, v); }))
+    node.fail("no value of " + label + " is " + describeCondition(c) + " (its " +
+              std::to_string(axis->values.size()) + " values go " + axis->values.front() + " ... " +
+              axis->values.back() + ")");
+  return c;
+}
+
+VerdictRule readVerdictRule(const ConfigNode& entry, const CampaignPlan& plan) {
+  entry.expectMap({"when", "verdict"});
+  VerdictRule rule;
+  rule.plan_key = entry.keyPath();
+  rule.line = entry.line();
+  const ConfigNode when = entry.require("when");
+  if (!when.isMap() || when.keys().empty())
+    when.fail("expected matrix labels with a condition each, e.g. {effectiveness: {below: 0.5}}");
+  for (const std::string& label : when.keys())
+    rule.when.push_back(readVerdictCondition(when.get(label), label, plan));
+  const ConfigNode verdict = entry.require("verdict");
+  rule.verdict = verdict.asString();
+  if (rule.verdict != "pass" && rule.verdict != "fail")
+    verdict.fail("expected pass or fail, got \"" + rule.verdict + "\"");
+  return rule;
+}
+
+void readVerdictRules(const ConfigNode& rules, CampaignPlan* plan) {
+  if (rules.size() == 0) rules.fail("needs at least one rule (or leave expect_verdict out)");
+  for (size_t i = 0; i < rules.size(); ++i) plan->verdict_rules.push_back(readVerdictRule(rules[i], *plan));
+}
+
+// The verdict the plan expects of a case: the first rule that matches it, else pass.
+std::string expectedVerdict(const CampaignPlan& plan, const CampaignCase& c) {
+  for (const VerdictRule& rule : plan.verdict_rules) {
+    const bool matches = std::all_of(rule.when.begin(), rule.when.end(), [&](const VerdictCondition& w) {
+      return conditionHolds(w, plan.axes[w.axis].values[c.value_index[w.axis]]);
+    });
+    if (matches) return rule.verdict;
+  }
+  return "pass";
+}
+
 }  // namespace
 
 CampaignPlan parseCampaignPlan(const ConfigNode& root) {
-  root.expectMap({"name", "description", "scenarios", "matrix", "seeds", "metrics"});
+  root.expectMap({"name", "description", "scenarios", "matrix", "seeds", "metrics", "expect_verdict"});
   CampaignPlan plan;
   plan.file = root.file();
   // The name is the default output folder runs/<name>: it must be one file name.
@@ -293,6 +404,7 @@ CampaignPlan parseCampaignPlan(const ConfigNode& root) {
       seeds.fail("the plan gives more than " + std::to_string(kMaxCampaignCases) + " cases");
     readPlanSeeds(seeds, &plan);
   }
+  if (root.has("expect_verdict")) readVerdictRules(root.get("expect_verdict"), &plan);
   return plan;
 }
 
@@ -338,6 +450,7 @@ std::vector<CampaignCase> enumerateCases(const CampaignPlan& plan) {
       c.id.append("_seed-").append(std::to_string(*c.seed));
       c.overrides.push_back("seed=" + std::to_string(*c.seed));
     }
+    c.expected = expectedVerdict(plan, c);
     cases.push_back(std::move(c));
   }
   return cases;
@@ -388,6 +501,7 @@ std::string planFingerprint(const CampaignPlan& plan, const std::vector<Campaign
     mix(c.id);
     mix(plan.scenarios[c.scenario]);
     for (const std::string& o : c.overrides) mix(o);
+    mix(c.expected);
   }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));

@@ -25,6 +25,22 @@ struct PlanAxis {
   bool is_range = false;
 };
 
+/// One condition of an expected-verdict rule: the case's value on one matrix axis is below
+/// and/or above a number (open bounds), or equals a value.
+struct VerdictCondition {
+  size_t axis = 0;  // into CampaignPlan::axes
+  std::optional<double> below, above;
+  std::optional<std::string> equals;  // compared as numbers when both are, else as shown
+};
+
+/// `expect_verdict[i]`: the verdict the cases it matches (every condition holds) should get.
+struct VerdictRule {
+  std::vector<VerdictCondition> when;
+  std::string verdict;   // "pass" or "fail"
+  std::string plan_key;  // "expect_verdict[0]"
+  int line = 0;
+};
+
 /// A validated plan (config: immutable once parsed).
 struct CampaignPlan {
   std::string file;  // the plan file as given
@@ -37,6 +53,7 @@ struct CampaignPlan {
   int seeds_line = 0;
   std::vector<std::string> metrics;  // summary.json metrics shown as columns
   std::vector<int> metric_lines;
+  std::vector<VerdictRule> verdict_rules;  // the first that matches a case gives its verdict
 };
 
 /// One run of the campaign.
@@ -47,6 +64,7 @@ struct CampaignCase {
   std::vector<size_t> value_index;  // one per axis
   std::optional<uint64_t> seed;     // set when the plan lists seeds
   std::vector<std::string> overrides;  // `key=value` for loadScenario / quadsim run --set
+  std::string expected = "pass";       // the verdict the plan expects: "pass" or "fail"
 };
 
 /// Most cases one plan may expand to (a guard against a mistyped range).
@@ -68,8 +86,9 @@ std::vector<uint64_t> validateCases(const CampaignPlan& plan, const std::vector<
 /// A range value as shown and passed on: up to 6 significant digits ("0.3", "1", "0").
 std::string formatPlanNumber(double v);
 
-/// A fingerprint of the case list (name, ids, scenarios, overrides, metric columns) that
-/// tells whether two campaign outputs come from the same plan: 16 hex digits (FNV-1a 64).
+/// A fingerprint of the case list (name, ids, scenarios, overrides, expected verdicts, metric
+/// columns) that tells whether two campaign outputs come from the same plan: 16 hex digits
+/// (FNV-1a 64).
 std::string planFingerprint(const CampaignPlan& plan, const std::vector<CampaignCase>& cases);
 
 }  // namespace quadsim

@@ -346,9 +346,14 @@ const char* kPlanFormat =
     "       range: {from: 1.0, to: 0.0, step: -0.1}}   # inclusive, from + i*step\n"
     "  seeds: [1, 2]                     # optional; default: each scenario's own seed\n"
     "  metrics: [crashed, max_position_error_m]   # summary.json metrics shown as columns\n"
+    "  expect_verdict:                   # optional; default: every case should pass\n"
+    "    - {when: {effectiveness: {below: 0.5}}, verdict: fail}   # crash expected below 0.5\n"
     "`key` is a --set key path of the scenario; `label` (default: the key's last name)\n"
     "names the column and the case-id part. Cases are numbered scenario, then matrix axes,\n"
-    "then seed: 0034_channel-1_effectiveness-0.4_seed-1.\n";
+    "then seed: 0034_channel-1_effectiveness-0.4_seed-1. An expect_verdict rule maps matrix\n"
+    "labels to a condition on the case's value (below and/or above a number, or equals a\n"
+    "value; all must hold); the first rule that matches gives the case's expected verdict\n"
+    "(pass or fail), no rule: pass.\n";
 
 // Reads a positive count (`--jobs`).
 unsigned positiveCount(const std::string& option, const std::string& text) {
@@ -358,12 +363,19 @@ unsigned positiveCount(const std::string& option, const std::string& text) {
   return static_cast<unsigned>(std::stoul(text));
 }
 
+// The deviating cases on stderr (always), then unless quiet one line:
+// "NAME: 44 cases: 24 pass, 20 fail, 0 error; all as expected in 1.4 s wall -> DIR/campaign.md".
 void printCampaignResult(const std::string& name, const CampaignReport& r, const std::string& out,
                          bool quiet) {
   for (const std::string& p : r.problems) std::cerr << p << "\n";
   if (quiet) return;
-  std::printf("%s: %zu cases: %zu pass, %zu fail, %zu error", name.c_str(), r.pass + r.fail + r.error,
+  std::printf("%s: %zu cases: %zu pass, %zu fail, %zu error; ", name.c_str(), r.pass + r.fail + r.error,
               r.pass, r.fail, r.error);
+  if (r.unexpected == 0) {
+    std::printf("all as expected");
+  } else {
+    std::printf("%zu not as expected", r.unexpected);
+  }
   if (r.wall_time_s > 0) std::printf(" in %.1f s wall", r.wall_time_s);
   std::printf(" -> %s\n", (fs::path(out) / "campaign.md").string().c_str());
 }
@@ -377,11 +389,11 @@ int campaignMergeVerb(const std::vector<std::string>& args) {
       "they are. Fails (exit 2) when a DIR holds no campaign outputs, when the DIRs come from\n"
       "different plans (campaign.json's plan name and case-list fingerprint), when a case is\n"
       "in two DIRs, or when cases are missing (unless --partial). Otherwise exits 0 when\n"
-      "every case passed, 1 when one failed an expectation, 3 when one errored.\n\noptions");
+      "every case got its expected verdict, 1 when one deviates, 3 when one errored.\n\noptions");
   opts.add_options()("help,h", "show this help")("out,o", po::value<std::string>(),
                                                  "output folder (required)")(
       "partial", "merge even when some cases are missing (campaign.md says so)")(
-      "quiet,q", "no result line");
+      "quiet,q", "print only the cases that deviate from their expected verdict");
   const Parsed p = parseVerb(args, opts, "dirs", -1);
   if (p.help) return kExitOk;
   if (!p.vm.count("dirs")) {
@@ -410,13 +422,15 @@ int campaignVerb(const std::vector<std::string>& args) {
           "at most --jobs at a time, and writes into the output folder one folder per case\n"
           "(<case id>/: log.csv, events.csv, summary.json, run.log with the run's messages),\n"
           "campaign.csv (one row per case in case order: case, id, scenario, one column per\n"
-          "matrix label, seed, exit_code, verdict pass/fail/error, then the plan's metrics),\n"
-          "campaign.md (the same as a table, with a count line) and campaign.json (plan name and\n"
-          "case-list fingerprint, for merge). The plan and every case's scenario are validated\n"
-          "before anything runs. campaign.csv holds no wall-clock values and is byte-identical\n"
-          "whatever --jobs is. A progress bar shows on stderr when it is a terminal.\n"
-          "Exits 0 when every case passed, 1 when a case failed an expectation, 2 on bad input\n"
-          "(naming the plan file, line and key, and the case), 3 when a case errored.\n") +
+          "matrix label, seed, exit_code, expected pass/fail, verdict pass/fail/error, then the\n"
+          "plan's metrics), campaign.md (the same as a table, with a count line) and\n"
+          "campaign.json (plan name and case-list fingerprint, for merge). The plan and every\n"
+          "case's scenario are validated before anything runs. campaign.csv holds no wall-clock\n"
+          "values and is byte-identical whatever --jobs is. A progress bar shows on stderr when\n"
+          "it is a terminal.\n"
+          "Exits 0 when every case got its expected verdict (expect_verdict; default pass), 1\n"
+          "when a case deviates (each is named on stderr: \"<id>: expected fail, got pass\"), 2\n"
+          "on bad input (naming the plan file, line and key, and the case), 3 when a case errored.\n") +
       kPlanFormat + "\noptions";
   po::options_description opts(usage);
   opts.add_options()("help,h", "show this help")(
@@ -426,7 +440,7 @@ int campaignVerb(const std::vector<std::string>& args) {
       "run only slice K of N (cases with index % N == K-1), e.g. --shard 2/4 in a job array; "
       "join the slices with quadsim campaign merge")(
       "list", "print the cases (id and run command) of this shard, run nothing")(
-      "quiet,q", "no progress bar, no result line");
+      "quiet,q", "print only the cases that deviate from their expected verdict");
   const Parsed p = parseVerb(args, opts, "plan", 1);
   if (p.help) return kExitOk;
   if (!p.vm.count("plan")) {

@@ -164,6 +164,76 @@ matrix:
   EXPECT_NE(planFingerprint(changed, enumerateCases(changed)), fp);
 }
 
+TEST(CampaignPlanTest, ExpectVerdictRulesGiveEachCaseItsExpectedVerdict) {
+  // GIVEN late starts expected to fail, and one late start at 0.9 throttle expected to pass
+  // (the first rule that matches wins)
+  PlanDir d(std::string(kPlan) + R"(expect_verdict:
+  - {when: {start: {equals: 1.4}, throttle: {equals: [0.9, 0.9, 0.9, 0.9]}}, verdict: pass}
+  - {when: {start: {above: 1.2}}, verdict: fail}
+)");
+  const CampaignPlan plan = loadCampaignPlan(d.plan);
+  ASSERT_EQ(plan.verdict_rules.size(), 2u);
+  EXPECT_EQ(plan.verdict_rules[1].plan_key, "expect_verdict[1]");
+  EXPECT_EQ(plan.verdict_rules[1].line, 10);
+  const std::vector<CampaignCase> cases = enumerateCases(plan);
+  std::string expected;
+  for (const CampaignCase& c : cases) expected += c.expected == "pass" ? 'p' : 'f';
+  // start 0.2, 0.6, 1 pass; 1.4 fails at 0.8 throttle only; 1.8 fails.
+  EXPECT_EQ(expected, "pppppppppppp" "ffpp" "ffff");
+  // Without rules every case is expected to pass, and the expectations are in the fingerprint.
+  PlanDir plain(kPlan);
+  const CampaignPlan plain_plan = loadCampaignPlan(plain.plan);
+  const std::vector<CampaignCase> plain_cases = enumerateCases(plain_plan);
+  for (const CampaignCase& c : plain_cases) EXPECT_EQ(c.expected, "pass") << c.id;
+  EXPECT_NE(planFingerprint(plan, cases), planFingerprint(plain_plan, plain_cases));
+}
+
+TEST(CampaignPlanTest, BadVerdictRulesNameFileLineAndKey) {
+  const std::string head = std::string(kPlan) + "expect_verdict:\n";  // rules start at line 9
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"  - {when: {strat: {below: 1}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.strat: not a matrix label (labels: start, throttle)"},
+      {"  - {when: {start: {below: 1}}, verdict: crash}\n",
+       ":9: expect_verdict[0].verdict: expected pass or fail, got \"crash\""},
+      {"  - {when: {start: {below: 1}}}\n", ":9: expect_verdict[0].verdict: missing (required)"},
+      {"  - {when: {start: {below: 1}}, verdict: fail, why: x}\n",
+       ":9: expect_verdict[0].why: unknown key (allowed: when, verdict)"},
+      {"  - {when: {}, verdict: fail}\n",
+       ":9: expect_verdict[0].when: expected matrix labels with a condition each, e.g. "
+       "{effectiveness: {below: 0.5}}"},
+      {"  - {when: {start: {under: 1}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.start.under: unknown key (allowed: below, above, equals)"},
+      {"  - {when: {start: {}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.start: needs below, above or equals"},
+      {"  - {when: {start: {below: low}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.start.below: expected a number, got \"low\""},
+      {"  - {when: {start: {below: 1, equals: 0.2}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.start.equals: cannot be combined with below or above"},
+      {"  - {when: {throttle: {below: 1}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.throttle: throttle takes \"[0.8, 0.8, 0.8, 0.8]\", not a number: "
+       "below and above compare numbers"},
+      // A boundary no value of the axis meets is a mistyped one.
+      {"  - {when: {start: {below: 0.2}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.start: no value of start is below 0.2 (its 5 values go 0.2 ... 1.8)"},
+      {"  - {when: {start: {above: 1, below: 1.2}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.start: no value of start is above 1 and below 1.2 (its 5 values "
+       "go 0.2 ... 1.8)"},
+      {"  - {when: {start: {equals: 0.3}}, verdict: fail}\n",
+       ":9: expect_verdict[0].when.start: no value of start is equal to 0.3 (its 5 values go 0.2 ... 1.8)"},
+      {"  []\n", ":9: expect_verdict: needs at least one rule (or leave expect_verdict out)"},
+  };
+  for (const auto& [rule, message] : cases) {
+    PlanDir d(head + rule);
+    EXPECT_EQ(planError(d), d.plan + message) << rule;
+  }
+  PlanDir no_matrix("scenarios: [base.yaml]\nexpect_verdict:\n  - {when: {start: {below: 1}}, verdict: fail}\n");
+  EXPECT_EQ(planError(no_matrix),
+            no_matrix.plan + ":3: expect_verdict[0].when.start: not a matrix label (the plan has no matrix)");
+  PlanDir fixed("scenarios: [base.yaml]\nmatrix:\n  - {key: duration_s, values: [1], label: expected}\n");
+  EXPECT_EQ(planError(fixed),
+            fixed.plan + ":3: matrix[0].label: label \"expected\" is a fixed column of campaign.csv");
+}
+
 TEST(CampaignPlanTest, BadPlansNameFileLineAndKey) {
   struct Case {
     std::string text;
@@ -172,7 +242,8 @@ TEST(CampaignPlanTest, BadPlansNameFileLineAndKey) {
   const std::vector<Case> cases = {
       {"name: x\n", ":1: scenarios: missing (required)"},
       {"scenarios: [base.yaml]\nmatrx: []\n",
-       ":2: matrx: unknown key (allowed: name, description, scenarios, matrix, seeds, metrics)"},
+       ":2: matrx: unknown key (allowed: name, description, scenarios, matrix, seeds, metrics, "
+       "expect_verdict)"},
       {"scenarios: []\n", ":1: scenarios: needs at least one scenario file"},
       {"scenarios: [nope.yaml]\n", ":1: scenarios[0]: no such file: DIR/nope.yaml"},
       {"scenarios: [base.yaml]\nmatrix:\n  - {key: duration_s}\n",
@@ -256,12 +327,13 @@ TEST(CampaignRunTest, SpawnFailureIsAnErrorVerdict) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(r.error, 2u);
   ASSERT_EQ(r.problems.size(), 2u);
-  EXPECT_TRUE(contains(r.problems[0], "0000_seed-1: error: cannot start ")) << r.problems[0];
+  EXPECT_TRUE(contains(r.problems[0], "0000_seed-1: expected pass, got error: cannot start ")) << r.problems[0];
   EXPECT_EQ(readFile(d.dir.str("out/campaign.csv")),
-            "case,id,scenario,seed,exit_code,verdict,crashed\n"
-            "0,0000_seed-1,base.yaml,1,3,error,\n"
-            "1,0001_seed-2,base.yaml,2,3,error,\n");
-  EXPECT_TRUE(contains(readFile(d.dir.str("out/campaign.md")), "2 cases: 0 pass, 0 fail, 2 error\n"));
+            "case,id,scenario,seed,exit_code,expected,verdict,crashed\n"
+            "0,0000_seed-1,base.yaml,1,3,pass,error,\n"
+            "1,0001_seed-2,base.yaml,2,3,pass,error,\n");
+  EXPECT_TRUE(contains(readFile(d.dir.str("out/campaign.md")),
+                       "2 cases: 0 pass, 0 fail, 2 error; 2 not as expected\n"));
 }
 
 TEST(CampaignCliTest, JobsDoNotChangeTheResultsAndShardsMergeToTheWhole) {
@@ -282,28 +354,29 @@ TEST(CampaignCliTest, JobsDoNotChangeTheResultsAndShardsMergeToTheWhole) {
   std::string header, line;
   std::getline(lines, header);
   EXPECT_EQ(header,
-            "case,id,scenario,start,throttle,seed,exit_code,verdict,crashed,max_altitude_m,"
+            "case,id,scenario,start,throttle,seed,exit_code,expected,verdict,crashed,max_altitude_m,"
             "final_altitude_m");
   std::vector<std::string> rows;
   while (std::getline(lines, line)) rows.push_back(line);
   ASSERT_EQ(rows.size(), 20u);
   EXPECT_EQ(rows[7].rfind("7,0007_start-0.6_throttle-0.9_0.9_0.9_0.9_seed-2,base.yaml,0.6,"
-                          "\"[0.9, 0.9, 0.9, 0.9]\",2,0,pass,false,",
+                          "\"[0.9, 0.9, 0.9, 0.9]\",2,0,pass,pass,false,",
                           0),
             0u)
       << rows[7];
-  EXPECT_TRUE(contains(rows[0], ",0,pass,")) << rows[0];
-  EXPECT_TRUE(contains(rows[19], ",1,fail,")) << rows[19];
+  EXPECT_TRUE(contains(rows[0], ",0,pass,pass,")) << rows[0];
+  EXPECT_TRUE(contains(rows[19], ",1,pass,fail,")) << rows[19];
   const std::string md = readFile(one + "/campaign.md");
   EXPECT_TRUE(contains(md, "# Campaign hop_sweep\n")) << md;
   EXPECT_TRUE(contains(md, "| case | id | scenario | start | throttle |")) << md;
   EXPECT_TRUE(contains(md, "20 cases: ")) << md;
-  EXPECT_TRUE(contains(md, " fail, 0 error\n")) << md;
+  EXPECT_TRUE(contains(md, " fail, 0 error; 8 not as expected\n")) << md;
   // A case folder per case, with the run's outputs.
   EXPECT_TRUE(fs::exists(one + "/0007_start-0.6_throttle-0.9_0.9_0.9_0.9_seed-2/summary.json"));
   EXPECT_TRUE(fs::exists(one + "/0019_start-1.8_throttle-0.9_0.9_0.9_0.9_seed-2/log.csv"));
-  // The failures are listed on stderr with their reason.
-  EXPECT_TRUE(contains(r1.err, "0019_start-1.8_throttle-0.9_0.9_0.9_0.9_seed-2: fail: ")) << r1.err;
+  // The failures (no rule expects them) are listed on stderr with their reason.
+  EXPECT_TRUE(contains(r1.err, "0019_start-1.8_throttle-0.9_0.9_0.9_0.9_seed-2: expected pass, got fail: "))
+      << r1.err;
   EXPECT_TRUE(contains(r1.out, "hop_sweep: 20 cases: ")) << r1.out;
 
   // Shards 1/2 and 2/2, merged (in either order), equal the unsharded run.
@@ -339,13 +412,85 @@ TEST(CampaignCliTest, JobsDoNotChangeTheResultsAndShardsMergeToTheWhole) {
   EXPECT_TRUE(contains(mixed.err, "/campaign.json: fingerprint: comes from another plan than ")) << mixed.err;
 }
 
+// The hop sweep with the late starts (1.4 and 1.8) expected to fail: where its boundary is.
+std::string hopPlanExpecting(const std::string& rule) {
+  return std::string(kPlan) + "expect_verdict:\n  - " + rule + "\n";
+}
+
+TEST(CampaignCliTest, ExpectedFailuresPassAndQuietPrintsNothing) {
+  // GIVEN the hop sweep whose late starts are expected to fail
+  PlanDir d(hopPlanExpecting("{when: {start: {above: 1.2}}, verdict: fail}"));
+  const std::string out = d.dir.str("out");
+  // WHEN it runs quietly THEN it passes and prints nothing: no line for an expected failure
+  const Result q = quadsim({"campaign", d.plan, "-q", "-j", "2", "--out", out});
+  EXPECT_EQ(q.exit_code, 0) << q.err;
+  EXPECT_EQ(q.out, "");
+  EXPECT_EQ(q.err, "");
+  // campaign.csv and campaign.md record the expected and the actual verdict of each case.
+  const std::vector<std::string> rows = test::splitLines(readFile(out + "/campaign.csv"));
+  ASSERT_EQ(rows.size(), 21u);
+  EXPECT_TRUE(contains(rows[1], ",0,pass,pass,")) << rows[1];
+  EXPECT_TRUE(contains(rows[20], ",1,fail,fail,")) << rows[20];
+  const std::string md = readFile(out + "/campaign.md");
+  EXPECT_TRUE(contains(md, "| seed | exit_code | expected | verdict |")) << md;
+  EXPECT_TRUE(contains(md, "20 cases: 12 pass, 8 fail, 0 error; all as expected\n")) << md;
+  EXPECT_FALSE(contains(md, "**")) << md;  // nothing deviates, nothing stands out
+  // Not quiet: one result line, still no per-case line.
+  const Result loud = quadsim({"campaign", d.plan, "-j", "2", "--out", d.dir.str("loud")});
+  EXPECT_EQ(loud.exit_code, 0) << loud.err;
+  EXPECT_EQ(loud.err, "");
+  EXPECT_TRUE(contains(loud.out, "hop_sweep: 20 cases: 12 pass, 8 fail, 0 error; all as expected in ")) << loud.out;
+
+  // Shards carry the expectations: each shard and their merge pass.
+  const std::string s1 = d.dir.str("s1"), s2 = d.dir.str("s2"), merged = d.dir.str("merged");
+  EXPECT_EQ(quadsim({"campaign", d.plan, "--shard", "1/2", "--out", s1, "-q"}).exit_code, 0);
+  EXPECT_EQ(quadsim({"campaign", d.plan, "--shard", "2/2", "--out", s2, "-q"}).exit_code, 0);
+  const Result m = quadsim({"campaign", "merge", s1, s2, "--out", merged, "-q"});
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_EQ(m.err, "");
+  EXPECT_EQ(readFile(merged + "/campaign.csv"), readFile(out + "/campaign.csv"));
+}
+
+TEST(CampaignCliTest, AMovedBoundaryFailsNamingEachDeviatingCase) {
+  // GIVEN the boundary one step too low: the 1.4 starts are expected to pass but fail
+  PlanDir low(hopPlanExpecting("{when: {start: {above: 1.6}}, verdict: fail}"));
+  const Result l = quadsim({"campaign", low.plan, "-q", "-j", "2", "--out", low.dir.str("out")});
+  EXPECT_EQ(l.exit_code, 1);
+  EXPECT_EQ(l.out, "");
+  const std::vector<std::string> l_lines = test::splitLines(l.err);
+  ASSERT_EQ(l_lines.size(), 4u) << l.err;
+  EXPECT_EQ(l_lines[0].rfind("0012_start-1.4_throttle-0.8_0.8_0.8_0.8_seed-1: expected pass, got fail: ", 0), 0u)
+      << l_lines[0];
+  EXPECT_TRUE(contains(l_lines[0], "max_altitude_m = ")) << l_lines[0];  // the run's own reason
+  EXPECT_EQ(l_lines[3].rfind("0015_start-1.4_throttle-0.9_0.9_0.9_0.9_seed-2: expected pass, got fail: ", 0), 0u)
+      << l_lines[3];
+  const std::string md = readFile(low.dir.str("out/campaign.md"));
+  EXPECT_TRUE(contains(md, "| 1 | pass | **fail** |")) << md;
+  EXPECT_TRUE(contains(md, "; 4 not as expected\n")) << md;
+
+  // GIVEN the boundary one step too high: the 1 starts are expected to fail but pass
+  PlanDir high(hopPlanExpecting("{when: {start: {above: 0.8}}, verdict: fail}"));
+  const Result h = quadsim({"campaign", high.plan, "-q", "-j", "2", "--out", high.dir.str("out")});
+  EXPECT_EQ(h.exit_code, 1);
+  EXPECT_EQ(h.err,
+            "0008_start-1_throttle-0.8_0.8_0.8_0.8_seed-1: expected fail, got pass\n"
+            "0009_start-1_throttle-0.8_0.8_0.8_0.8_seed-2: expected fail, got pass\n"
+            "0010_start-1_throttle-0.9_0.9_0.9_0.9_seed-1: expected fail, got pass\n"
+            "0011_start-1_throttle-0.9_0.9_0.9_0.9_seed-2: expected fail, got pass\n");
+  // merge names them too.
+  const Result m = quadsim({"campaign", "merge", high.dir.str("out"), "--out", high.dir.str("m"), "-q"});
+  EXPECT_EQ(m.exit_code, 1);
+  EXPECT_EQ(m.err, h.err);
+}
+
 TEST(CampaignCliTest, ExitCodesAndBadInput) {
   // Every case passes: exit 0.
   PlanDir pass("name: early\nscenarios: [base.yaml]\nmatrix:\n"
                "  - {key: \"timeline[0].at_s\", values: [0.1, 0.3], label: start}\n");
   const Result ok = quadsim({"campaign", pass.plan, "--out", pass.dir.str("out"), "-j", "2"});
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_TRUE(contains(readFile(pass.dir.str("out/campaign.md")), "2 cases: 2 pass, 0 fail, 0 error\n"));
+  EXPECT_TRUE(contains(readFile(pass.dir.str("out/campaign.md")),
+                       "2 cases: 2 pass, 0 fail, 0 error; all as expected\n"));
   EXPECT_TRUE(fs::exists(pass.dir.str("out/0000_start-0.1/events.csv")));
   EXPECT_TRUE(fs::exists(pass.dir.str("out/0001_start-0.3/run.log")));
 
