@@ -223,14 +223,30 @@ int runVerb(const std::vector<std::string>& args) {
   return kExitOk;
 }
 
-// A campaign plan lists `scenarios:`, which no scenario or vehicle has.
-bool looksLikeCampaignPlan(const ConfigNode& root) { return root.isMap() && root.has("scenarios"); }
+// A campaign plan has a key no scenario or vehicle has (so a plan that lacks `scenarios:` is
+// told so, not refused as a scenario with unknown keys).
+bool looksLikeCampaignPlan(const ConfigNode& root) {
+  if (!root.isMap()) return false;
+  for (const char* key : {"scenarios", "matrix", "seeds", "metrics", "expect_verdict"})
+    if (root.has(key)) return true;
+  return false;
+}
+
+// "ok  FILE (campaign plan, 44 cases, 20 expected to fail)".
+std::string campaignCheckLine(const std::string& file, const std::vector<CampaignCase>& cases) {
+  const auto failing = std::count_if(cases.begin(), cases.end(),
+                                     [](const CampaignCase& c) { return c.expected == "fail"; });
+  std::string line = "ok  " + file + " (campaign plan, " + std::to_string(cases.size()) + " cases";
+  if (failing > 0) line.append(", ").append(std::to_string(failing)).append(" expected to fail");
+  return line + ")";
+}
 
 int checkVerb(const std::vector<std::string>& args) {
   po::options_description opts(
       "usage: quadsim check FILE...\n\n"
       "Validates scenario, vehicle and campaign plan files (a file with a rotors: list is a\n"
-      "vehicle, one with a scenarios: list a plan, whose every case is checked) without\n"
+      "vehicle, one with scenarios:, matrix:, seeds:, metrics: or expect_verdict: a plan,\n"
+      "whose base scenarios, matrix values and verdict rules are checked case by case) without\n"
       "flying: what `quadsim run` would refuse, check refuses with the same message. Prints\n"
       "one line per file; exits 2 if any file is bad.\n\noptions");
   opts.add_options()("help,h", "show this help");
@@ -253,7 +269,7 @@ int checkVerb(const std::vector<std::string>& args) {
         const CampaignPlan plan = parseCampaignPlan(root);
         const std::vector<CampaignCase> cases = enumerateCases(plan);
         validateCases(plan, cases);
-        std::cout << "ok  " << f << " (campaign plan, " << cases.size() << " cases)\n";
+        std::cout << campaignCheckLine(f, cases) << "\n";
       } else {
         checkSnapshotModel(parseScenario(root));
         std::cout << "ok  " << f << " (scenario)\n";

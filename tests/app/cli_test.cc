@@ -289,6 +289,38 @@ TEST(CliCheck, ACampaignPlanIsCheckedWithEveryCase) {
   EXPECT_EQ(r.out, "ok  scenarios/campaigns/motor_loss_sweep.yaml (campaign plan, 44 cases)\n");
 }
 
+TEST(CliCheck, APlanIsKnownByAnyOfItsKeysAndItsVerdictRulesAreChecked) {
+  TempDir dir;
+  const std::string base = test::sourcePath("scenarios/hover_motor_loss.yaml");
+  const std::string head = "scenarios: [" + base + "]\nmatrix:\n"
+                           "  - {key: \"timeline[2].fault.effectiveness\", values: [1, 0.5, 0.4], label: effectiveness}\n"
+                           "expect_verdict:\n";
+  // GIVEN a plan whose rule expects the lowest value to fail
+  const std::string good = dir.str("good.yaml");
+  writeFile(good, head + "  - {when: {effectiveness: {below: 0.5}}, verdict: fail}\n");
+  const Result ok = quadsim({"check", good});
+  EXPECT_EQ(ok.exit_code, 0) << ok.out;
+  EXPECT_EQ(ok.out, "ok  " + good + " (campaign plan, 3 cases, 1 expected to fail)\n");
+  // A rule naming no matrix label: bad, at its line and key.
+  const std::string typo = dir.str("typo.yaml");
+  writeFile(typo, head + "  - {when: {effectivenes: {below: 0.5}}, verdict: fail}\n");
+  const Result t = quadsim({"check", typo});
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_EQ(t.out, "bad " + typo + ":5: expect_verdict[0].when.effectivenes: not a matrix label (labels: effectiveness)\n");
+  // A plan without scenarios: is still a plan (by its matrix:), told what it lacks.
+  const std::string headless = dir.str("headless.yaml");
+  writeFile(headless, "matrix:\n  - {key: duration_s, values: [1]}\n");
+  const Result h = quadsim({"check", headless});
+  EXPECT_EQ(h.exit_code, 2);
+  EXPECT_EQ(h.out, "bad " + headless + ":1: scenarios: missing (required)\n");
+  // A base scenario that is not there.
+  const std::string lost = dir.str("lost.yaml");
+  writeFile(lost, "scenarios: [nope.yaml]\nexpect_verdict: []\n");
+  const Result l = quadsim({"check", lost});
+  EXPECT_EQ(l.exit_code, 2);
+  EXPECT_EQ(l.out, "bad " + lost + ":1: scenarios[0]: no such file: " + dir.str("nope.yaml") + "\n");
+}
+
 TEST(CliCheck, MissingFileExitsTwo) {
   const Result r = quadsim({"check", "nope.yaml"});
   EXPECT_EQ(r.exit_code, 2);
