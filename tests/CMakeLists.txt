@@ -32,15 +32,18 @@ add_subdirectory(install)
 add_subdirectory(architecture)
 
 # Every scenario file is a test case: its run must exit 0 (its expectations hold).
-# Campaign plans (campaigns/) are not scenarios: each gets a test that validates every case.
+# Campaign plans (campaigns/) are not scenarios: each is run as a test, which exits 0 only
+# when every case gets the verdict its plan expects (expect_verdict), so a sweep fails when
+# its boundary moves.
 set(QUADSIM_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/scenarios")
 file(GLOB_RECURSE QUADSIM_SCENARIO_FILES CONFIGURE_DEPENDS "${QUADSIM_SCENARIO_DIR}/*.yaml")
 list(FILTER QUADSIM_SCENARIO_FILES EXCLUDE REGEX "/campaigns/")
 file(GLOB QUADSIM_CAMPAIGN_FILES CONFIGURE_DEPENDS "${QUADSIM_SCENARIO_DIR}/campaigns/*.yaml")
 foreach(plan ${QUADSIM_CAMPAIGN_FILES})
   get_filename_component(name "${plan}" NAME_WE)
-  add_test(NAME "campaign/${name}" COMMAND quadsim campaign "${plan}" --list)
-  set_tests_properties("campaign/${name}" PROPERTIES LABELS scenario)
+  add_test(NAME "campaign/${name}"
+    COMMAND quadsim campaign "${plan}" --quiet --jobs 2 --out "${CMAKE_BINARY_DIR}/campaign-runs/${name}")
+  set_tests_properties("campaign/${name}" PROPERTIES LABELS scenario PROCESSORS 2)
 endforeach()
 foreach(scenario ${QUADSIM_SCENARIO_FILES})
   file(RELATIVE_PATH rel "${QUADSIM_SCENARIO_DIR}" "${scenario}")

@@ -314,6 +314,51 @@ TEST(ShippedSweepTest, ItsBaseScenarioIsAShippedScenarioThatPassesOnItsOwn) {
   EXPECT_EQ(r.out, "ok  " + base.string() + " (scenario)\n");
 }
 
+// The shipped sweep in `dir` with its boundary rule rewritten to `boundary` (and its base
+// scenario named by its path in the source tree).
+std::string movedSweep(const TempDir& dir, const std::string& boundary) {
+  std::string text = readFile(test::sourcePath(kShippedSweep));
+  const std::string rule = "{effectiveness: {below: 0.5}}", base = "../hover_motor_loss.yaml";
+  EXPECT_TRUE(contains(text, rule) && contains(text, base)) << text;
+  text.replace(text.find(rule), rule.size(), boundary);
+  text.replace(text.find(base), base.size(), test::sourcePath("scenarios/hover_motor_loss.yaml"));
+  const std::string plan = dir.str("sweep.yaml");
+  writeFile(plan, text);
+  return plan;
+}
+
+TEST(ShippedSweepTest, PassesAsShippedAndQuietlyExpectsEveryCrashBelowHalfEffectiveness) {
+  TempDir dir;
+  const Result r = quadsim({"campaign", kShippedSweep, "-q", "-j", "2", "--out", dir.str("out")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, "");
+  EXPECT_TRUE(contains(readFile(dir.str("out/campaign.md")), "44 cases: 24 pass, 20 fail, 0 error; all as expected\n"));
+}
+
+TEST(ShippedSweepTest, FailsNamingTheCasesWhenTheBoundaryMoves) {
+  // GIVEN the boundary put a step too high: the 0.5 cases, which hold, are expected to fail
+  TempDir dir;
+  const Result high = quadsim({"campaign", movedSweep(dir, "{effectiveness: {below: 0.6}}"), "-q", "-j", "2",
+                               "--out", dir.str("high")});
+  EXPECT_EQ(high.exit_code, 1);
+  EXPECT_EQ(high.out, "");
+  EXPECT_EQ(high.err,
+            "0005_channel-0_effectiveness-0.5: expected fail, got pass\n"
+            "0016_channel-1_effectiveness-0.5: expected fail, got pass\n"
+            "0027_channel-2_effectiveness-0.5: expected fail, got pass\n"
+            "0038_channel-3_effectiveness-0.5: expected fail, got pass\n");
+  // GIVEN it a step too low: the 0.4 cases, which crash or drift, are expected to pass
+  const Result low = quadsim({"campaign", movedSweep(dir, "{effectiveness: {below: 0.4}}"), "-q", "-j", "2",
+                              "--out", dir.str("low")});
+  EXPECT_EQ(low.exit_code, 1);
+  const std::vector<std::string> lines = test::splitLines(low.err);
+  ASSERT_EQ(lines.size(), 4u) << low.err;
+  const char* ids[] = {"0006_channel-0", "0017_channel-1", "0028_channel-2", "0039_channel-3"};
+  for (size_t i = 0; i < 4; ++i)
+    EXPECT_EQ(lines[i].rfind(std::string(ids[i]) + "_effectiveness-0.4: expected pass, got fail: ", 0), 0u) << lines[i];
+}
+
 // --- running ----------------------------------------------------------------------------
 
 TEST(CampaignRunTest, SpawnFailureIsAnErrorVerdict) {

@@ -286,7 +286,7 @@ TEST(CliCheck, BadVehicleExitsTwoAndNamesTheCulprit) {
 TEST(CliCheck, ACampaignPlanIsCheckedWithEveryCase) {
   const Result r = quadsim({"check", "scenarios/campaigns/motor_loss_sweep.yaml"});
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_EQ(r.out, "ok  scenarios/campaigns/motor_loss_sweep.yaml (campaign plan, 44 cases)\n");
+  EXPECT_EQ(r.out, "ok  scenarios/campaigns/motor_loss_sweep.yaml (campaign plan, 44 cases, 20 expected to fail)\n");
 }
 
 TEST(CliCheck, APlanIsKnownByAnyOfItsKeysAndItsVerdictRulesAreChecked) {
