@@ -417,6 +417,66 @@ CampaignReport runCampaign(const CampaignPlan& plan, const CampaignOptions& opti
   return report;
 }
 
+namespace {
+
+// The identity and columns of one campaign output (its campaign.json), without rows.
+CampaignTable readCampaignMeta(const std::string& json_path) {
+  const std::string json_text = readText(json_path);
+  if (json_text.empty())
+    throw InputError(json_path, 0, "", "cannot open file (not the output folder of quadsim campaign?)");
+  CampaignTable t;
+  try {
+    const nlohmann::json meta = nlohmann::json::parse(json_text);
+    t.plan = meta.at("plan").get<std::string>();
+    t.fingerprint = meta.at("fingerprint").get<std::string>();
+    t.total_cases = meta.at("total_cases").get<size_t>();
+    t.header = meta.at("columns").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(json_path, 0, "", std::string("not a campaign.json: ") + e.what());
+  }
+  for (const char* column : {"id", "expected", "verdict"})
+    if (std::find(t.header.begin(), t.header.end(), column) == t.header.end())
+      throw InputError(json_path, 0, "columns",
+                       std::string("no ") + column + " column (written by an older quadsim? run it again)");
+  return t;
+}
+
+// The rows of one output's campaign.csv into *rows by case index, checked against the
+// merged header; *owner remembers the folder each case came from (a case twice is refused).
+void readCampaignRows(const std::string& csv_path, const std::string& json_path, const CampaignTable& merged,
+                      const std::string& folder, std::map<size_t, std::string>* owner,
+                      std::map<size_t, std::vector<std::string>>* rows) {
+  std::ifstream in(csv_path, std::ios::binary);
+  if (!in) throw InputError(csv_path, 0, "", "cannot open file");
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::vector<std::string> fields = splitCsv(line);
+    if (line_no == 1) {
+      if (fields != merged.header)
+        throw InputError(csv_path, 1, "", "header does not match " + json_path);
+      continue;
+    }
+    if (fields.size() != merged.header.size())
+      throw InputError(csv_path, line_no, "", "expected " + std::to_string(merged.header.size()) +
+                                                  " fields, got " + std::to_string(fields.size()));
+    const std::string& idx = fields[0];
+    if (idx.empty() || idx.size() > 9 || idx.find_first_not_of("0123456789") != std::string::npos ||
+        std::stoul(idx) >= merged.total_cases)
+      throw InputError(csv_path, line_no, "case", "expected a case index below " +
+                                                       std::to_string(merged.total_cases) + ", got \"" + idx + "\"");
+    const size_t k = std::stoul(idx);
+    if (owner->count(k))
+      throw InputError(csv_path, line_no, "case",
+                       "case " + idx + " (" + fields[1] + ") is also in " + (*owner)[k]);
+    (*owner)[k] = folder;
+    (*rows)[k] = std::move(fields);
+  }
+}
+
+}  // namespace
+
 CampaignReport mergeCampaigns(const std::vector<std::string>& dirs, const std::string& out_dir,
                               bool allow_partial) {
   if (dirs.empty()) throw InputError("campaign merge", 0, "", "no folders given");
@@ -426,24 +486,7 @@ CampaignReport mergeCampaigns(const std::vector<std::string>& dirs, const std::s
   for (size_t d = 0; d < dirs.size(); ++d) {
     const fs::path dir(dirs[d]);
     const std::string json_path = (dir / "campaign.json").string();
-    const std::string csv_path = (dir / "campaign.csv").string();
-    const std::string json_text = readText(json_path);
-    if (json_text.empty())
-      throw InputError(json_path, 0, "", "cannot open file (not the output folder of quadsim campaign?)");
-    CampaignTable t;
-    try {
-      const nlohmann::json meta = nlohmann::json::parse(json_text);
-      t.plan = meta.at("plan").get<std::string>();
-      t.fingerprint = meta.at("fingerprint").get<std::string>();
-      t.total_cases = meta.at("total_cases").get<size_t>();
-      t.header = meta.at("columns").get<std::vector<std::string>>();
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(json_path, 0, "", std::string("not a campaign.json: ") + e.what());
-    }
-    for (const char* column : {"expected", "verdict"})
-      if (std::find(t.header.begin(), t.header.end(), column) == t.header.end())
-        throw InputError(json_path, 0, "columns",
-                         std::string("no ") + column + " column (written by an older quadsim? run it again)");
+    const CampaignTable t = readCampaignMeta(json_path);
     if (d == 0) {
       merged.plan = t.plan;
       merged.fingerprint = t.fingerprint;
@@ -455,33 +498,7 @@ CampaignReport mergeCampaigns(const std::vector<std::string>& dirs, const std::s
                        "comes from another plan than " + dirs[0] + " (plan " + t.plan + ", " +
                            t.fingerprint + " vs plan " + merged.plan + ", " + merged.fingerprint + ")");
     }
-    std::ifstream in(csv_path, std::ios::binary);
-    if (!in) throw InputError(csv_path, 0, "", "cannot open file");
-    std::string line;
-    int line_no = 0;
-    while (std::getline(in, line)) {
-      ++line_no;
-      std::vector<std::string> fields = splitCsv(line);
-      if (line_no == 1) {
-        if (fields != merged.header)
-          throw InputError(csv_path, 1, "", "header does not match " + json_path);
-        continue;
-      }
-      if (fields.size() != merged.header.size())
-        throw InputError(csv_path, line_no, "", "expected " + std::to_string(merged.header.size()) +
-                                                    " fields, got " + std::to_string(fields.size()));
-      const std::string& idx = fields[0];
-      if (idx.empty() || idx.size() > 9 || idx.find_first_not_of("0123456789") != std::string::npos ||
-          std::stoul(idx) >= merged.total_cases)
-        throw InputError(csv_path, line_no, "case", "expected a case index below " +
-                                                         std::to_string(merged.total_cases) + ", got \"" + idx + "\"");
-      const size_t k = std::stoul(idx);
-      if (owner.count(k))
-        throw InputError(csv_path, line_no, "case",
-                         "case " + idx + " (" + fields[1] + ") is also in " + owner[k]);
-      owner[k] = dirs[d];
-      rows[k] = std::move(fields);
-    }
+    readCampaignRows((dir / "campaign.csv").string(), json_path, merged, dirs[d], &owner, &rows);
   }
   if (!allow_partial && rows.size() != merged.total_cases) {
     std::string missing;

@@ -381,6 +381,17 @@ TEST(CampaignRunTest, SpawnFailureIsAnErrorVerdict) {
                        "2 cases: 0 pass, 0 fail, 2 error; 2 not as expected\n"));
 }
 
+TEST(CampaignRunTest, MergeRefusesOutputsWithoutTheExpectedColumn) {
+  // GIVEN the outputs of a quadsim from before expect_verdict (no expected column)
+  TempDir dir;
+  writeFile(dir.str("old/campaign.json"),
+            R"({"plan": "p", "fingerprint": "0123456789abcdef", "total_cases": 1, "shard": null,)"
+            R"( "columns": ["case", "id", "scenario", "seed", "exit_code", "verdict"], "cases": [0]})");
+  writeFile(dir.str("old/campaign.csv"), "case,id,scenario,seed,exit_code,verdict\n0,0000,b.yaml,1,0,pass\n");
+  EXPECT_EQ(test::inputError([&] { mergeCampaigns({dir.str("old")}, dir.str("m"), false); }),
+            dir.str("old/campaign.json") + ": columns: no expected column (written by an older quadsim? run it again)");
+}
+
 TEST(CampaignCliTest, JobsDoNotChangeTheResultsAndShardsMergeToTheWhole) {
   PlanDir d(kPlan);
   const std::string one = d.dir.str("one"), two = d.dir.str("two");

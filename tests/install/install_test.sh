@@ -54,6 +54,10 @@ $help"
 vehicles=$(quadsim list vehicles) || fail "quadsim list vehicles failed"
 grep -q '^install_probe ' <<< "$vehicles" || fail "quadsim list vehicles does not list the installed probe:
 $vehicles"
+# The shipped campaign plan finds its base scenario among the installed scenarios.
+plan_check=$(quadsim check "$data/scenarios/campaigns/motor_loss_sweep.yaml") ||
+  fail "quadsim check of the installed motor_loss_sweep plan failed:
+$plan_check"
 
 # The demo, cut to 3 s without its expectations (their windows lie past the end), on the probe:
 # it takes its takeoff snapshot, which needs the plugin; LD_DEBUG=files names the file opened.
