@@ -7,8 +7,10 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
+#include "engine/control/link_totals.h"
 #include "engine/core/body_state.h"
 #include "engine/estimation/estimate.h"
 #include "engine/sensors/sensors.h"
@@ -32,6 +34,13 @@ struct Setpoint {
   double pitch_rad = 0;  // kAttitude
   bool climb_rate_mode = false;  // kAttitude: follow climb_rate_mps instead of p_W.z()
   double climb_rate_mps = 0;
+};
+
+/// Something a controller in another process noticed about its link, for events.csv
+/// (kind: link_failsafe, peer_lost, peer_recovered, warning).
+struct ControllerEvent {
+  std::string kind;
+  std::string detail;
 };
 
 class Controller {
@@ -66,6 +75,11 @@ class Controller {
   virtual void observeTruth(int64_t /*tick*/, const BodyState& /*truth*/, std::span<const double> /*omega_radps*/) {}
   /// The run is over (a HIL peer is told so).
   virtual void finish() {}
+  /// What happened on the link since the last call, in order; the Simulation raises each
+  /// as an event right after update() (also when update() throws).
+  virtual std::vector<ControllerEvent> takeEvents() { return {}; }
+  /// The link's totals so far, when the controller talks over one.
+  virtual std::optional<LinkTotals> linkTotals() const { return std::nullopt; }
 };
 
 }  // namespace quadsim

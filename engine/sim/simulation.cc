@@ -390,9 +390,11 @@ void Simulation::control(SimVehicle& v) {
     } catch (const RuntimeFailure& e) {
       // A controller in another process that never answered: the run ends here, with its
       // outputs (a HIL link's counters among them).
+      for (const ControllerEvent& ce : v.controller_->takeEvents()) event(ce.kind, ce.detail);
       fail(e.what());
       return;
     }
+    for (const ControllerEvent& ce : v.controller_->takeEvents()) event(ce.kind, ce.detail);
   } else {
     std::fill(v.commands_.begin(), v.commands_.end(), 0.0);
     v.controller_->reset();
