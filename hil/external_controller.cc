@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
 #include "engine/core/errors.h"
 #include "engine/core/euler.h"
+#include "engine/core/format.h"
 #include "faults/fault_set.h"
 
 namespace quadsim {
@@ -20,6 +22,9 @@ double secondsSince(Clock::time_point t0) {
 
 constexpr double kStartupResend_s = 0.25;  // while waiting for a first answer
 constexpr int kMaxDrainedPerPeriod = 1024;  // stale messages read at the start of a period
+// Datagrams refused in a row, none accepted in between, before the link says so: more than
+// a corrupted answer or two, few enough to say it early in a start-up wait.
+constexpr uint64_t kRefusedToWarn = 5;
 
 }  // namespace
 
@@ -165,6 +170,7 @@ bool ExternalController::answersCurrent(const std::vector<uint8_t>& b) const {
 }
 
 bool ExternalController::accept(const std::vector<uint8_t>& b) {
+  ++received_since_accept_;
   float sigma[QSHL_MAX_MOTORS] = {};
   uint32_t seq = seq_;
   bool has_seq = true;
@@ -195,16 +201,16 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
   }
   switch (r) {
     case QSHL_OK: break;
-    case -1: ++counters_.wrong_size; return false;
-    case QSHL_ERR_TRUNCATED: ++counters_.truncated; return false;
-    case QSHL_ERR_OVERSIZED: ++counters_.oversized; return false;
-    case QSHL_ERR_MAGIC: ++counters_.bad_magic; return false;
-    case QSHL_ERR_VERSION: ++counters_.bad_version; return false;
-    case QSHL_ERR_CRC: ++counters_.bad_crc; return false;
-    case QSHL_ERR_TYPE: ++counters_.bad_type; return false;
-    case QSHL_ERR_NAN: ++counters_.nan; return false;
-    case QSHL_ERR_RANGE: ++counters_.out_of_range; return false;
-    default: ++counters_.bad_count; return false;
+    case -1: return refuse(&counters_.wrong_size, b.size(), "wrong_size");
+    case QSHL_ERR_TRUNCATED: return refuse(&counters_.truncated, b.size(), "truncated");
+    case QSHL_ERR_OVERSIZED: return refuse(&counters_.oversized, b.size(), "oversized");
+    case QSHL_ERR_MAGIC: return refuse(&counters_.bad_magic, b.size(), "bad_magic");
+    case QSHL_ERR_VERSION: return refuse(&counters_.bad_version, b.size(), "bad_version");
+    case QSHL_ERR_CRC: return refuse(&counters_.bad_crc, b.size(), "bad_crc");
+    case QSHL_ERR_TYPE: return refuse(&counters_.bad_type, b.size(), "bad_type");
+    case QSHL_ERR_NAN: return refuse(&counters_.nan, b.size(), "nan");
+    case QSHL_ERR_RANGE: return refuse(&counters_.out_of_range, b.size(), "out_of_range");
+    default: return refuse(&counters_.bad_count, b.size(), "bad_count");
   }
   // Sequence: exactly the state being answered (lockstep), or newer than the last accepted.
   if (!has_seq) {
@@ -224,7 +230,37 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
   for (size_t i = 0; i < n_motors_; ++i) command_[i] = sigma[i];
   any_accepted_ = true;
   ++counters_.commands_accepted;
+  received_since_accept_ = refused_since_accept_ = 0;
   return true;
+}
+
+bool ExternalController::refuse(uint64_t* counter, size_t bytes, const char* reason) {
+  ++*counter;
+  ++refused_since_accept_;
+  refused_bytes_ = bytes;
+  refused_reason_ = reason;
+  if (!warned_refused_ && refused_since_accept_ >= kRefusedToWarn && refused_since_accept_ == received_since_accept_) {
+    // Said as it happens (a start-up wait may go on for startup_timeout_s), and once.
+    warned_refused_ = true;
+    const std::string text = refusedText();
+    std::fprintf(stderr, "quadsim: warning: %s\n", text.c_str());
+    events_.push_back({"warning", text});
+  }
+  return false;
+}
+
+std::string ExternalController::refusedText() const {
+  const size_t raw_bytes = 4 * n_motors_;
+  const size_t framed_bytes = qshl_command_bytes(static_cast<unsigned>(n_motors_));
+  std::ostringstream t;
+  t << "peer " << transport_->peerName() << " answers, but " << refused_since_accept_ << " of "
+    << received_since_accept_ << " datagrams refused: " << refused_bytes_ << " bytes";
+  if (config_.protocol == LinkProtocol::kRaw) t << ", expected " << raw_bytes;
+  if (config_.protocol == LinkProtocol::kFramed) t << ", expected " << framed_bytes;
+  t << " (" << refused_reason_ << ")";
+  if (config_.protocol == LinkProtocol::kFramed && refused_bytes_ == raw_bytes) t << ": is the peer speaking raw?";
+  if (config_.protocol == LinkProtocol::kRaw && refused_bytes_ == framed_bytes) t << ": is the peer speaking framed?";
+  return t.str();
 }
 
 uint64_t ExternalController::faultKey(const std::vector<uint8_t>& b) {
@@ -303,16 +339,102 @@ void ExternalController::drainStale() {
     const Received r = transport_->receive(&msg, 0);
     if (r == Received::kNothing) break;
     if (r == Received::kOversized) {
-      ++counters_.oversized;
+      ++received_since_accept_;
+      refuse(&counters_.oversized, msg.size(), "oversized");
       continue;
     }
     handle(msg, false);
   }
 }
 
-void ExternalController::applyFailsafe() {
+std::string ExternalController::failsafeName() const {
+  return config_.failsafe == LinkFailsafe::kCut ? "cut" : "hold";
+}
+
+void ExternalController::applyFailsafe(const std::string& why) {
   ++counters_.failsafe_applied;
   if (config_.failsafe == LinkFailsafe::kCut) std::fill(command_.begin(), command_.end(), 0.0);
+  if (!on_failsafe_) events_.push_back({"link_failsafe", why + ": failsafe " + failsafeName()});
+  on_failsafe_ = true;
+}
+
+// Lockstep (or the first answer of a free-running link): waits for the answer to state
+// seq_, sent at `sent_at`; without one, the failsafe, and after startup_timeout_s of
+// silence the peer is given up for lost. No first answer at all: RuntimeFailure.
+void ExternalController::awaitAnswer(Clock::time_point sent_at) {
+  const bool first = !any_accepted_;
+  waiting_ = true;
+  const double limit_s = first ? config_.startup_timeout_s : config_.timeout_s;
+  std::vector<uint8_t> msg;
+  auto last_send = sent_at;
+  bool answered = false;
+  while (waiting_) {
+    const double left = limit_s - secondsSince(sent_at);
+    if (left <= 0) break;
+    // Until the peer has answered once, resend: it may have started after us.
+    const double wait = first ? std::min(left, kStartupResend_s) : left;
+    const Received r = transport_->receive(&msg, wait);
+    if (r == Received::kOversized) {
+      ++received_since_accept_;
+      refuse(&counters_.oversized, msg.size(), "oversized");
+      continue;
+    }
+    if (r == Received::kNothing) {
+      if (first && secondsSince(last_send) >= kStartupResend_s) {
+        sendState();
+        last_send = Clock::now();
+      }
+      continue;
+    }
+    if (handle(msg, false)) {
+      answered = true;
+      waiting_ = false;
+    }
+  }
+  // The answer arrived but a link fault removed it (waiting_ cleared without answering).
+  const bool removed_by_fault = !answered && !waiting_;
+  waiting_ = false;
+  if (answered) {
+    counters_.rtt_us.push_back(static_cast<float>(secondsSince(sent_at) * 1e6));
+    last_answer_wall_ = Clock::now();
+    return;
+  }
+  noAnswer(first, removed_by_fault, limit_s);
+}
+
+void ExternalController::noAnswer(bool first, bool removed_by_fault, double limit_s) {
+  if (first && !removed_by_fault) {
+    std::ostringstream text;
+    const bool all_refused = refused_since_accept_ > 0 && refused_since_accept_ == received_since_accept_;
+    if (all_refused) {
+      text << "HIL " << refusedText() << " (no answer accepted within " << config_.startup_timeout_s << " s; ";
+    } else {
+      text << "HIL peer " << transport_->peerName() << " never answered within " << config_.startup_timeout_s
+           << " s (";
+    }
+    text << counters_.states_sent << " " << toString(config_.protocol) << " states sent)";
+    throw RuntimeFailure(text.str());
+  }
+  ++counters_.timeouts;
+  applyFailsafe(removed_by_fault ? "the answer to state " + std::to_string(seq_) + " was removed by a link fault"
+                                 : "no answer to state " + std::to_string(seq_) + " within " +
+                                       formatNumber(limit_s) + " s");
+  if (removed_by_fault) {
+    last_answer_wall_ = Clock::now();  // the peer did answer; a link fault removed it
+  } else if (config_.lockstep && secondsSince(last_answer_wall_) >= config_.startup_timeout_s) {
+    // Answered before, silent since for startup_timeout_s: given up for lost (counted,
+    // never fatal, DESIGN.md §6) until an answer of it arrives again.
+    lost_ = true;
+    ++counters_.peer_lost;
+    seen_alive_ = counters_.late + counters_.commands_accepted;
+    lost_at_exchange_ = counters_.exchanges;
+    std::ostringstream text;
+    text << "peer " << transport_->peerName() << " sent no accepted answer for " << formatNumber(config_.startup_timeout_s)
+         << " s (startup_timeout_s)";
+    if (refused_since_accept_ > 0) text << "; " << refusedText();
+    text << "; the exchanges go on without waiting, on the failsafe (" << failsafeName() << ")";
+    events_.push_back({"peer_lost", text.str()});
+  }
 }
 
 void ExternalController::update(const Setpoint& setpoint, const Estimate& /*estimate*/,
@@ -320,6 +442,7 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
   // Free-running answers that arrived since the last period (and anything stale).
   waiting_ = !config_.lockstep;
   const uint64_t accepted_before = counters_.commands_accepted;
+  const uint64_t failsafe_before = counters_.failsafe_applied;
   drainStale();
   const bool fresh_free = counters_.commands_accepted > accepted_before;
   if (fresh_free) last_answer_wall_ = Clock::now();
@@ -327,6 +450,9 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
     // A lost peer is back (its answers to earlier states arrive): wait for it again.
     lost_ = false;
     last_answer_wall_ = Clock::now();
+    events_.push_back({"peer_recovered", "peer " + transport_->peerName() + " answers again, after " +
+                                             std::to_string(counters_.exchanges - lost_at_exchange_ + 1) +
+                                             " exchanges given up for lost"});
   }
 
   ++seq_;
@@ -335,76 +461,35 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
   const auto sent_at = Clock::now();
   sendState();
 
-  const bool first = !any_accepted_;
   if (lost_) {
     // Given up for lost: the state goes out, the failsafe stays on, nothing is waited for
     // (a dead controller would otherwise hold every remaining exchange for timeout_s).
     ++counters_.lost_exchanges;
     ++counters_.timeouts;
-    applyFailsafe();
-  } else if (config_.lockstep || first) {
-    waiting_ = true;
-    const double limit_s = first ? config_.startup_timeout_s : config_.timeout_s;
-    std::vector<uint8_t> msg;
-    auto last_send = sent_at;
-    bool answered = false;
-    while (waiting_) {
-      const double left = limit_s - secondsSince(sent_at);
-      if (left <= 0) break;
-      // Until the peer has answered once, resend: it may have started after us.
-      const double wait = first ? std::min(left, kStartupResend_s) : left;
-      const Received r = transport_->receive(&msg, wait);
-      if (r == Received::kOversized) {
-        ++counters_.oversized;
-        continue;
-      }
-      if (r == Received::kNothing) {
-        if (first && secondsSince(last_send) >= kStartupResend_s) {
-          sendState();
-          last_send = Clock::now();
-        }
-        continue;
-      }
-      if (handle(msg, false)) {
-        answered = true;
-        waiting_ = false;
-      }
-    }
-    // The answer arrived but a link fault removed it (waiting_ cleared without answering).
-    const bool removed_by_fault = !answered && !waiting_;
-    waiting_ = false;
-    if (answered) {
-      counters_.rtt_us.push_back(static_cast<float>(secondsSince(sent_at) * 1e6));
-      last_answer_wall_ = Clock::now();
-    } else if (first && !removed_by_fault) {
-      std::ostringstream text;
-      text << "HIL peer " << transport_->peerName() << " never answered within "
-           << config_.startup_timeout_s << " s (" << counters_.states_sent << " "
-           << toString(config_.protocol) << " states sent)";
-      throw RuntimeFailure(text.str());
-    } else {
-      ++counters_.timeouts;
-      applyFailsafe();
-      if (removed_by_fault) {
-        last_answer_wall_ = Clock::now();  // the peer did answer; a link fault removed it
-      } else if (config_.lockstep && secondsSince(last_answer_wall_) >= config_.startup_timeout_s) {
-        // Answered before, silent since for startup_timeout_s: given up for lost (counted,
-        // never fatal, DESIGN.md §6) until an answer of it arrives again.
-        lost_ = true;
-        ++counters_.peer_lost;
-        seen_alive_ = counters_.late + counters_.commands_accepted;
-      }
-    }
+    applyFailsafe("the peer is given up for lost");
+  } else if (config_.lockstep || !any_accepted_) {
+    awaitAnswer(sent_at);
   } else if (!fresh_free && secondsSince(last_answer_wall_) > config_.timeout_s) {
     // Free-running: silence longer than timeout_s applies the failsafe until an answer.
     if (!silent_) ++counters_.timeouts;
     silent_ = true;
-    applyFailsafe();
+    applyFailsafe("no answer for more than " + formatNumber(config_.timeout_s) + " s");
   } else {
     silent_ = false;
   }
+  if (counters_.failsafe_applied == failsafe_before) on_failsafe_ = false;  // an answer came
   counters_.garbage_bytes = transport_->garbageBytes();
   sigma->assign(command_.begin(), command_.end());
+}
+
+std::vector<ControllerEvent> ExternalController::takeEvents() {
+  std::vector<ControllerEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+std::optional<LinkTotals> ExternalController::linkTotals() const {
+  return LinkTotals{counters_.exchanges, counters_.failsafe_applied, counters_.timeouts};
 }
 
 void ExternalController::finish() {

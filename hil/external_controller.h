@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "engine/control/controller.h"
@@ -60,6 +62,11 @@ class ExternalController : public Controller {
   /// Tells the peer the run is over (framed: a BYE message).
   void finish() override;
 
+  /// link_failsafe (the failsafe begins), peer_lost, peer_recovered and a warning when every
+  /// datagram the peer sends is refused (also printed on stderr as it happens, once).
+  std::vector<ControllerEvent> takeEvents() override;
+  std::optional<LinkTotals> linkTotals() const override;
+
   const LinkCounters& counters() const { return counters_; }
   const LinkConfig& config() const { return config_; }
 
@@ -80,7 +87,19 @@ class ExternalController : public Controller {
   // The key of a received message's link-fault decision (FaultSet::decidePacket).
   uint64_t faultKey(const std::vector<uint8_t>& bytes);
   void drainStale();
-  void applyFailsafe();
+  // Puts this exchange on the failsafe; `why` is the link_failsafe event's detail when the
+  // exchange before was not on it.
+  void applyFailsafe(const std::string& why);
+  // Counts a refused datagram (its size, the counter's name), false; warns once when all are.
+  bool refuse(uint64_t* counter, size_t bytes, const char* reason);
+  // What the refused datagrams look like: "16 bytes, expected 96: is the peer speaking raw?"
+  std::string refusedText() const;
+  // Lockstep: waits for the answer to the state just sent (the first: with resends).
+  void awaitAnswer(std::chrono::steady_clock::time_point sent_at);
+  // The exchange ended without an accepted answer within limit_s: the failsafe, the peer
+  // given up for lost after startup_timeout_s of it; RuntimeFailure when it was the first.
+  void noAnswer(bool first, bool removed_by_fault, double limit_s);
+  std::string failsafeName() const;
 
   LinkConfig config_;
   size_t n_motors_;
@@ -112,6 +131,16 @@ class ExternalController : public Controller {
   bool silent_ = false;  // free-running: the failsafe is on
   bool lost_ = false;    // lockstep: silent for startup_timeout_s, no longer waited for
   uint64_t seen_alive_ = 0;  // late + accepted answers when the peer was given up for lost
+
+  // What the events say.
+  std::vector<ControllerEvent> events_;  // not taken yet
+  bool on_failsafe_ = false;             // the last exchange ended on the failsafe
+  uint64_t lost_at_exchange_ = 0;        // the exchange the peer was given up for lost in
+  uint64_t received_since_accept_ = 0;   // datagrams parsed since the last accepted answer
+  uint64_t refused_since_accept_ = 0;    // of those, refused for their form
+  size_t refused_bytes_ = 0;             // the size of the last refused one
+  const char* refused_reason_ = "";      // and why (a LinkCounters dropped name)
+  bool warned_refused_ = false;
 };
 
 }  // namespace quadsim

@@ -219,6 +219,78 @@ TEST(HilController, ALostPeerThatAnswersAgainIsWaitedForAgain) {
   EXPECT_EQ(c.commands_accepted, 3u + 39u);
 }
 
+std::vector<std::string> kinds(const std::vector<ControllerEvent>& events) {
+  std::vector<std::string> out;
+  for (const ControllerEvent& e : events) out.push_back(e.kind);
+  return out;
+}
+
+TEST(HilControllerEvents, FailsafeLostAndRecoveredAreEventsWithTheirDetail) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.01;
+  cfg.startup_timeout_s = 0.1;
+  // GIVEN a peer that answers states 1-3, is silent for 4-60 (given up for lost after
+  // 0.1 s), then answers again.
+  ExternalController ec(cfg, quad(), 1000, answeringWhen([](int n) { return n <= 3 || n > 60; }));
+  std::vector<ControllerEvent> events;
+  std::vector<int> at_exchange;
+  for (int exchange = 1; exchange <= 100; ++exchange) {
+    ec.observeTruth(2 * exchange, BodyState{}, std::vector<double>{0, 0, 0, 0});
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    for (ControllerEvent& e : ec.takeEvents()) {
+      events.push_back(std::move(e));
+      at_exchange.push_back(exchange);
+    }
+  }
+  // THEN one failsafe stretch (it goes on through the lost period), one loss, one recovery.
+  ASSERT_EQ(kinds(events), (std::vector<std::string>{"link_failsafe", "peer_lost", "peer_recovered"}));
+  EXPECT_EQ(at_exchange[0], 4);
+  EXPECT_EQ(events[0].detail, "no answer to state 4 within 0.01 s: failsafe hold");
+  EXPECT_TRUE(events[1].detail.find("peer fake sent no accepted answer for 0.1 s") == 0) << events[1].detail;
+  EXPECT_NE(events[1].detail.find("on the failsafe (hold)"), std::string::npos) << events[1].detail;
+  EXPECT_EQ(at_exchange[2], 62);  // the late answer to state 61 is read at the next exchange
+  EXPECT_TRUE(events[2].detail.find("peer fake answers again, after ") == 0) << events[2].detail;
+  // The totals the link metrics are made of: 42 answered, the other 58 on the failsafe.
+  const std::optional<LinkTotals> totals = ec.linkTotals();
+  ASSERT_TRUE(totals.has_value());
+  EXPECT_EQ(totals->exchanges, 100u);
+  EXPECT_EQ(totals->failsafe_exchanges, 58u);
+  EXPECT_EQ(totals->timeouts, 58u);
+}
+
+TEST(HilControllerEvents, EveryAnswerRefusedIsSaidOnceWithWhatArrived) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.startup_timeout_s = 0.3;
+  // GIVEN a raw peer on a framed link: five 16-byte commands for every state it gets.
+  ExternalController ec(cfg, quad(), 1000, std::make_unique<FakeTransport>([](const std::vector<uint8_t>&) {
+                          return Messages(5, std::vector<uint8_t>(16, 0));
+                        }));
+  ec.observeTruth(0, BodyState{}, std::vector<double>{0, 0, 0, 0});
+  std::vector<double> sigma;
+  std::string error;
+  try {
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+  } catch (const RuntimeFailure& e) {
+    error = e.what();
+  }
+  // THEN the run's error says what came instead of "never answered", and so did one
+  // warning, as soon as five had been refused.
+  const std::string framed = std::to_string(qshl_command_bytes(4));
+  EXPECT_TRUE(error.find("HIL peer fake answers, but ") == 0) << error;
+  EXPECT_NE(error.find("datagrams refused: 16 bytes, expected " + framed + " (truncated): is the peer speaking raw?"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("no answer accepted within 0.3 s"), std::string::npos) << error;
+  const std::vector<ControllerEvent> events = ec.takeEvents();
+  ASSERT_EQ(kinds(events), std::vector<std::string>{"warning"});
+  EXPECT_EQ(events[0].detail,
+            "peer fake answers, but 5 of 5 datagrams refused: 16 bytes, expected " + framed +
+                " (truncated): is the peer speaking raw?");
+}
+
 /// Framed, each state answered with sigma = (seq % 100) / 100 on every motor; with
 /// `stale_every` > 0, every stale_every-th state is preceded by a late copy of the answer
 /// to the state before (as a slow peer or a start-up resend would make).
