@@ -41,6 +41,7 @@ const std::vector<std::string>& knownMetrics() {
       "time_to_ground_s", "final_speed_mps",
       "max_yaw_rate_dps", "rms_accel_vibration_mps2", "max_estimate_position_error_m",
       "max_estimate_altitude_error_m", "rms_estimate_attitude_error_deg", "gps_fixes_dropped",
+      "link_failsafe_pct", "link_timeouts",
       // Per rotor, with the channel in place of <i>: mean_cmd0, mean_omega3_radps, ...
       "mean_cmd<i>", "mean_omega<i>_radps", "std_omega<i>_radps"};
   return names;
@@ -81,6 +82,7 @@ enum class MetricAccumulator::Kind {
   kMaxYawRate, kMaxTilt, kMaxAltitude, kMaxSpeed, kMaxPositionError, kMaxAltitudeError,
   kRmsRoll, kRmsPitch, kRmsYaw, kRmsPosition, kRmsVibration,
   kMaxEstimatePosition, kMaxEstimateAltitude, kRmsEstimateAttitude, kGpsFixesDropped,
+  kLinkFailsafePct, kLinkTimeouts,
   kOvershoot, kSettleTime, kLandingSpeed, kLandingBounces, kTimeToGround,
   kUnknown,  // no such metric (validation refuses it; computeMetric gives NaN)
 };
@@ -110,6 +112,8 @@ Kind kindOf(const std::string& name) {
       {"max_estimate_altitude_error_m", Kind::kMaxEstimateAltitude},
       {"rms_estimate_attitude_error_deg", Kind::kRmsEstimateAttitude},
       {"gps_fixes_dropped", Kind::kGpsFixesDropped},
+      {"link_failsafe_pct", Kind::kLinkFailsafePct},
+      {"link_timeouts", Kind::kLinkTimeouts},
       {"overshoot_pct", Kind::kOvershoot},
       {"settle_time_s", Kind::kSettleTime},
       {"landing_speed_mps", Kind::kLandingSpeed},
@@ -148,6 +152,7 @@ void MetricAccumulator::addStep(const AltitudeStep& step) {
 
 void MetricAccumulator::addSample(const MetricSample& s, std::span<const double> cmd,
                                   std::span<const double> omega_radps) {
+  if (kind_ == Kind::kLinkFailsafePct || kind_ == Kind::kLinkTimeouts) return addLink(s.t_s, s.link);
   if (!inWindow(s.t_s, window_)) return;
   auto fold_max = [this](double v) { extreme_ = std::isnan(extreme_) ? v : std::max(extreme_, v); };
   auto fold_square = [this](double e) {
@@ -161,6 +166,9 @@ void MetricAccumulator::addSample(const MetricSample& s, std::span<const double>
     case Kind::kTimeToGround:
     case Kind::kUnknown:
       return;  // from the facts
+    case Kind::kLinkFailsafePct:
+    case Kind::kLinkTimeouts:
+      return;  // addLink
     case Kind::kFinalAltitude:
       last_ = s.p_WB.z();
       ++n_;
@@ -230,6 +238,19 @@ void MetricAccumulator::addSample(const MetricSample& s, std::span<const double>
   }
 }
 
+// The link metrics count what happened after the last totals before the window (the
+// whole run without one) up to the last in it.
+void MetricAccumulator::addLink(double t_s, const LinkTotals& totals) {
+  if (kind_ != Kind::kLinkFailsafePct && kind_ != Kind::kLinkTimeouts) return;
+  if (window_ && t_s < window_->first - 1e-9) {
+    link_before_ = totals;
+    return;
+  }
+  if (!inWindow(t_s, window_)) return;
+  link_last_ = totals;
+  ++n_;
+}
+
 double MetricAccumulator::value(const FlightFacts& facts) const {
   const double n = static_cast<double>(n_);
   switch (kind_) {
@@ -277,6 +298,16 @@ double MetricAccumulator::value(const FlightFacts& facts) const {
       return n_ ? std::sqrt(m2_.sum() / n) : kNaN;
     case Kind::kGpsFixesDropped:
       return n_ ? last_ - (window_ ? first_ : 0) : kNaN;
+    case Kind::kLinkTimeouts:
+      return n_ ? static_cast<double>(link_last_.timeouts - link_before_.timeouts) : kNaN;
+    case Kind::kLinkFailsafePct: {
+      // Percent of the exchanges that ended on the failsafe; 0 when there was none (no link,
+      // or a vehicle never armed).
+      if (n_ == 0) return kNaN;
+      const uint64_t exchanges = link_last_.exchanges - link_before_.exchanges;
+      const uint64_t failsafe = link_last_.failsafe_exchanges - link_before_.failsafe_exchanges;
+      return exchanges == 0 ? 0.0 : 100.0 * static_cast<double>(failsafe) / static_cast<double>(exchanges);
+    }
     case Kind::kOvershoot:
       return step_known_ ? 100 * extreme_ : kNaN;
     case Kind::kSettleTime:

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "engine/control/link_totals.h"
+
 namespace quadsim {
 
 /// One `expect:` entry: a metric over an optional window compared with a bound.
@@ -45,6 +47,7 @@ struct MetricSample {
   Eigen::Vector3d accel_B_mps2 = Eigen::Vector3d::Zero();  // IMU sample as the estimator saw it
   Eigen::Vector3d est_p_WB = Eigen::Vector3d::Zero();
   double est_attitude_error_rad = 0;                   // angle between estimate and truth
+  LinkTotals link;            // the controller's link so far (all 0 without one)
   int gps_fixes_dropped = 0;  // GPS fixes the estimator has dropped so far (too old to replay)
   bool flying = false;        // armed with a position or attitude set point
   bool has_estimate = false;
@@ -104,6 +107,9 @@ class MetricAccumulator {
   void addStep(const AltitudeStep& step);
   /// One sample with the throttle and rotor speed of each channel at that instant.
   void addSample(const MetricSample& s, std::span<const double> cmd, std::span<const double> omega_radps);
+  /// The link's totals at t_s (a sample's, and the run's last at its end: link_failsafe_pct
+  /// and link_timeouts count every exchange, not only those up to the last sample).
+  void addLink(double t_s, const LinkTotals& totals);
   /// The value over what was added (NaN when there is none, e.g. no touchdown in the window);
   /// `facts` gives the crash and the touchdowns.
   double value(const FlightFacts& facts) const;
@@ -123,6 +129,7 @@ class MetricAccumulator {
   double first_ = 0, last_ = 0;
   double last_t_ = 0, last_outside_t_ = 0;
   Eigen::Vector3d mean_ = Eigen::Vector3d::Zero(), m2_ = Eigen::Vector3d::Zero();  // Welford, per axis
+  LinkTotals link_before_, link_last_;  // before the window, and the last in it
 };
 
 /// The value of a metric over a window of a recorded flight.

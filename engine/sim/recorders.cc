@@ -130,6 +130,7 @@ void MetricsRecorder::record(const Simulation& sim) {
   m.est_p_WB = estimate.p_WB;
   m.est_attitude_error_rad = estimate.q_WB.angularDistance(truth.q_WB);
   if (v.estimator()) m.gps_fixes_dropped = v.estimator()->position().droppedSamples();
+  if (v.controller()) m.link = v.controller()->linkTotals().value_or(LinkTotals{});
   const std::span<const double> commands = v.commands();
   QUADSIM_DEMAND(commands.size() == cmd_.size());
   for (size_t i = 0; i < cmd_.size(); ++i) {
@@ -145,6 +146,10 @@ void MetricsRecorder::record(const Simulation& sim) {
 
 std::vector<double> MetricsRecorder::values(const Simulation& sim) {
   addSteps(sim);
+  // The link's last exchanges may come after the last sample.
+  const Controller* controller = sim.vehicle(0).controller();
+  const LinkTotals link = controller ? controller->linkTotals().value_or(LinkTotals{}) : LinkTotals{};
+  for (MetricAccumulator& m : metrics_) m.addLink(sim.time_s(), link);
   std::vector<double> out;
   out.reserve(metrics_.size());
   for (const MetricAccumulator& m : metrics_) out.push_back(m.value(sim.facts()));

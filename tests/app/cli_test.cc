@@ -93,6 +93,11 @@ TEST(CliRun, RunsTheShippedHopQuietly) {
   const nlohmann::json j = nlohmann::json::parse(readFile(out.path() / "hop" / "summary.json"));
   EXPECT_EQ(j.at("scenario"), "open_loop_hop");
   EXPECT_EQ(j.at("seed"), 1);
+  // No external link: the link metrics are 0 (nothing exchanged, nothing on the failsafe),
+  // and there is no link warning.
+  EXPECT_EQ(j.at("metrics").at("link_failsafe_pct"), 0.0);
+  EXPECT_EQ(j.at("metrics").at("link_timeouts"), 0.0);
+  EXPECT_FALSE(contains(r.err, "warning")) << r.err;
 }
 
 TEST(CliRun, WithoutQuietPrintsAResultLine) {
@@ -258,6 +263,20 @@ TEST(CliCheck, GoodFilesPrintOk) {
             "ok  vehicles/crazyflie.yaml (vehicle)\n"
             "ok  vehicles/fg_quad.yaml (vehicle)\n"
             "ok  vehicles/dipo_quad.yaml (vehicle)\n");
+}
+
+TEST(CliCheck, TheLinkMetricsCanBeExpected) {
+  TempDir dir;
+  const std::string file = dir.str("link.yaml");
+  writeFile(file,
+            "name: link\nvehicle: fg_quad\nduration_s: 1\n"
+            "controller: {type: external, link: {protocol: framed, peer: \"127.0.0.1:9\"}}\n"
+            "timeline:\n  - {at_s: 0, arm: true}\n"
+            "expect:\n  - {metric: link_failsafe_pct, below: 1}\n"
+            "  - {metric: link_timeouts, window_s: [0, 1], equals: 0}\n");
+  const Result r = quadsim({"check", file});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out, "ok  " + file + " (scenario)\n");
 }
 
 TEST(CliCheck, BadScenarioExitsTwoAndNamesTheCulprit) {

@@ -432,5 +432,53 @@ TEST(MetricLanding, TheLandingSpeedIsTheFirstTouchdownOfTheLastLandingAndBounces
   EXPECT_DOUBLE_EQ(computeMetric("time_to_ground_s", r, window(20.1, 50)), 40.0 - 20.1);
 }
 
+// ---- The link metrics: what the controller's link counted, between the window's ends ----
+
+TEST(LinkMetrics, FailsafePercentAndTimeoutsOverTheRunAndAWindow) {
+  // GIVEN 10 exchanges a second from t = 0, the failsafe on for every exchange from t = 5 on
+  // (one stretch begun by a timeout each second).
+  FlightRecord r;
+  for (int t = 0; t <= 10; ++t) {
+    MetricSample s = altitudeAt(t, 1);
+    s.link.exchanges = static_cast<uint64_t>(10 * t);
+    s.link.failsafe_exchanges = static_cast<uint64_t>(t > 5 ? 10 * (t - 5) : 0);
+    s.link.timeouts = static_cast<uint64_t>(t > 5 ? t - 5 : 0);
+    r.samples.push_back(s);
+  }
+  // THEN over the run: 50 of 100 exchanges, 5 timeouts; over [6, 10]: what came after the
+  // sample at 5 (the last before the window), 50 of 50; before the failsafe: none.
+  EXPECT_DOUBLE_EQ(computeMetric("link_failsafe_pct", r, std::nullopt), 50.0);
+  EXPECT_DOUBLE_EQ(computeMetric("link_timeouts", r, std::nullopt), 5.0);
+  EXPECT_DOUBLE_EQ(computeMetric("link_failsafe_pct", r, window(6, 10)), 100.0);
+  EXPECT_DOUBLE_EQ(computeMetric("link_timeouts", r, window(6, 10)), 5.0);
+  EXPECT_DOUBLE_EQ(computeMetric("link_failsafe_pct", r, window(0, 5)), 0.0);
+  EXPECT_DOUBLE_EQ(computeMetric("link_timeouts", r, window(0, 5)), 0.0);
+}
+
+TEST(LinkMetrics, WithoutALinkBothAreZero) {
+  // A built-in controller (or a vehicle never armed) exchanges nothing: 0 %, 0 timeouts.
+  FlightRecord r;
+  for (int t = 0; t <= 3; ++t) r.samples.push_back(altitudeAt(t, 1));
+  EXPECT_EQ(computeMetric("link_failsafe_pct", r, std::nullopt), 0.0);
+  EXPECT_EQ(computeMetric("link_timeouts", r, std::nullopt), 0.0);
+  EXPECT_TRUE(isKnownMetric("link_failsafe_pct", 4));
+  EXPECT_TRUE(isKnownMetric("link_timeouts", 4));
+}
+
+TEST(LinkMetrics, TheRunsLastTotalsCountAfterTheLastSample) {
+  // The recorder adds the link's totals at the end of the run: exchanges after the last
+  // 100 Hz sample count.
+  MetricAccumulator pct("link_failsafe_pct", std::nullopt, 4);
+  MetricAccumulator timeouts("link_timeouts", std::nullopt, 4);
+  MetricSample s = altitudeAt(0, 1);
+  s.link = {1, 0, 0};
+  pct.addSample(s, {}, {});
+  timeouts.addSample(s, {}, {});
+  pct.addLink(0.005, {201, 200, 200});
+  timeouts.addLink(0.005, {201, 200, 200});
+  EXPECT_NEAR(pct.value(FlightFacts{}), 100.0 * 200 / 201, 1e-12);
+  EXPECT_EQ(timeouts.value(FlightFacts{}), 200.0);
+}
+
 }  // namespace
 }  // namespace quadsim
