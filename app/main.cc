@@ -202,6 +202,7 @@ int runVerb(const std::vector<std::string>& args) {
   checkRunOptions(sc, ro.realtime);
   ro.interrupt = &watchInterrupts();
   const RunReport r = runScenario(sc, ro);
+  for (const std::string& w : r.warnings) std::cerr << "warning: " << w << "\n";
   if (r.pacing && !quiet) printPacing(*r.pacing, r.real_time_factor);
   if (r.exit_code == kExitExpectation) {
     for (const std::string& m : r.failed_expectations) std::cerr << m << "\n";

@@ -1,6 +1,7 @@
 #include "app/runner.h"
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <cmath>
 #include <filesystem>
@@ -281,6 +282,22 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
   return summary;
 }
 
+// The run-end warnings about a controller's link: time on the failsafe, or nothing
+// exchanged because the vehicle was never armed.
+std::vector<std::string> linkWarnings(const Simulation& sim) {
+  const Controller* controller = sim.vehicle(0).controller();
+  const std::optional<LinkTotals> link = controller ? controller->linkTotals() : std::nullopt;
+  if (!link) return {};
+  if (link->exchanges == 0 && !sim.status().failed)
+    return {"no state was sent: the vehicle was never armed; add `{at_s: 0, arm: true}` to the timeline"};
+  if (link->failsafe_exchanges == 0) return {};
+  char text[200];
+  std::snprintf(text, sizeof(text), "the link was on failsafe for %.1f%% of %llu exchanges (%llu timeouts)",
+                100.0 * static_cast<double>(link->failsafe_exchanges) / static_cast<double>(link->exchanges),
+                static_cast<unsigned long long>(link->exchanges), static_cast<unsigned long long>(link->timeouts));
+  return {text};
+}
+
 // Flies the run with its outputs observing it; returns the wall time it took.
 double fly(Run& run, const ScenarioConfig& sc, const RunOptions& options, LogWriter& log, EventWriter& events,
            MetricsRecorder& metrics) {
@@ -343,6 +360,8 @@ RunReport runScenario(const ScenarioConfig& sc, const RunOptions& options) {
   nlohmann::json expectations = nlohmann::json::array();
   if (report.exit_code == 0 && options.expectations)
     expectations = checkAll(sc, std::vector<double>(values.begin(), values.begin() + n_expected), sim, &report);
+  report.warnings = linkWarnings(sim);
+  for (const std::string& w : report.warnings) sim.event("warning", w);
   sim.event("end", report.exit_code == 0 ? "ok" : report.exit_code == 1 ? "expectation failed" : report.error);
 
   OutputFile summary_file((dir / "summary.json").string());

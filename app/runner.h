@@ -30,6 +30,9 @@ struct RunReport {
   int exit_code = 0;
   std::string error;  // why, when exit_code == 3
   std::vector<std::string> failed_expectations;  // messages, when exit_code == 1
+  // What the verdict does not say but a user must hear (the link spent time on the failsafe,
+  // an external link exchanged nothing): printed on stderr, also `warning` events.
+  std::vector<std::string> warnings;
   bool crashed = false;
   int64_t ticks = 0;
   double sim_time_s = 0;

@@ -553,6 +553,106 @@ TEST(HilLink, ALockstepPeerThatFallsSilentIsGivenUpForLostNotWaitedFor) {
   const int waited = link["timeouts"].get<int>() - link["lost_exchanges"].get<int>();
   EXPECT_GE(waited, 1);
   EXPECT_LE(waited, 10 + link["dropped"]["late"].get<int>());
+  // AND the events say so: the failsafe began, then the peer was given up for lost (once).
+  const std::string events = readFile(dir.path() / "run" / "events.csv");
+  EXPECT_TRUE(test::contains(events, ",link_failsafe,")) << events;
+  size_t lost = 0;
+  for (const std::string& line : test::splitLines(events)) lost += test::contains(line, ",peer_lost,") ? 1 : 0;
+  EXPECT_EQ(lost, 1u) << events;
+  EXPECT_TRUE(test::contains(events, "sent no accepted answer for 0.5 s")) << events;
+  EXPECT_TRUE(test::contains(r.err, "warning: the link was on failsafe for ")) << r.err;
+}
+
+// ---- Link trouble in the verdict: metrics, events, warnings ----
+
+TEST(HilLinkVerdict, ALinkOnTheFailsafeFailsAnExpectationOnItAndWarns) {
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);
+  std::atomic<bool> stop{false};
+  std::thread peer(fallsSilentPeer, fd, 50, &stop);
+  TempDir dir;
+  // GIVEN the 201 exchanges of silentAfter50, the peer answering the first 50, and an
+  // expectation on the link.
+  const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
+                                  "controller.link.timeout_s=0.01", "--set", "duration_s=0.4", "--set",
+                                  "expect=[{metric: link_failsafe_pct, below: 1}]"});
+  stop = true;
+  peer.join();
+  close(fd);
+  // THEN the expectation fails (exit 1), the metrics count the link's failsafe exchanges
+  // and timeouts, the events say when the failsafe began, and stderr says it at the end.
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const nlohmann::json summary = summaryOf(dir);
+  const nlohmann::json link = summary["link"];
+  ASSERT_EQ(link["exchanges"], 201);
+  const int failsafe = link["failsafe_applied"];
+  EXPECT_GE(failsafe, 151);
+  EXPECT_NEAR(summary["metrics"]["link_failsafe_pct"].get<double>(), 100.0 * failsafe / 201, 1e-9);
+  EXPECT_EQ(summary["metrics"]["link_timeouts"], link["timeouts"]);
+  EXPECT_EQ(summary["expectations"][0]["passed"], false);
+  const std::string events = readFile(dir.path() / "run" / "events.csv");
+  EXPECT_TRUE(test::contains(events, ",link_failsafe,")) << events;
+  EXPECT_TRUE(test::contains(events, "within 0.01 s: failsafe hold")) << events;
+  EXPECT_FALSE(test::contains(events, ",peer_lost,")) << events;  // 20 s startup_timeout_s
+  char want[200];
+  std::snprintf(want, sizeof(want), "warning: the link was on failsafe for %.1f%% of 201 exchanges (%d timeouts)\n",
+                100.0 * failsafe / 201, link["timeouts"].get<int>());
+  EXPECT_TRUE(test::contains(r.err, want)) << r.err;
+  EXPECT_TRUE(test::contains(events, ",warning,")) << events;
+}
+
+TEST(HilLinkVerdict, AnExternalLinkNeverArmedWarnsThatNoStateWasSent) {
+  TempDir dir;
+  // GIVEN a timeline without `arm`: the link exchanges nothing (no peer is needed).
+  const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set", "timeline=[]",
+                                  "--set", "duration_s=0.2", "--set", "expect=[]"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(test::contains(
+      r.err, "warning: no state was sent: the vehicle was never armed; add `{at_s: 0, arm: true}` to the timeline\n"))
+      << r.err;
+  const nlohmann::json summary = summaryOf(dir);
+  EXPECT_EQ(summary["link"]["exchanges"], 0);
+  EXPECT_EQ(summary["metrics"]["link_failsafe_pct"], 0.0);
+  EXPECT_EQ(summary["metrics"]["link_timeouts"], 0.0);
+}
+
+TEST(HilLinkVerdict, ARawPeerOnAFramedLinkIsToldApartFromASilentOne) {
+  uint16_t port = 0;
+  const int fd = boundSocket(&port);
+  std::atomic<bool> stop{false};
+  std::thread peer([&] {
+    // Answers every datagram with five raw 16-byte commands.
+    while (!stop.load()) {
+      pollfd p{fd, POLLIN, 0};
+      if (poll(&p, 1, 20) <= 0) continue;
+      uint8_t in[QSHL_MAX_MESSAGE_BYTES];
+      sockaddr_in from{};
+      socklen_t len = sizeof(from);
+      if (recvfrom(fd, in, sizeof(in), 0, reinterpret_cast<sockaddr*>(&from), &len) <= 0) continue;
+      const float cmd[4] = {0.5f, 0.5f, 0.5f, 0.5f};
+      for (int i = 0; i < 5; ++i) sendto(fd, cmd, 16, 0, reinterpret_cast<sockaddr*>(&from), len);
+    }
+  });
+  TempDir dir;
+  const test::Result r = quadsim({"run", kHover, "--quiet", "--out", dir.str("run"), "--set",
+                                  "controller.link.peer=127.0.0.1:" + std::to_string(port), "--set",
+                                  "controller.link.startup_timeout_s=0.5"});
+  stop = true;
+  peer.join();
+  close(fd);
+  // THEN it is said once, during the wait, and the run's error says the same, not "never
+  // answered".
+  EXPECT_EQ(r.exit_code, 3);
+  const std::string framed = std::to_string(qshl_command_bytes(4));
+  const std::string said = "quadsim: warning: peer udp 127.0.0.1:" + std::to_string(port) +
+                           " answers, but 5 of 5 datagrams refused: 16 bytes, expected " + framed +
+                           " (truncated): is the peer speaking raw?\n";
+  EXPECT_TRUE(test::contains(r.err, said)) << r.err;
+  EXPECT_EQ(r.err.find("quadsim: warning: peer"), r.err.rfind("quadsim: warning: peer")) << r.err;
+  EXPECT_FALSE(test::contains(r.err, "never answered")) << r.err;
+  EXPECT_TRUE(test::contains(summaryOf(dir)["error"].get<std::string>(), "is the peer speaking raw?"));
+  EXPECT_TRUE(test::contains(readFile(dir.path() / "run" / "events.csv"), ",warning,"));
 }
 
 TEST(HilLink, DuplicateAndDelayFaultsAreCountedAsInjected) {
