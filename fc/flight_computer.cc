@@ -9,6 +9,31 @@
 
 namespace quadsim {
 
+namespace {
+
+// The name of a protocol error code (hil/quadsim_hil.h), as the link's counters name it.
+std::string protocolError(int r) {
+  switch (r) {
+    case QSHL_ERR_TRUNCATED: return "truncated";
+    case QSHL_ERR_OVERSIZED: return "oversized";
+    case QSHL_ERR_MAGIC: return "bad_magic";
+    case QSHL_ERR_VERSION: return "bad_version";
+    case QSHL_ERR_CRC: return "bad_crc";
+    case QSHL_ERR_TYPE: return "bad_type";
+    case QSHL_ERR_NAN: return "nan";
+    case QSHL_ERR_RANGE: return "out_of_range";
+    default: return "bad_count";
+  }
+}
+
+}  // namespace
+
+std::vector<uint8_t> FlightComputer::reject(size_t bytes, const std::string& why) {
+  ++rejected_;
+  last_rejection_ = std::to_string(bytes) + " bytes, " + why;
+  return {};
+}
+
 FlightComputer::FlightComputer(const ScenarioConfig& sc, LinkProtocol protocol)
     : scenario_(sc),
       protocol_(protocol),
@@ -24,19 +49,16 @@ std::vector<uint8_t> FlightComputer::answer(const std::vector<uint8_t>& m) {
   if (protocol_ == LinkProtocol::kFramed) return answerFramed(m);
   float state[9];
   if (protocol_ == LinkProtocol::kRaw) {
-    if (m.size() != QSHL_RAW_STATE_BYTES) {
-      ++rejected_;
-      return {};
-    }
+    if (m.size() != QSHL_RAW_STATE_BYTES)
+      return reject(m.size(), "expected a " + std::to_string(QSHL_RAW_STATE_BYTES) + "-byte raw state");
     qshl_raw_parse_state(m.data(), state);
     return answerRaw(state, 0, static_cast<double>(raw_messages_) * control_dt_s_);
   }
   double f[10];  // t_s and the 9 floats; the seq must be a plain unsigned 32-bit integer
   uint32_t seq = 0;
-  if (qshl_ascii_parse_seq(reinterpret_cast<const char*>(m.data()), m.size(), "STA", &seq, f, 10) != QSHL_OK) {
-    ++rejected_;
-    return {};
-  }
+  if (const int r = qshl_ascii_parse_seq(reinterpret_cast<const char*>(m.data()), m.size(), "STA", &seq, f, 10);
+      r != QSHL_OK)
+    return reject(m.size(), "not an ASCII state (" + protocolError(r) + ")");
   if (has_last_ && seq == last_seq_) return last_answer_;
   for (int i = 0; i < 9; ++i) state[i] = static_cast<float>(f[1 + i]);
   return answerRaw(state, seq, f[0]);
@@ -86,12 +108,9 @@ void FlightComputer::replaySamples(const qshl_state& s) {
 
 std::vector<uint8_t> FlightComputer::answerFramed(const std::vector<uint8_t>& m) {
   qshl_state s;
-  if (qshl_parse_state(m.data(), m.size(), &s) != QSHL_OK) {
-    if (qshl_message_type(m.data(), m.size()) == QSHL_BYE) {
-      done_ = true;
-    } else {
-      ++rejected_;
-    }
+  if (const int r = qshl_parse_state(m.data(), m.size(), &s); r != QSHL_OK) {
+    if (qshl_message_type(m.data(), m.size()) != QSHL_BYE) return reject(m.size(), "not a framed state (" + protocolError(r) + ")");
+    done_ = true;
     return {};
   }
   if (has_last_ && s.seq == last_seq_) return last_answer_;

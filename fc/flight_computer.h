@@ -35,11 +35,15 @@ class FlightComputer {
   bool done() const { return done_; }
   uint64_t answered() const { return answered_; }
   uint64_t rejected() const { return rejected_; }
+  /// Why the last rejected message was: "16 bytes, expected a 36-byte raw state".
+  const std::string& lastRejection() const { return last_rejection_; }
 
  private:
   std::vector<uint8_t> answerFramed(const std::vector<uint8_t>& message);
   std::vector<uint8_t> answerRaw(const float state[9], uint32_t seq, double t_s);
   void replaySamples(const qshl_state& s);
+  // Counts a rejected message of `bytes` bytes and says why; returns no answer.
+  std::vector<uint8_t> reject(size_t bytes, const std::string& why);
 
   ScenarioConfig scenario_;
   LinkProtocol protocol_;
@@ -63,6 +67,7 @@ class FlightComputer {
   bool done_ = false;
   uint64_t answered_ = 0;
   uint64_t rejected_ = 0;
+  std::string last_rejection_;
 };
 
 }  // namespace quadsim

@@ -37,6 +37,28 @@ void writeAtomically(const std::string& path, const std::string& text) {
   std::rename(tmp.c_str(), path.c_str());
 }
 
+// Says the rejections as they happen, on stderr, rate-limited: the first at once, then at
+// most a line a second (quadsim-fc's own wall clock) with how many came since; the rest
+// at the end. A peer that speaks another protocol is seen at its first message.
+class RejectionReport {
+ public:
+  void update(const FlightComputer& fc, bool at_end) {
+    const uint64_t total = fc.rejected();
+    if (total == reported_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (reported_ > 0 && !at_end && now - last_ < std::chrono::seconds(1)) return;
+    std::fprintf(stderr, "quadsim-fc: %llu message(s) rejected (%llu in all), the last: %s\n",
+                 static_cast<unsigned long long>(total - reported_), static_cast<unsigned long long>(total),
+                 fc.lastRejection().c_str());
+    reported_ = total;
+    last_ = now;
+  }
+
+ private:
+  uint64_t reported_ = 0;
+  std::chrono::steady_clock::time_point last_;
+};
+
 int run(const po::variables_map& vm) {
   std::vector<std::string> sets;
   if (vm.count("set")) sets = vm["set"].as<std::vector<std::string>>();
@@ -88,6 +110,7 @@ int run(const po::variables_map& vm) {
   const double idle_exit_s = vm["idle-exit-s"].as<double>();
   const double startup_wait_s = vm["startup-wait-s"].as<double>();
   std::vector<uint8_t> message;
+  RejectionReport rejections;
   bool started = false;
   auto last = std::chrono::steady_clock::now();
   while (!fc.done()) {
@@ -95,6 +118,7 @@ int run(const po::variables_map& vm) {
     const double quiet_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
     if (r != Received::kMessage) {
+      rejections.update(fc, false);  // those held back by the rate limit, once it allows
       if (started && quiet_s > idle_exit_s) break;
       if (!started && quiet_s > startup_wait_s) {
         std::fprintf(stderr, "quadsim-fc: no state message within %g s\n", startup_wait_s);
@@ -105,10 +129,12 @@ int run(const po::variables_map& vm) {
     started = true;
     last = std::chrono::steady_clock::now();
     const std::vector<uint8_t> answer = fc.answer(message);
+    rejections.update(fc, false);
     if (answer.empty()) continue;
     if (udp) udp->answerLastSender();
     transport->send(answer.data(), answer.size());
   }
+  rejections.update(fc, true);
   if (!quiet)
     std::printf("quadsim-fc: %llu states answered, %llu rejected\n",
                 static_cast<unsigned long long>(fc.answered()), static_cast<unsigned long long>(fc.rejected()));

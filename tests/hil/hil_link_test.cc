@@ -3,6 +3,7 @@
 // corruption, against a silent peer and against a peer that sends every kind of bad packet.
 // Every socket binds port 0 (a free port), so the tests run in parallel.
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -41,11 +42,17 @@ const std::string kRawHover = "tests/hil/raw_pd_hover.yaml";
 /// message, or --idle-exit-s of silence), and ctest's timeout is the guard against a hang.
 class Child {
  public:
-  explicit Child(std::vector<std::string> args) {
+  /// With `stderr_path`, its stderr goes to that file.
+  explicit Child(std::vector<std::string> args, const std::string& stderr_path = "") {
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (!stderr_path.empty())
+      posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
   }
   ~Child() {
     if (pid_ > 0) {
@@ -653,6 +660,40 @@ TEST(HilLinkVerdict, ARawPeerOnAFramedLinkIsToldApartFromASilentOne) {
   EXPECT_FALSE(test::contains(r.err, "never answered")) << r.err;
   EXPECT_TRUE(test::contains(summaryOf(dir)["error"].get<std::string>(), "is the peer speaking raw?"));
   EXPECT_TRUE(test::contains(readFile(dir.path() / "run" / "events.csv"), ",warning,"));
+}
+
+TEST(HilLinkVerdict, QuadsimFcSaysItsRejectionsAsTheyHappen) {
+  TempDir dir;
+  // GIVEN quadsim-fc on framed UDP, quiet, with a long idle exit: it ends only when killed.
+  const std::string link = "{type: external, link: {protocol: framed, peer: \"127.0.0.1:9\"}}";
+  Child fc({QUADSIM_FC_BINARY, "--scenario", std::string(QUADSIM_SOURCE_DIR) + "/" + kHover, "--set",
+            "controller=" + link, "--port-file", dir.str("port"), "--quiet", "--bind", "127.0.0.1:0",
+            "--idle-exit-s", "600"},
+           dir.str("fc.err"));
+  const std::string port = waitForFile(dir.str("port"), fc);
+  ASSERT_FALSE(port.empty());
+  // WHEN a raw state arrives (36 bytes, not a framed one)
+  uint16_t mine = 0;
+  const int fd = boundSocket(&mine);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  to.sin_port = htons(static_cast<uint16_t>(std::stoi(port)));
+  const uint8_t raw[QSHL_RAW_STATE_BYTES] = {};
+  sendto(fd, raw, sizeof(raw), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
+  close(fd);
+  // THEN quadsim-fc says so while still running (it would exit only after 600 s idle).
+  std::string err;
+  bool ended_first = false;
+  for (;;) {
+    ended_first = fc.ended();  // before the read: a line read while it ran was said while it ran
+    err = readFile(dir.path() / "fc.err");
+    if (test::contains(err, "\n") || ended_first) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_FALSE(ended_first) << err;
+  EXPECT_EQ(err, "quadsim-fc: 1 message(s) rejected (1 in all), the last: " + std::to_string(QSHL_RAW_STATE_BYTES) +
+                     " bytes, not a framed state (oversized)\n");
 }
 
 TEST(HilLink, DuplicateAndDelayFaultsAreCountedAsInjected) {
