@@ -437,6 +437,33 @@ void ExternalController::noAnswer(bool first, bool removed_by_fault, double limi
   }
 }
 
+// Free-running, after the first answer: silence longer than timeout_s applies the failsafe
+// until an answer; silence for startup_timeout_s is a lost peer (nothing waits for it anyway).
+void ExternalController::freeRunning(bool fresh) {
+  if (!fresh && secondsSince(last_answer_wall_) > config_.timeout_s) {
+    if (!silent_) ++counters_.timeouts;
+    silent_ = true;
+    applyFailsafe("no answer for more than " + formatNumber(config_.timeout_s) + " s");
+    if (!free_lost_ && secondsSince(last_answer_wall_) >= config_.startup_timeout_s) {
+      free_lost_ = true;
+      ++counters_.peer_lost;
+      lost_at_exchange_ = counters_.exchanges;
+      events_.push_back({"peer_lost", "peer " + transport_->peerName() + " sent no accepted answer for " +
+                                          formatNumber(config_.startup_timeout_s) +
+                                          " s (startup_timeout_s); on the failsafe (" + failsafeName() +
+                                          ") until it answers"});
+    }
+  } else {
+    silent_ = false;
+    if (free_lost_) {
+      free_lost_ = false;
+      events_.push_back({"peer_recovered", "peer " + transport_->peerName() + " answers again, after " +
+                                               std::to_string(counters_.exchanges - lost_at_exchange_) +
+                                               " exchanges given up for lost"});
+    }
+  }
+}
+
 void ExternalController::update(const Setpoint& setpoint, const Estimate& /*estimate*/,
                                 std::vector<double>* sigma) {
   // Free-running answers that arrived since the last period (and anything stale).
@@ -469,13 +496,8 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
     applyFailsafe("the peer is given up for lost");
   } else if (config_.lockstep || !any_accepted_) {
     awaitAnswer(sent_at);
-  } else if (!fresh_free && secondsSince(last_answer_wall_) > config_.timeout_s) {
-    // Free-running: silence longer than timeout_s applies the failsafe until an answer.
-    if (!silent_) ++counters_.timeouts;
-    silent_ = true;
-    applyFailsafe("no answer for more than " + formatNumber(config_.timeout_s) + " s");
   } else {
-    silent_ = false;
+    freeRunning(fresh_free);
   }
   if (counters_.failsafe_applied == failsafe_before) on_failsafe_ = false;  // an answer came
   counters_.garbage_bytes = transport_->garbageBytes();

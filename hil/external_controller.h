@@ -99,6 +99,8 @@ class ExternalController : public Controller {
   // The exchange ended without an accepted answer within limit_s: the failsafe, the peer
   // given up for lost after startup_timeout_s of it; RuntimeFailure when it was the first.
   void noAnswer(bool first, bool removed_by_fault, double limit_s);
+  // Free-running after the first answer: the failsafe on silence; `fresh`: an answer came.
+  void freeRunning(bool fresh);
   std::string failsafeName() const;
 
   LinkConfig config_;
@@ -130,6 +132,7 @@ class ExternalController : public Controller {
   std::chrono::steady_clock::time_point last_answer_wall_;
   bool silent_ = false;  // free-running: the failsafe is on
   bool lost_ = false;    // lockstep: silent for startup_timeout_s, no longer waited for
+  bool free_lost_ = false;  // free-running: silent for startup_timeout_s
   uint64_t seen_alive_ = 0;  // late + accepted answers when the peer was given up for lost
 
   // What the events say.

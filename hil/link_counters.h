@@ -14,8 +14,8 @@ struct LinkCounters {
   uint64_t commands_accepted = 0;
   uint64_t timeouts = 0;     // exchanges that ended without an accepted answer
   uint64_t failsafe_applied = 0;
-  // Lockstep: times the peer was given up for lost (no accepted answer for
-  // startup_timeout_s in a row), and exchanges then sent without waiting for an answer.
+  // Times the peer was given up for lost (no accepted answer for startup_timeout_s in a
+  // row; free-running too), and (lockstep) exchanges then sent without waiting for one.
   uint64_t peer_lost = 0;
   uint64_t lost_exchanges = 0;
   // Dropped messages, by reason.

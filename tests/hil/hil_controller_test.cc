@@ -2,11 +2,13 @@
 // quadsim-fc's (fc/flight_computer.h) of ASCII states.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/scenario/scenario.h"
@@ -258,6 +260,33 @@ TEST(HilControllerEvents, FailsafeLostAndRecoveredAreEventsWithTheirDetail) {
   EXPECT_EQ(totals->exchanges, 100u);
   EXPECT_EQ(totals->failsafe_exchanges, 58u);
   EXPECT_EQ(totals->timeouts, 58u);
+}
+
+TEST(HilControllerEvents, AFreeRunningPeerSilentForTheStartupTimeoutIsLostThenRecovered) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.lockstep = false;
+  cfg.timeout_s = 0.001;
+  cfg.startup_timeout_s = 0.02;
+  // GIVEN a free-running peer that answers states 1-3, is silent for 4-30, then answers
+  // again, and at least 2 ms between exchanges (so states 4-30 span at least 54 ms).
+  ExternalController ec(cfg, quad(), 1000, answeringWhen([](int n) { return n <= 3 || n > 30; }));
+  std::vector<ControllerEvent> events;
+  for (int exchange = 1; exchange <= 40; ++exchange) {
+    ec.observeTruth(2 * exchange, BodyState{}, std::vector<double>{0, 0, 0, 0});
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    for (ControllerEvent& e : ec.takeEvents()) events.push_back(std::move(e));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  // THEN the failsafe at exchange 2 (free-running reads the answer to state 2 only at
+  // exchange 3, 2 ms later, past timeout_s), then at the silence, the loss, the recovery.
+  ASSERT_EQ(kinds(events),
+            (std::vector<std::string>{"link_failsafe", "link_failsafe", "peer_lost", "peer_recovered"}));
+  EXPECT_EQ(events[0].detail, "no answer for more than 0.001 s: failsafe hold");
+  EXPECT_EQ(events[2].detail,
+            "peer fake sent no accepted answer for 0.02 s (startup_timeout_s); on the failsafe (hold) until it answers");
+  EXPECT_EQ(ec.counters().peer_lost, 1u);
 }
 
 TEST(HilControllerEvents, EveryAnswerRefusedIsSaidOnceWithWhatArrived) {
