@@ -236,6 +236,7 @@ bool ExternalController::accept(const std::vector<uint8_t>& b) {
 
 bool ExternalController::refuse(uint64_t* counter, size_t bytes, const char* reason) {
   ++*counter;
+  if (corrupted_) return false;
   ++refused_since_accept_;
   refused_bytes_ = bytes;
   refused_reason_ = reason;
@@ -309,7 +310,9 @@ bool ExternalController::handle(std::vector<uint8_t> bytes, bool injected) {
         ++counters_.injected_duplicate;
         injected_copies_.push_back(bytes);
       }
+      corrupted_ = true;  // a refusal of it is the scenario's doing, not the peer's
       const bool ok = accept(bytes);
+      corrupted_ = false;
       if (was_answer && !ok) waiting_ = false;  // the answer arrived, unreadable
       return ok;
     }

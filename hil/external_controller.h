@@ -144,6 +144,7 @@ class ExternalController : public Controller {
   size_t refused_bytes_ = 0;             // the size of the last refused one
   const char* refused_reason_ = "";      // and why (a LinkCounters dropped name)
   bool warned_refused_ = false;
+  bool corrupted_ = false;  // accept() is reading a message a corrupt link fault altered
 };
 
 }  // namespace quadsim

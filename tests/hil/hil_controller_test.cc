@@ -364,6 +364,29 @@ std::vector<double> commandsWithLinkFaults(int stale_every, LinkCounters* counte
   return out;
 }
 
+TEST(HilControllerEvents, AnswersRefusedBecauseAFaultCorruptedThemAreNoPeerWarning) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.05;
+  const VehicleConfig v = test::quadVehicle();
+  FaultSet faults(v, 7, 0.001);
+  // GIVEN every answer corrupted from tick 10 on (the scenario's fault, not the peer's).
+  faults.activate(test::faultFrom("{link: true, kind: corrupt, pct: 100}"), 10);
+  ExternalController ec(cfg, v, 1000, framedPeer(0));
+  ec.attachFaults(&faults);
+  std::vector<ControllerEvent> events;
+  for (int64_t tick = 0; tick < 100; tick += 2) {
+    ec.observeTruth(tick, BodyState{}, std::vector<double>{0, 0, 0, 0});
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    for (ControllerEvent& e : ec.takeEvents()) events.push_back(std::move(e));
+  }
+  // THEN one failsafe stretch, said to be the fault's, and no "every datagram refused".
+  EXPECT_EQ(ec.counters().injected_corrupt, 45u);
+  ASSERT_EQ(kinds(events), std::vector<std::string>{"link_failsafe"});
+  EXPECT_EQ(events[0].detail, "the answer to state 6 was removed by a link fault: failsafe hold");
+}
+
 TEST(HilController, LinkFaultsAreDecidedPerAnswerNotPerArrival) {
   // GIVEN the same lockstep exchanges with 20 % loss and 10 % corruption, once with and
   // once without stale extra answers arriving now and then (which wall-clock timing
