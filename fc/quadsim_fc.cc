@@ -20,6 +20,7 @@
 
 #include "engine/core/errors.h"
 #include "fc/flight_computer.h"
+#include "fc/rejection_report.h"
 #include "hil/transport.h"
 
 namespace po = boost::program_options;
@@ -37,27 +38,13 @@ void writeAtomically(const std::string& path, const std::string& text) {
   std::rename(tmp.c_str(), path.c_str());
 }
 
-// Says the rejections as they happen, on stderr, rate-limited: the first at once, then at
-// most a line a second (quadsim-fc's own wall clock) with how many came since; the rest
-// at the end. A peer that speaks another protocol is seen at its first message.
-class RejectionReport {
- public:
-  void update(const FlightComputer& fc, bool at_end) {
-    const uint64_t total = fc.rejected();
-    if (total == reported_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (reported_ > 0 && !at_end && now - last_ < std::chrono::seconds(1)) return;
-    std::fprintf(stderr, "quadsim-fc: %llu message(s) rejected (%llu in all), the last: %s\n",
-                 static_cast<unsigned long long>(total - reported_), static_cast<unsigned long long>(total),
-                 fc.lastRejection().c_str());
-    reported_ = total;
-    last_ = now;
-  }
-
- private:
-  uint64_t reported_ = 0;
-  std::chrono::steady_clock::time_point last_;
-};
+// The rejections on stderr, as they happen (rate-limited, fc/rejection_report.h).
+void reportRejections(RejectionReport& report, const FlightComputer& fc, bool at_end) {
+  const double now_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (const auto line = report.update(fc.rejected(), fc.lastRejection(), now_s, at_end))
+    std::fprintf(stderr, "%s\n", line->c_str());
+}
 
 int run(const po::variables_map& vm) {
   std::vector<std::string> sets;
@@ -118,7 +105,7 @@ int run(const po::variables_map& vm) {
     const double quiet_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
     if (r != Received::kMessage) {
-      rejections.update(fc, false);  // those held back by the rate limit, once it allows
+      reportRejections(rejections, fc, false);  // those held back by the rate limit, once it allows
       if (started && quiet_s > idle_exit_s) break;
       if (!started && quiet_s > startup_wait_s) {
         std::fprintf(stderr, "quadsim-fc: no state message within %g s\n", startup_wait_s);
@@ -129,12 +116,12 @@ int run(const po::variables_map& vm) {
     started = true;
     last = std::chrono::steady_clock::now();
     const std::vector<uint8_t> answer = fc.answer(message);
-    rejections.update(fc, false);
+    reportRejections(rejections, fc, false);
     if (answer.empty()) continue;
     if (udp) udp->answerLastSender();
     transport->send(answer.data(), answer.size());
   }
-  rejections.update(fc, true);
+  reportRejections(rejections, fc, true);
   if (!quiet)
     std::printf("quadsim-fc: %llu states answered, %llu rejected\n",
                 static_cast<unsigned long long>(fc.answered()), static_cast<unsigned long long>(fc.rejected()));

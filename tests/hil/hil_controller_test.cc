@@ -15,6 +15,7 @@
 #include "engine/core/errors.h"
 #include "faults/fault_set.h"
 #include "fc/flight_computer.h"
+#include "fc/rejection_report.h"
 #include "hil/external_controller.h"
 #include "hil/quadsim_hil.h"
 #include "tests/faults/fault_from.h"
@@ -111,6 +112,24 @@ TEST(HilFlightComputer, AsciiStatesWhoseSeqIsNotAPlainU32AreRejected) {
   const std::vector<uint8_t> answer = fc.answer(state("1"));
   EXPECT_EQ(std::string(answer.begin(), answer.end()).rfind("$CMD,1,", 0), 0u);
   EXPECT_EQ(fc.answered(), 1u);
+}
+
+TEST(HilFlightComputer, RejectionsAreSaidAtOnceThenAtMostOnceASecond) {
+  RejectionReport report;
+  // The first at once; more within the second are held; after it, one line with them all.
+  EXPECT_EQ(report.update(0, "", 0.0, false), std::nullopt);
+  EXPECT_EQ(report.update(1, "16 bytes, a", 10.0, false),
+            "quadsim-fc: 1 message(s) rejected (1 in all), the last: 16 bytes, a");
+  EXPECT_EQ(report.update(2, "16 bytes, b", 10.5, false), std::nullopt);
+  EXPECT_EQ(report.update(40, "16 bytes, c", 10.99, false), std::nullopt);
+  EXPECT_EQ(report.update(41, "16 bytes, d", 11.0, false),
+            "quadsim-fc: 40 message(s) rejected (41 in all), the last: 16 bytes, d");
+  EXPECT_EQ(report.update(41, "16 bytes, d", 13.0, false), std::nullopt);  // nothing new
+  // At the end, whatever is left, however soon.
+  EXPECT_EQ(report.update(43, "16 bytes, e", 13.1, false),
+            "quadsim-fc: 2 message(s) rejected (43 in all), the last: 16 bytes, e");
+  EXPECT_EQ(report.update(44, "16 bytes, f", 13.2, true),
+            "quadsim-fc: 1 message(s) rejected (44 in all), the last: 16 bytes, f");
 }
 
 TEST(HilSequence, LockstepAcceptsEveryAnswerAcrossTheWrap) {
