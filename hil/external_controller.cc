@@ -461,7 +461,7 @@ void ExternalController::freeRunning(bool fresh) {
     if (free_lost_) {
       free_lost_ = false;
       events_.push_back({"peer_recovered", "peer " + transport_->peerName() + " answers again, after " +
-                                               std::to_string(counters_.exchanges - lost_at_exchange_) +
+                                               std::to_string(counters_.exchanges - 1 - lost_at_exchange_) +
                                                " exchanges given up for lost"});
     }
   }
@@ -481,7 +481,7 @@ void ExternalController::update(const Setpoint& setpoint, const Estimate& /*esti
     lost_ = false;
     last_answer_wall_ = Clock::now();
     events_.push_back({"peer_recovered", "peer " + transport_->peerName() + " answers again, after " +
-                                             std::to_string(counters_.exchanges - lost_at_exchange_ + 1) +
+                                             std::to_string(counters_.exchanges - lost_at_exchange_) +
                                              " exchanges given up for lost"});
   }
 

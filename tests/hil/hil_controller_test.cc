@@ -272,7 +272,8 @@ TEST(HilControllerEvents, FailsafeLostAndRecoveredAreEventsWithTheirDetail) {
   EXPECT_TRUE(events[1].detail.find("peer fake sent no accepted answer for 0.1 s") == 0) << events[1].detail;
   EXPECT_NE(events[1].detail.find("on the failsafe (hold)"), std::string::npos) << events[1].detail;
   EXPECT_EQ(at_exchange[2], 62);  // the late answer to state 61 is read at the next exchange
-  EXPECT_TRUE(events[2].detail.find("peer fake answers again, after ") == 0) << events[2].detail;
+  EXPECT_EQ(events[2].detail, "peer fake answers again, after " + std::to_string(ec.counters().lost_exchanges) +
+                                  " exchanges given up for lost");
   // The totals the link metrics are made of: 42 answered, the other 58 on the failsafe.
   const std::optional<LinkTotals> totals = ec.linkTotals();
   ASSERT_TRUE(totals.has_value());
@@ -306,6 +307,7 @@ TEST(HilControllerEvents, AFreeRunningPeerSilentForTheStartupTimeoutIsLostThenRe
   EXPECT_EQ(events[2].detail,
             "peer fake sent no accepted answer for 0.02 s (startup_timeout_s); on the failsafe (hold) until it answers");
   EXPECT_EQ(ec.counters().peer_lost, 1u);
+  EXPECT_TRUE(events[3].detail.find("peer fake answers again, after ") == 0) << events[3].detail;
 }
 
 TEST(HilControllerEvents, EveryAnswerRefusedIsSaidOnceWithWhatArrived) {
