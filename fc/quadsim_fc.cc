@@ -20,6 +20,7 @@
 
 #include "engine/core/errors.h"
 #include "fc/flight_computer.h"
+#include "fc/rejection_report.h"
 #include "hil/transport.h"
 
 namespace po = boost::program_options;
@@ -35,6 +36,14 @@ void writeAtomically(const std::string& path, const std::string& text) {
     out << text << "\n";
   }
   std::rename(tmp.c_str(), path.c_str());
+}
+
+// The rejections on stderr, as they happen (rate-limited, fc/rejection_report.h).
+void reportRejections(RejectionReport& report, const FlightComputer& fc, bool at_end) {
+  const double now_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (const auto line = report.update(fc.rejected(), fc.lastRejection(), now_s, at_end))
+    std::fprintf(stderr, "%s\n", line->c_str());
 }
 
 int run(const po::variables_map& vm) {
@@ -88,6 +97,7 @@ int run(const po::variables_map& vm) {
   const double idle_exit_s = vm["idle-exit-s"].as<double>();
   const double startup_wait_s = vm["startup-wait-s"].as<double>();
   std::vector<uint8_t> message;
+  RejectionReport rejections;
   bool started = false;
   auto last = std::chrono::steady_clock::now();
   while (!fc.done()) {
@@ -95,6 +105,7 @@ int run(const po::variables_map& vm) {
     const double quiet_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
     if (r != Received::kMessage) {
+      reportRejections(rejections, fc, false);  // those held back by the rate limit, once it allows
       if (started && quiet_s > idle_exit_s) break;
       if (!started && quiet_s > startup_wait_s) {
         std::fprintf(stderr, "quadsim-fc: no state message within %g s\n", startup_wait_s);
@@ -105,10 +116,12 @@ int run(const po::variables_map& vm) {
     started = true;
     last = std::chrono::steady_clock::now();
     const std::vector<uint8_t> answer = fc.answer(message);
+    reportRejections(rejections, fc, false);
     if (answer.empty()) continue;
     if (udp) udp->answerLastSender();
     transport->send(answer.data(), answer.size());
   }
+  reportRejections(rejections, fc, true);
   if (!quiet)
     std::printf("quadsim-fc: %llu states answered, %llu rejected\n",
                 static_cast<unsigned long long>(fc.answered()), static_cast<unsigned long long>(fc.rejected()));

@@ -2,17 +2,20 @@
 // quadsim-fc's (fc/flight_computer.h) of ASCII states.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "app/scenario/scenario.h"
 #include "engine/core/errors.h"
 #include "faults/fault_set.h"
 #include "fc/flight_computer.h"
+#include "fc/rejection_report.h"
 #include "hil/external_controller.h"
 #include "hil/quadsim_hil.h"
 #include "tests/faults/fault_from.h"
@@ -109,6 +112,24 @@ TEST(HilFlightComputer, AsciiStatesWhoseSeqIsNotAPlainU32AreRejected) {
   const std::vector<uint8_t> answer = fc.answer(state("1"));
   EXPECT_EQ(std::string(answer.begin(), answer.end()).rfind("$CMD,1,", 0), 0u);
   EXPECT_EQ(fc.answered(), 1u);
+}
+
+TEST(HilFlightComputer, RejectionsAreSaidAtOnceThenAtMostOnceASecond) {
+  RejectionReport report;
+  // The first at once; more within the second are held; after it, one line with them all.
+  EXPECT_EQ(report.update(0, "", 0.0, false), std::nullopt);
+  EXPECT_EQ(report.update(1, "16 bytes, a", 10.0, false),
+            "quadsim-fc: 1 message(s) rejected (1 in all), the last: 16 bytes, a");
+  EXPECT_EQ(report.update(2, "16 bytes, b", 10.5, false), std::nullopt);
+  EXPECT_EQ(report.update(40, "16 bytes, c", 10.99, false), std::nullopt);
+  EXPECT_EQ(report.update(41, "16 bytes, d", 11.0, false),
+            "quadsim-fc: 40 message(s) rejected (41 in all), the last: 16 bytes, d");
+  EXPECT_EQ(report.update(41, "16 bytes, d", 13.0, false), std::nullopt);  // nothing new
+  // At the end, whatever is left, however soon.
+  EXPECT_EQ(report.update(43, "16 bytes, e", 13.1, false),
+            "quadsim-fc: 2 message(s) rejected (43 in all), the last: 16 bytes, e");
+  EXPECT_EQ(report.update(44, "16 bytes, f", 13.2, true),
+            "quadsim-fc: 1 message(s) rejected (44 in all), the last: 16 bytes, f");
 }
 
 TEST(HilSequence, LockstepAcceptsEveryAnswerAcrossTheWrap) {
@@ -219,6 +240,107 @@ TEST(HilController, ALostPeerThatAnswersAgainIsWaitedForAgain) {
   EXPECT_EQ(c.commands_accepted, 3u + 39u);
 }
 
+std::vector<std::string> kinds(const std::vector<ControllerEvent>& events) {
+  std::vector<std::string> out;
+  for (const ControllerEvent& e : events) out.push_back(e.kind);
+  return out;
+}
+
+TEST(HilControllerEvents, FailsafeLostAndRecoveredAreEventsWithTheirDetail) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.01;
+  cfg.startup_timeout_s = 0.1;
+  // GIVEN a peer that answers states 1-3, is silent for 4-60 (given up for lost after
+  // 0.1 s), then answers again.
+  ExternalController ec(cfg, quad(), 1000, answeringWhen([](int n) { return n <= 3 || n > 60; }));
+  std::vector<ControllerEvent> events;
+  std::vector<int> at_exchange;
+  for (int exchange = 1; exchange <= 100; ++exchange) {
+    ec.observeTruth(2 * exchange, BodyState{}, std::vector<double>{0, 0, 0, 0});
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    for (ControllerEvent& e : ec.takeEvents()) {
+      events.push_back(std::move(e));
+      at_exchange.push_back(exchange);
+    }
+  }
+  // THEN one failsafe stretch (it goes on through the lost period), one loss, one recovery.
+  ASSERT_EQ(kinds(events), (std::vector<std::string>{"link_failsafe", "peer_lost", "peer_recovered"}));
+  EXPECT_EQ(at_exchange[0], 4);
+  EXPECT_EQ(events[0].detail, "no answer to state 4 within 0.01 s: failsafe hold");
+  EXPECT_TRUE(events[1].detail.find("peer fake sent no accepted answer for 0.1 s") == 0) << events[1].detail;
+  EXPECT_NE(events[1].detail.find("on the failsafe (hold)"), std::string::npos) << events[1].detail;
+  EXPECT_EQ(at_exchange[2], 62);  // the late answer to state 61 is read at the next exchange
+  EXPECT_EQ(events[2].detail, "peer fake answers again, after " + std::to_string(ec.counters().lost_exchanges) +
+                                  " exchanges given up for lost");
+  // The totals the link metrics are made of: 42 answered, the other 58 on the failsafe.
+  const std::optional<LinkTotals> totals = ec.linkTotals();
+  ASSERT_TRUE(totals.has_value());
+  EXPECT_EQ(totals->exchanges, 100u);
+  EXPECT_EQ(totals->failsafe_exchanges, 58u);
+  EXPECT_EQ(totals->timeouts, 58u);
+}
+
+TEST(HilControllerEvents, AFreeRunningPeerSilentForTheStartupTimeoutIsLostThenRecovered) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.lockstep = false;
+  cfg.timeout_s = 0.001;
+  cfg.startup_timeout_s = 0.02;
+  // GIVEN a free-running peer that answers states 1-3, is silent for 4-30, then answers
+  // again, and at least 2 ms between exchanges (so states 4-30 span at least 54 ms).
+  ExternalController ec(cfg, quad(), 1000, answeringWhen([](int n) { return n <= 3 || n > 30; }));
+  std::vector<ControllerEvent> events;
+  for (int exchange = 1; exchange <= 40; ++exchange) {
+    ec.observeTruth(2 * exchange, BodyState{}, std::vector<double>{0, 0, 0, 0});
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    for (ControllerEvent& e : ec.takeEvents()) events.push_back(std::move(e));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  // THEN the failsafe at exchange 2 (free-running reads the answer to state 2 only at
+  // exchange 3, 2 ms later, past timeout_s), then at the silence, the loss, the recovery.
+  ASSERT_EQ(kinds(events),
+            (std::vector<std::string>{"link_failsafe", "link_failsafe", "peer_lost", "peer_recovered"}));
+  EXPECT_EQ(events[0].detail, "no answer for more than 0.001 s: failsafe hold");
+  EXPECT_EQ(events[2].detail,
+            "peer fake sent no accepted answer for 0.02 s (startup_timeout_s); on the failsafe (hold) until it answers");
+  EXPECT_EQ(ec.counters().peer_lost, 1u);
+  EXPECT_TRUE(events[3].detail.find("peer fake answers again, after ") == 0) << events[3].detail;
+}
+
+TEST(HilControllerEvents, EveryAnswerRefusedIsSaidOnceWithWhatArrived) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.startup_timeout_s = 0.3;
+  // GIVEN a raw peer on a framed link: five 16-byte commands for every state it gets.
+  ExternalController ec(cfg, quad(), 1000, std::make_unique<FakeTransport>([](const std::vector<uint8_t>&) {
+                          return Messages(5, std::vector<uint8_t>(16, 0));
+                        }));
+  ec.observeTruth(0, BodyState{}, std::vector<double>{0, 0, 0, 0});
+  std::vector<double> sigma;
+  std::string error;
+  try {
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+  } catch (const RuntimeFailure& e) {
+    error = e.what();
+  }
+  // THEN the run's error says what came instead of "never answered", and so did one
+  // warning, as soon as five had been refused.
+  const std::string framed = std::to_string(qshl_command_bytes(4));
+  EXPECT_TRUE(error.find("HIL peer fake answers, but ") == 0) << error;
+  EXPECT_NE(error.find("datagrams refused: 16 bytes, expected " + framed + " (truncated): is the peer speaking raw?"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("no answer accepted within 0.3 s"), std::string::npos) << error;
+  const std::vector<ControllerEvent> events = ec.takeEvents();
+  ASSERT_EQ(kinds(events), std::vector<std::string>{"warning"});
+  EXPECT_EQ(events[0].detail,
+            "peer fake answers, but 5 of 5 datagrams refused: 16 bytes, expected " + framed +
+                " (truncated): is the peer speaking raw?");
+}
+
 /// Framed, each state answered with sigma = (seq % 100) / 100 on every motor; with
 /// `stale_every` > 0, every stale_every-th state is preceded by a late copy of the answer
 /// to the state before (as a slow peer or a start-up resend would make).
@@ -261,6 +383,29 @@ std::vector<double> commandsWithLinkFaults(int stale_every, LinkCounters* counte
   }
   *counters = ec.counters();
   return out;
+}
+
+TEST(HilControllerEvents, AnswersRefusedBecauseAFaultCorruptedThemAreNoPeerWarning) {
+  LinkConfig cfg;
+  cfg.protocol = LinkProtocol::kFramed;
+  cfg.timeout_s = 0.05;
+  const VehicleConfig v = test::quadVehicle();
+  FaultSet faults(v, 7, 0.001);
+  // GIVEN every answer corrupted from tick 10 on (the scenario's fault, not the peer's).
+  faults.activate(test::faultFrom("{link: true, kind: corrupt, pct: 100}"), 10);
+  ExternalController ec(cfg, v, 1000, framedPeer(0));
+  ec.attachFaults(&faults);
+  std::vector<ControllerEvent> events;
+  for (int64_t tick = 0; tick < 100; tick += 2) {
+    ec.observeTruth(tick, BodyState{}, std::vector<double>{0, 0, 0, 0});
+    std::vector<double> sigma;
+    ec.update(Setpoint{}, Estimate{}, &sigma);
+    for (ControllerEvent& e : ec.takeEvents()) events.push_back(std::move(e));
+  }
+  // THEN one failsafe stretch, said to be the fault's, and no "every datagram refused".
+  EXPECT_EQ(ec.counters().injected_corrupt, 45u);
+  ASSERT_EQ(kinds(events), std::vector<std::string>{"link_failsafe"});
+  EXPECT_EQ(events[0].detail, "the answer to state 6 was removed by a link fault: failsafe hold");
 }
 
 TEST(HilController, LinkFaultsAreDecidedPerAnswerNotPerArrival) {
