@@ -4,6 +4,8 @@
 #include FT_FREETYPE_H
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 #include "engine/core/errors.h"
 
@@ -50,14 +52,46 @@ void TextOverlay::draw(const std::vector<Line>& lines, int pixel_size, Image* im
     drawText(lines[i].text, lines[i].rgb, pad, pad + ascender + line_h * static_cast<int>(i), image);
 }
 
+namespace {
+
+// `text` broken at spaces into lines of at most `columns` characters (a word longer than a
+// line is cut); at most `max_lines`, the last one ending in "..." when text is left over.
+std::vector<std::string> wrapWords(const std::string& text, size_t columns, size_t max_lines) {
+  columns = std::max<size_t>(columns, 4);
+  std::vector<std::string> lines(1);
+  size_t pos = 0;
+  while (pos < text.size()) {
+    const size_t end = std::min(text.find(' ', pos), text.size());
+    std::string word = text.substr(pos, end - pos).substr(0, columns);
+    pos = end + 1;
+    std::string& line = lines.back();
+    if (line.empty() || line.size() + 1 + word.size() <= columns) {
+      line += (line.empty() ? "" : " ") + word;
+    } else {
+      lines.push_back(word);
+    }
+  }
+  if (lines.size() > max_lines) {
+    lines.resize(max_lines);
+    std::string& last = lines.back();
+    last = last.substr(0, std::min(last.size(), columns - 3)) + "...";
+  }
+  return lines;
+}
+
+}  // namespace
+
 int TextOverlay::drawBanner(const std::string& text, int pixel_size, Image* image) {
   FT_Face face = static_cast<FT_Face>(face_);
   FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(pixel_size));
   const int line_h = static_cast<int>(face->size->metrics.height >> 6);
   const int ascender = static_cast<int>(face->size->metrics.ascender >> 6);
-  const int advance = static_cast<int>(face->size->metrics.max_advance >> 6);  // monospaced
+  const int advance = std::max(1, static_cast<int>(face->size->metrics.max_advance >> 6));  // monospaced
   const int pad = std::max(2, pixel_size / 3);
-  const int band_h = std::min(image->height, 2 * pad + line_h);
+  // A reason too long for the width goes on more lines (at most 3), never past the edge.
+  const size_t columns = static_cast<size_t>(std::max(1, (image->width - 2 * pad) / advance));
+  const std::vector<std::string> lines = wrapWords(text, columns, 3);
+  const int band_h = std::min(image->height, 2 * pad + line_h * static_cast<int>(lines.size()));
   const int top = image->height - band_h;
   // The band: 80% of a strong red over the frame, so the scene still shows through a little.
   constexpr int kRed[3] = {200, 24, 24};
@@ -66,8 +100,11 @@ int TextOverlay::drawBanner(const std::string& text, int pixel_size, Image* imag
       uint8_t* p = image->at(x, y);
       for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>((p[c] * 20 + kRed[c] * 80) / 100);
     }
-  const int text_w = advance * static_cast<int>(text.size());
-  drawText(text, {255, 255, 255}, std::max(pad, (image->width - text_w) / 2), top + pad + ascender, image);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const int text_w = advance * static_cast<int>(lines[i].size());
+    drawText(lines[i], {255, 255, 255}, std::max(pad, (image->width - text_w) / 2),
+             top + pad + ascender + line_h * static_cast<int>(i), image);
+  }
   return band_h;
 }
 

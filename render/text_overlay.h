@@ -27,7 +27,8 @@ class TextOverlay {
   /// Draws `lines` in a translucent dark box at the top-left corner, `pixel_size` high.
   void draw(const std::vector<Line>& lines, int pixel_size, Image* image);
   /// Draws `text` in white, centred on a red band across the bottom of the image (the crash
-  /// mark), `pixel_size` high. Returns the band's height in pixels.
+  /// mark), `pixel_size` high; text wider than the image wraps at spaces onto up to three
+  /// lines. Returns the band's height in pixels.
   int drawBanner(const std::string& text, int pixel_size, Image* image);
 
   static constexpr const char* kDefaultFont = "/usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf";

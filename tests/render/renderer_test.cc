@@ -359,6 +359,35 @@ TEST_F(RendererTest, CrashFrameCarriesARedBannerWithTheReason) {
   EXPECT_EQ(renderer_->render(s, cam, 640, 480, silent).rgba, renderer_->render(hovering(2), cam, 640, 480, silent).rgba);
 }
 
+TEST_F(RendererTest, ACrashReasonTooLongForOneLineWrapsInsideTheFrame) {
+  CameraConfig cam;
+  RenderOptions o = bare();
+  o.overlay = true;
+  FrameState s = hovering(2);
+  const Image plain = renderer_->render(s, cam, 640, 480, o);
+  s.crash_reason = "impact at 4.9 m/s (limit 3)";
+  const Image short_reason = renderer_->render(s, cam, 640, 480, o);
+  // GIVEN the reason of a crash into an obstacle, longer than a 640-pixel line
+  s.crash_reason = "impact at 4.77621 m/s with obstacle 0 (box at 4 0 3) (limit 3)";
+  const Image long_reason = renderer_->render(s, cam, 640, 480, o);
+  auto bandTop = [&](const Image& img) {
+    for (int y = 0; y < 480; ++y)
+      for (int x = 0; x < 640; ++x)
+        if (differing(plain, img, x, y) > 0) return y;
+    return 480;
+  };
+  // THEN its band is taller (two lines, not one cut at the edge) ...
+  EXPECT_LT(bandTop(long_reason), bandTop(short_reason) - 10);
+  // AND no glyph reaches the frame's left or right edge.
+  int white_at_edges = 0;
+  for (int y = bandTop(long_reason); y < 480; ++y)
+    for (int x : {0, 1, 2, 3, 636, 637, 638, 639}) {
+      const uint8_t* p = long_reason.at(x, y);
+      white_at_edges += p[0] > 200 && p[1] > 200 && p[2] > 200;
+    }
+  EXPECT_EQ(white_at_edges, 0);
+}
+
 TEST_F(RendererTest, SameFrameGivesTheSamePngBytes) {
   CameraConfig cam;
   const FrameState s = hovering(2);
