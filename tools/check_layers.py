@@ -33,6 +33,7 @@ RULES = {
     "vehicles": ENGINE_ALL,
     "faults": ENGINE_ALL,
     "hil": ENGINE_ALL | {"faults"},
+    "autopilot": ENGINE_ALL | {"hil", "faults"},
     "realtime": ENGINE_ALL,
     "render": ENGINE_ALL,
     "monitor": ENGINE_ALL,

@@ -1,0 +1,2 @@
+quadsim_add_test_suite(autopilot_test mavlink_test.cc mavlink_parser_test.cc)
+target_link_libraries(autopilot_test PRIVATE quadsim_mavlink)
