@@ -57,7 +57,8 @@ const MessageInfo* findMessage(std::uint32_t msgid);
 // Every known message, in id order.
 std::span<const MessageInfo> knownMessages();
 
-// ---- Messages. `wire(m, f)` calls f on each field in wire order. ------------------------
+// The messages. Each struct's `wire(m, f)` calls f(name, field) on each field in wire order,
+// the name as in the XML.
 
 // HEARTBEAT (0), minimal.xml. CRC_EXTRA 50.
 struct Heartbeat {
@@ -69,8 +70,9 @@ struct Heartbeat {
   std::uint8_t system_status = 0;
   std::uint8_t mavlink_version = 3;
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.custom_mode), f(m.type), f(m.autopilot), f(m.base_mode), f(m.system_status);
-    f(m.mavlink_version);
+    f("custom_mode", m.custom_mode), f("type", m.type), f("autopilot", m.autopilot),
+    f("base_mode", m.base_mode), f("system_status", m.system_status),
+    f("mavlink_version", m.mavlink_version);
   }
 };
 
@@ -80,7 +82,7 @@ struct SystemTime {
   std::uint64_t time_unix_usec = 0;  // UNIX epoch µs
   std::uint32_t time_boot_ms = 0;
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.time_unix_usec), f(m.time_boot_ms);
+    f("time_unix_usec", m.time_unix_usec), f("time_boot_ms", m.time_boot_ms);
   }
 };
 
@@ -91,7 +93,8 @@ struct SetMode {
   std::uint8_t target_system = 0;
   std::uint8_t base_mode = 0;
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.custom_mode), f(m.target_system), f(m.base_mode);
+    f("custom_mode", m.custom_mode), f("target_system", m.target_system),
+    f("base_mode", m.base_mode);
   }
 };
 
@@ -105,8 +108,9 @@ struct GlobalPositionInt {
   std::int16_t vx = 0, vy = 0, vz = 0;    // cm/s NED
   std::uint16_t hdg = 0;                  // cdeg, 65535 unknown
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.time_boot_ms), f(m.lat), f(m.lon), f(m.alt), f(m.relative_alt);
-    f(m.vx), f(m.vy), f(m.vz), f(m.hdg);
+    f("time_boot_ms", m.time_boot_ms), f("lat", m.lat), f("lon", m.lon), f("alt", m.alt),
+    f("relative_alt", m.relative_alt), f("vx", m.vx), f("vy", m.vy), f("vz", m.vz),
+    f("hdg", m.hdg);
   }
 };
 
@@ -121,9 +125,10 @@ struct CommandInt {
   std::uint8_t frame = 0;     // MAV_FRAME
   std::uint8_t current = 0, autocontinue = 0;
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.param1), f(m.param2), f(m.param3), f(m.param4), f(m.x), f(m.y), f(m.z);
-    f(m.command), f(m.target_system), f(m.target_component), f(m.frame), f(m.current);
-    f(m.autocontinue);
+    f("param1", m.param1), f("param2", m.param2), f("param3", m.param3), f("param4", m.param4),
+    f("x", m.x), f("y", m.y), f("z", m.z), f("command", m.command),
+    f("target_system", m.target_system), f("target_component", m.target_component),
+    f("frame", m.frame), f("current", m.current), f("autocontinue", m.autocontinue);
   }
 };
 
@@ -135,9 +140,10 @@ struct CommandLong {
   std::uint8_t target_system = 0, target_component = 0;
   std::uint8_t confirmation = 0;
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.param1), f(m.param2), f(m.param3), f(m.param4), f(m.param5), f(m.param6);
-    f(m.param7), f(m.command), f(m.target_system), f(m.target_component);
-    f(m.confirmation);
+    f("param1", m.param1), f("param2", m.param2), f("param3", m.param3), f("param4", m.param4),
+    f("param5", m.param5), f("param6", m.param6), f("param7", m.param7),
+    f("command", m.command), f("target_system", m.target_system),
+    f("target_component", m.target_component), f("confirmation", m.confirmation);
   }
 };
 
@@ -150,8 +156,9 @@ struct CommandAck {
   std::int32_t result_param2 = 0;
   std::uint8_t target_system = 0, target_component = 0;
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.command), f(m.result), f(m.progress), f(m.result_param2), f(m.target_system);
-    f(m.target_component);
+    f("command", m.command), f("result", m.result), f("progress", m.progress),
+    f("result_param2", m.result_param2), f("target_system", m.target_system),
+    f("target_component", m.target_component);
   }
 };
 
@@ -163,7 +170,8 @@ struct HilActuatorControls {
   std::array<float, 16> controls{};  // PX4: motors in [0, 1]
   std::uint8_t mode = 0;    // MAV_MODE_FLAG bits (0x80 armed)
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.time_usec), f(m.flags), f(m.controls), f(m.mode);
+    f("time_usec", m.time_usec), f("flags", m.flags), f("controls", m.controls),
+    f("mode", m.mode);
   }
 };
 
@@ -181,9 +189,11 @@ struct HilSensor {
   std::uint32_t fields_updated = 0;       // HIL_SENSOR_UPDATED_FLAGS
   std::uint8_t id = 0;                    // sensor instance
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.time_usec), f(m.xacc), f(m.yacc), f(m.zacc), f(m.xgyro), f(m.ygyro), f(m.zgyro);
-    f(m.xmag), f(m.ymag), f(m.zmag), f(m.abs_pressure), f(m.diff_pressure);
-    f(m.pressure_alt), f(m.temperature), f(m.fields_updated), f(m.id);
+    f("time_usec", m.time_usec), f("xacc", m.xacc), f("yacc", m.yacc), f("zacc", m.zacc),
+    f("xgyro", m.xgyro), f("ygyro", m.ygyro), f("zgyro", m.zgyro), f("xmag", m.xmag),
+    f("ymag", m.ymag), f("zmag", m.zmag), f("abs_pressure", m.abs_pressure),
+    f("diff_pressure", m.diff_pressure), f("pressure_alt", m.pressure_alt),
+    f("temperature", m.temperature), f("fields_updated", m.fields_updated), f("id", m.id);
   }
 };
 
@@ -202,9 +212,10 @@ struct HilGps {
   std::uint8_t id = 0;
   std::uint16_t yaw = 0;                 // cdeg, 0 unknown
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.time_usec), f(m.lat), f(m.lon), f(m.alt), f(m.eph), f(m.epv), f(m.vel);
-    f(m.vn), f(m.ve), f(m.vd), f(m.cog), f(m.fix_type), f(m.satellites_visible);
-    f(m.id), f(m.yaw);
+    f("time_usec", m.time_usec), f("lat", m.lat), f("lon", m.lon), f("alt", m.alt),
+    f("eph", m.eph), f("epv", m.epv), f("vel", m.vel), f("vn", m.vn), f("ve", m.ve),
+    f("vd", m.vd), f("cog", m.cog), f("fix_type", m.fix_type),
+    f("satellites_visible", m.satellites_visible), f("id", m.id), f("yaw", m.yaw);
   }
 };
 
@@ -220,9 +231,11 @@ struct HilStateQuaternion {
   std::uint16_t ind_airspeed = 0, true_airspeed = 0;     // cm/s
   std::int16_t xacc = 0, yacc = 0, zacc = 0;             // mG
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.time_usec), f(m.attitude_quaternion), f(m.rollspeed), f(m.pitchspeed);
-    f(m.yawspeed), f(m.lat), f(m.lon), f(m.alt), f(m.vx), f(m.vy), f(m.vz);
-    f(m.ind_airspeed), f(m.true_airspeed), f(m.xacc), f(m.yacc), f(m.zacc);
+    f("time_usec", m.time_usec), f("attitude_quaternion", m.attitude_quaternion),
+    f("rollspeed", m.rollspeed), f("pitchspeed", m.pitchspeed), f("yawspeed", m.yawspeed),
+    f("lat", m.lat), f("lon", m.lon), f("alt", m.alt), f("vx", m.vx), f("vy", m.vy),
+    f("vz", m.vz), f("ind_airspeed", m.ind_airspeed), f("true_airspeed", m.true_airspeed),
+    f("xacc", m.xacc), f("yacc", m.yacc), f("zacc", m.zacc);
   }
 };
 
@@ -232,7 +245,7 @@ struct ExtendedSysState {
   std::uint8_t vtol_state = 0;
   std::uint8_t landed_state = 0;  // MAV_LANDED_STATE: 1 on ground, 2 in air, 3 takeoff, 4 landing
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.vtol_state), f(m.landed_state);
+    f("vtol_state", m.vtol_state), f("landed_state", m.landed_state);
   }
 };
 
@@ -245,7 +258,7 @@ struct StatusText {
   std::uint16_t id = 0;
   std::uint8_t chunk_seq = 0;
   template <class M, class F> static void wire(M& m, F&& f) {
-    f(m.severity), f(m.text), f(m.id), f(m.chunk_seq);
+    f("severity", m.severity), f("text", m.text), f("id", m.id), f("chunk_seq", m.chunk_seq);
   }
 };
 
@@ -254,7 +267,7 @@ StatusText makeStatusText(std::uint8_t severity, std::string_view text);
 // The text of a STATUSTEXT, up to its first NUL.
 std::string statusText(const StatusText& m);
 
-// ---- Frames ------------------------------------------------------------------------------
+// Frames.
 
 // The header fields a sender chooses. With a signature the frame gets incompat bit 0x01
 // and the 13 bytes verbatim after its checksum (this codec does not compute signatures).
@@ -289,26 +302,28 @@ std::uint64_t get(const std::uint8_t*& p, std::size_t bytes);
 
 struct Writer {
   std::uint8_t* p;
-  template <class T> void operator()(const T& v) {
+  template <class T> void operator()(std::string_view, const T& v) { write(v); }
+  template <class T> void write(const T& v) {
     if constexpr (std::is_same_v<T, float>) {
       put(p, std::bit_cast<std::uint32_t>(v), 4);
     } else if constexpr (std::is_integral_v<T>) {
       put(p, static_cast<std::uint64_t>(v), sizeof(T));
     } else {
-      for (const auto& e : v) (*this)(e);
+      for (const auto& e : v) write(e);
     }
   }
 };
 
 struct Reader {
   const std::uint8_t* p;
-  template <class T> void operator()(T& v) {
+  template <class T> void operator()(std::string_view, T& v) { read(v); }
+  template <class T> void read(T& v) {
     if constexpr (std::is_same_v<T, float>) {
       v = std::bit_cast<float>(static_cast<std::uint32_t>(get(p, 4)));
     } else if constexpr (std::is_integral_v<T>) {
       v = static_cast<T>(get(p, sizeof(T)));
     } else {
-      for (auto& e : v) (*this)(e);
+      for (auto& e : v) read(e);
     }
   }
 };
@@ -345,6 +360,24 @@ template <class M> std::optional<M> decode(const Frame& frame) {
   detail::Reader r{frame.payload.data()};
   M::wire(m, r);
   return m;
+}
+
+// Calls f(std::type_identity<M>{}) with the message struct M of `msgid`; false (and no
+// call) for an id this codec does not know.
+template <class F> bool withMessageType(std::uint32_t msgid, F&& f) {
+  const auto one = [&]<class M>(std::type_identity<M> type) {
+    if (M::kInfo.id != msgid) return false;
+    f(type);
+    return true;
+  };
+  return (one(std::type_identity<Heartbeat>{}) || one(std::type_identity<SystemTime>{}) ||
+          one(std::type_identity<SetMode>{}) || one(std::type_identity<GlobalPositionInt>{}) ||
+          one(std::type_identity<CommandInt>{}) || one(std::type_identity<CommandLong>{}) ||
+          one(std::type_identity<CommandAck>{}) ||
+          one(std::type_identity<HilActuatorControls>{}) ||
+          one(std::type_identity<HilSensor>{}) || one(std::type_identity<HilGps>{}) ||
+          one(std::type_identity<HilStateQuaternion>{}) ||
+          one(std::type_identity<ExtendedSysState>{}) || one(std::type_identity<StatusText>{}));
 }
 
 // What the parser saw, each frame or byte counted under exactly one reason.

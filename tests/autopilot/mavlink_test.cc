@@ -96,7 +96,7 @@ TEST(MavlinkCrc, ReferenceCrcExtraValues) {
 template <class M> std::size_t listedBytes() {
   std::size_t n = 0;
   M m;
-  M::wire(m, [&n](const auto& v) { n += sizeof v; });
+  M::wire(m, [&n](std::string_view, const auto& v) { n += sizeof v; });
   return n;
 }
 
