@@ -23,6 +23,7 @@
 #include "app/runner.h"
 #include "app/scenario/scenario.h"
 #include "bench/hil_bench.h"
+#include "bench/mavlink_bench.h"
 #include "engine/physics/world.h"
 #include "render/model.h"
 #include "render/png_writer.h"
@@ -297,6 +298,7 @@ int main() {
   const double world10 = worldStep_s(iris, 10, 60000);
   std::printf("10 iris in one world, no log           %7.3f us/tick  (%.3f us per vehicle)  %.0fx real time\n",
               world10 * 1e6, world10 * 1e6 / 10, kDt / world10);
+  benchMavlink();
 
   // The motor-loss sweep: 44 cases x 20 s, in parallel child processes.
   {

@@ -44,7 +44,7 @@ RULES = {
     # The reference firmware reads scenario files but never links the runner.
     "fc": ENGINE_ALL | {"hil", "app/scenario"},
     "bench": ENGINE_ALL | {"vehicles", "faults", "hil", "realtime", "render", "monitor",
-                           "app/scenario", "app"},
+                           "app/scenario", "app", "autopilot"},
     # In-process controller examples build a Simulation as the runner does.
     "examples": ENGINE_ALL | {"vehicles", "app/scenario"},
     "tests": None,  # may include anything
