@@ -380,7 +380,8 @@ template <class F> bool withMessageType(std::uint32_t msgid, F&& f) {
           one(std::type_identity<ExtendedSysState>{}) || one(std::type_identity<StatusText>{}));
 }
 
-// What the parser saw, each frame or byte counted under exactly one reason.
+// What the parser saw: the frames it delivered (with three "of which" counts), and each
+// dropped frame or skipped byte under exactly one reason.
 struct ParserCounters {
   std::uint64_t frames = 0;             // delivered (v1 and v2)
   std::uint64_t frames_v1 = 0;          // of which MAVLink 1
