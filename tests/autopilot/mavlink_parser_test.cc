@@ -61,6 +61,29 @@ TEST(MavlinkParser, ChunksOfAnySizeGiveTheSameFrames) {
   }
 }
 
+TEST(MavlinkParser, RandomChunkBoundariesGiveTheSameFrames) {
+  // GIVEN 50 copies of the three frames, cut at pseudo-random places (1..40 bytes)
+  Bytes stream;
+  for (int i = 0; i < 50; ++i) {
+    const Bytes three = threeFrames();
+    stream.insert(stream.end(), three.begin(), three.end());
+  }
+  std::uint32_t state = 12345;
+  Parser parser;
+  std::vector<Frame> frames;
+  Frame frame;
+  for (std::size_t i = 0; i < stream.size();) {
+    state = state * 1103515245u + 12345u;  // an LCG: the same cuts on every run
+    const std::size_t n = std::min<std::size_t>(1 + (state >> 16) % 40, stream.size() - i);
+    parser.feed(std::span(stream).subspan(i, n));
+    i += n;
+    while (parser.poll(frame)) frames.push_back(frame);
+  }
+  ASSERT_EQ(frames.size(), 150u);
+  for (std::size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i].msgid, kThreeIds[i % 3]);
+  EXPECT_EQ(parser.counters().garbage_bytes + parser.counters().bad_crc, 0u);
+}
+
 TEST(MavlinkParser, GarbageBetweenFramesIsSkippedAndCounted) {
   // GIVEN 5 garbage bytes before, 3 between and 4 after the frames (no start byte in them)
   const Bytes frames = threeFrames();
