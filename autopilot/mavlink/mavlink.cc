@@ -137,6 +137,20 @@ bool Parser::poll(Frame& out) {
   }
 }
 
+// A frame of an unknown id cannot be checked. A real one is followed by the next frame's
+// start byte or ends the stream: skip it whole. A false header in garbage rarely is: drop
+// only its start byte, so that it does not swallow a good frame. Until the byte after it
+// comes there is no telling.
+Parser::Step Parser::unknownFrame(std::span<const std::uint8_t> bytes, std::size_t used) {
+  if (bytes.size() == used && !ended_) return Step::kNeedMore;
+  if (bytes.size() > used && !isStart(bytes[used])) {
+    ++counters_.garbage_bytes;
+    return Step::kDropByte;
+  }
+  ++counters_.unknown_msgid;
+  return Step::kSkip;
+}
+
 // Fills `out` from a checked frame: header fields, payload zero-filled to full length.
 static void fillFrame(Frame& out, const MessageInfo& info, std::span<const std::uint8_t> wire) {
   out.payload.assign(info.payload_bytes, 0);
@@ -162,10 +176,7 @@ Parser::Step Parser::tryFrame(std::span<const std::uint8_t> bytes, Frame& out,
   const std::size_t signature = (incompat & kIncompatSigned) ? kSignatureBytes : 0;
   used = kHeaderBytesV2 + len + kChecksumBytes + signature;
   if (bytes.size() < used) return Step::kNeedMore;
-  if (info == nullptr) {
-    ++counters_.unknown_msgid;
-    return Step::kSkip;
-  }
+  if (info == nullptr) return unknownFrame(bytes, used);
   const std::size_t crc_at = kHeaderBytesV2 + len;
   const std::uint16_t crc = bytes[crc_at] | (bytes[crc_at + 1] << 8);
   if (crc != frameCrc(bytes.subspan(1, crc_at - 1), info->crc_extra)) {
@@ -203,10 +214,7 @@ Parser::Step Parser::tryFrameV1(std::span<const std::uint8_t> bytes, Frame& out,
   }
   used = kHeaderBytesV1 + len + kChecksumBytes;
   if (bytes.size() < used) return Step::kNeedMore;
-  if (info == nullptr) {
-    ++counters_.unknown_msgid;
-    return Step::kSkip;
-  }
+  if (info == nullptr) return unknownFrame(bytes, used);
   const std::size_t crc_at = kHeaderBytesV1 + len;
   const std::uint16_t crc = bytes[crc_at] | (bytes[crc_at + 1] << 8);
   if (crc != frameCrc(bytes.subspan(1, crc_at - 1), info->crc_extra)) {
@@ -227,7 +235,10 @@ Parser::Step Parser::tryFrameV1(std::span<const std::uint8_t> bytes, Frame& out,
 }
 
 void Parser::finish() {
-  skipToStart();
+  ended_ = true;
+  for (Frame ignored; poll(ignored);) {
+  }
+  ended_ = false;
   if (pending() > 0) ++counters_.truncated_at_end;
   buffer_.clear();
   start_ = 0;

@@ -389,7 +389,7 @@ struct ParserCounters {
   std::uint64_t zero_filled = 0;        // of which had a payload shorter than full length
   std::uint64_t garbage_bytes = 0;      // skipped looking for a start byte
   std::uint64_t bad_crc = 0;            // dropped: checksum mismatch
-  std::uint64_t unknown_msgid = 0;      // dropped whole: a message id this codec lacks
+  std::uint64_t unknown_msgid = 0;      // skipped whole: a message id this codec lacks
   std::uint64_t oversize = 0;           // dropped: len above the message's full length
   std::uint64_t bad_incompat_flags = 0; // dropped: an incompat flag other than signing
   std::uint64_t truncated_at_end = 0;   // an incomplete frame left when finish() was called
@@ -397,15 +397,18 @@ struct ParserCounters {
 
 // A streaming parser: feed() any chunks of a byte stream, then take the frames with
 // poll(). After a dropped frame it resumes at the byte after the dropped start byte, so a
-// good frame right behind garbage is still found. Frames of unknown ids are skipped whole
-// (their checksum cannot be checked without the CRC_EXTRA).
+// good frame right behind garbage is still found. A frame of an unknown id (its checksum
+// cannot be checked without its CRC_EXTRA) is skipped whole when a start byte follows it
+// (or the stream ends with it); otherwise its start byte is taken for garbage, so that a
+// false header in line noise does not swallow the good frames behind it.
 class Parser {
  public:
   // Appends bytes to the ones not yet parsed.
   void feed(std::span<const std::uint8_t> bytes);
   // The next good frame into `out`; false when the bytes fed so far hold none.
   bool poll(Frame& out);
-  // The end of the stream: counts an incomplete frame left over and forgets it.
+  // The end of the stream, once poll() returned false: counts what is left (an unknown
+  // frame ending the stream, or an incomplete frame) and forgets it.
   void finish();
   // Bytes fed but not yet parsed (an incomplete frame, if any).
   std::size_t pending() const { return buffer_.size() - start_; }
@@ -415,10 +418,12 @@ class Parser {
   enum class Step { kNeedMore, kDropByte, kSkip, kFrame };
   Step tryFrame(std::span<const std::uint8_t> bytes, Frame& out, std::size_t& used);
   Step tryFrameV1(std::span<const std::uint8_t> bytes, Frame& out, std::size_t& used);
+  Step unknownFrame(std::span<const std::uint8_t> bytes, std::size_t used);
   void skipToStart();
 
   std::vector<std::uint8_t> buffer_;
   std::size_t start_ = 0;  // the first unparsed byte in buffer_
+  bool ended_ = false;     // within finish(): no byte will follow
   ParserCounters counters_;
 };
 

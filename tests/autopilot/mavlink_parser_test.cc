@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <vector>
 
 namespace quadsim::mavlink {
@@ -100,6 +101,38 @@ TEST(MavlinkParser, GarbageBetweenFramesIsSkippedAndCounted) {
   EXPECT_EQ(parser.counters().frames, 3u);
 }
 
+TEST(MavlinkParser, ResynchronisesAfterRandomBytes) {
+  // GIVEN 20000 pseudo-random bytes (start bytes among them, so false headers of every
+  // kind), then 300 bytes without a start byte (longer than any frame a false header can
+  // claim), then the three frames: THEN those three are delivered, in order.
+  Bytes stream;
+  std::uint32_t state = 777;
+  for (int i = 0; i < 20000; ++i) {
+    state = state * 1103515245u + 12345u;
+    stream.push_back(static_cast<std::uint8_t>(state >> 16));
+  }
+  stream.insert(stream.end(), 300, 0x55);
+  const Bytes three = threeFrames();
+  stream.insert(stream.end(), three.begin(), three.end());
+  Parser parser;
+  const auto frames = parseAll(parser, stream, 17);
+  ASSERT_GE(frames.size(), 3u);
+  EXPECT_EQ(ids({frames.end() - 3, frames.end()}), kThreeIds);
+  EXPECT_EQ(frames.back().seq, 2);
+  EXPECT_EQ(parser.pending(), 0u);
+  // Nearly every byte is skipped one by one: a false header of an unknown id is skipped
+  // whole only when a start byte happens to follow it.
+  const ParserCounters& c = parser.counters();
+  EXPECT_GT(c.garbage_bytes, 19000u);
+  EXPECT_GT(c.bad_incompat_flags, 0u);
+  std::printf("garbage %llu, unknown %llu, bad incompat %llu, bad crc %llu, oversize %llu\n",
+              static_cast<unsigned long long>(c.garbage_bytes),
+              static_cast<unsigned long long>(c.unknown_msgid),
+              static_cast<unsigned long long>(c.bad_incompat_flags),
+              static_cast<unsigned long long>(c.bad_crc),
+              static_cast<unsigned long long>(c.oversize));
+}
+
 TEST(MavlinkParser, FalseStartByteIsResynchronised) {
   // GIVEN a stray 0xFD whose would-be header names a known id (HEARTBEAT, len 2) right
   // before a real frame: the checksum fails and the real frame is still found.
@@ -146,6 +179,33 @@ TEST(MavlinkParser, UnknownMessageIdIsSkippedWhole) {
   EXPECT_EQ(parser.counters().unknown_msgid, 1u);
   EXPECT_EQ(parser.counters().garbage_bytes, 0u);
   EXPECT_EQ(parser.counters().bad_crc, 0u);
+}
+
+TEST(MavlinkParser, UnknownIdFollowedByGarbageIsTakenForGarbage) {
+  // GIVEN the same unknown frame, followed by a byte that starts no frame
+  MessageInfo unknown{0x010203, "UNKNOWN", 0, 4, 4};
+  Bytes stream;
+  appendFrame(stream, {}, unknown, Bytes{0x11, 0x22, 0x33, 0x44});
+  const std::size_t unknown_bytes = stream.size();
+  stream.push_back(0x00);
+  const Bytes frames = threeFrames();
+  stream.insert(stream.end(), frames.begin(), frames.end());
+  Parser parser;
+  EXPECT_EQ(ids(parseAll(parser, stream, 1)), kThreeIds);
+  EXPECT_EQ(parser.counters().unknown_msgid, 0u);
+  EXPECT_EQ(parser.counters().garbage_bytes, unknown_bytes + 1);
+}
+
+TEST(MavlinkParser, UnknownIdEndingTheStreamIsSkippedWhole) {
+  Bytes stream = threeFrames();
+  appendFrame(stream, {}, MessageInfo{0x010203, "UNKNOWN", 0, 4, 4}, Bytes{1, 2, 3, 4});
+  Parser parser;
+  EXPECT_EQ(ids(parseAll(parser, stream, 1)), kThreeIds);
+  EXPECT_GT(parser.pending(), 0u);  // not known yet: a start byte may follow
+  parser.finish();
+  EXPECT_EQ(parser.counters().unknown_msgid, 1u);
+  EXPECT_EQ(parser.counters().truncated_at_end + parser.counters().garbage_bytes, 0u);
+  EXPECT_EQ(parser.pending(), 0u);
 }
 
 TEST(MavlinkParser, OversizeLengthIsDroppedAndCounted) {
