@@ -17,6 +17,7 @@
 #include "engine/core/tick_period.h"
 #include "engine/sim/recorders.h"
 #include "faults/fault_set.h"
+#include "autopilot/ardupilot/ardupilot_controller.h"
 #include "hil/external_controller.h"
 #include "render/render_plugin.h"
 #include "vehicles/airframe_builder.h"
@@ -133,6 +134,14 @@ struct Run {
   }
 
   std::unique_ptr<Controller> makeController(const ScenarioConfig& sc) {
+    if (sc.controller == ControllerType::kArduPilot) {
+      // SITL's --home heading: the initial yaw, clockwise from north.
+      const double heading_deg = 90.0 - eulerFromQuat(sc.initial.q_WB)[2] * 180.0 / M_PI;
+      auto ap = std::make_unique<ArduPilotController>(sc.ardupilot, sc.vehicle, sc.world.rate_hz, sc.home,
+                                                      std::fmod(heading_deg + 360.0, 360.0));
+      ardupilot = ap.get();
+      return ap;
+    }
     if (sc.controller != ControllerType::kExternal) return makeBuiltInController(sc.controller, sc.vehicle);
     auto link = std::make_unique<ExternalController>(sc.link, sc.vehicle, sc.world.rate_hz);
     if (!faults.flagNames().empty()) link->attachFaults(&faults);  // link faults act on it
@@ -142,6 +151,7 @@ struct Run {
 
   FaultSet faults;
   ExternalController* external = nullptr;  // the HIL link, when the controller is one
+  ArduPilotController* ardupilot = nullptr;  // the ArduPilot JSON link, when it is one
   TickHooks hooks;
   std::unique_ptr<Snapshots> snapshots;
   std::optional<Progress> progress;
@@ -277,6 +287,7 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
   summary["world"] = worldJson(sc.world);
   run.hooks.addSummary(&summary);
   if (run.external) summary["link"] = run.external->counters().toJson();
+  if (run.ardupilot) summary["link"] = run.ardupilot->counters().toJson();
   return summary;
 }
 

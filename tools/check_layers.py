@@ -33,16 +33,17 @@ RULES = {
     "vehicles": ENGINE_ALL,
     "faults": ENGINE_ALL,
     "hil": ENGINE_ALL | {"faults"},
+    "autopilot": ENGINE_ALL | {"hil", "faults"},
     "realtime": ENGINE_ALL,
     "render": ENGINE_ALL,
     "monitor": ENGINE_ALL,
     # The scenario reader builds every component's config; the runner and CLI see all.
-    "app/scenario": ENGINE_ALL | {"vehicles", "faults", "hil", "realtime", "render"},
-    "app": ENGINE_ALL | {"vehicles", "faults", "hil", "realtime", "render", "monitor",
+    "app/scenario": ENGINE_ALL | {"vehicles", "faults", "hil", "autopilot", "realtime", "render"},
+    "app": ENGINE_ALL | {"vehicles", "faults", "hil", "autopilot", "realtime", "render", "monitor",
                          "app/scenario"},
     # The reference firmware reads scenario files but never links the runner.
     "fc": ENGINE_ALL | {"hil", "app/scenario"},
-    "bench": ENGINE_ALL | {"vehicles", "faults", "hil", "realtime", "render", "monitor",
+    "bench": ENGINE_ALL | {"vehicles", "faults", "hil", "autopilot", "realtime", "render", "monitor",
                            "app/scenario", "app"},
     # In-process controller examples build a Simulation as the runner does.
     "examples": ENGINE_ALL | {"vehicles", "app/scenario"},

@@ -39,6 +39,7 @@ std::unique_ptr<Controller> makeBuiltInController(ControllerType type, const Veh
     }
     case ControllerType::kOpenLoop:
     case ControllerType::kExternal:
+    case ControllerType::kArduPilot:
       return nullptr;
   }
   return nullptr;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -250,7 +251,8 @@ ControllerType controllerType(const ConfigNode& type) {
   if (t == "cascaded") return ControllerType::kCascaded;
   if (t == "pd") return ControllerType::kPd;
   if (t == "external") return ControllerType::kExternal;
-  type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop, external)");
+  if (t == "ardupilot") return ControllerType::kArduPilot;
+  type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop, external, ardupilot)");
 }
 
 // controller: {type: external, link: {...}}: the HIL link, which must carry every IMU
@@ -276,11 +278,27 @@ void readExternal(const ConfigNode& c, ScenarioConfig* s) {
   }
 }
 
+// controller: {type: ardupilot, ...}: ArduPilot SITL's JSON backend, one exchange per servo
+// frame. SITL's default frame rate (1200 Hz) needs physics.rate_hz 1200 (or a multiple).
+void readArduPilot(const ConfigNode& c, ScenarioConfig* s) {
+  s->ardupilot = parseArduPilotConfig(c, s->vehicle.rotors.size());
+  const ConfigNode rate = c.has("rate_hz") ? c.get("rate_hz") : c;
+  if (dividesPhysics(s->ardupilot.rate_hz, s->world.rate_hz)) return;
+  rate.fail("ArduPilot's servo frame rate " + formatNumber(s->ardupilot.rate_hz) +
+            " Hz (controller.rate_hz = SITL's SIM_RATE_HZ) must divide the physics rate " +
+            formatNumber(s->world.rate_hz) + " Hz: set physics: {rate_hz: " + formatNumber(s->ardupilot.rate_hz) + "}");
+}
+
 void readController(const ConfigNode& root, ScenarioConfig* s, Sources* src) {
   s->controller = ControllerType::kCascaded;  // the default (DESIGN.md §4)
   if (root.has("controller")) {
     const ConfigNode c = root.get("controller");
-    c.expectMap({"type", "estimator", "link"});
+    if (c.isMap() && c.has("type")) s->controller = controllerType(c.get("type"));
+    if (s->controller == ControllerType::kArduPilot) {
+      readArduPilot(c, s);
+    } else {
+      c.expectMap({"type", "estimator", "link"});
+    }
     s->controller_line = c.has("type") ? c.get("type").line() : c.line();
     s->controller = controllerType(c.get("type"));
     if (c.has("link") && s->controller != ControllerType::kExternal)
@@ -682,11 +700,32 @@ std::string withoutVehiclePrefix(const std::string& what, const std::string& nam
   return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
 }
 
+// ArduPilot flies by its own modes, set over MAVLink (not spoken yet): the timeline's only
+// command is `arm` at 0, which hands the motors to ArduPilot (whose own arming is its own).
+void validateArduPilotTimeline(const ScenarioConfig& s) {
+  bool armed_at_0 = false;
+  for (const TimelineEntry& e : s.timeline) {
+    if (e.kind != TimelineEntry::Kind::kCommand) continue;
+    const size_t colon = e.where.rfind(':');
+    const int line = colon == std::string::npos ? 0 : std::atoi(e.where.c_str() + colon + 1);
+    if (e.command.kind != Command::Kind::kArm || e.tick != 0)
+      throw InputError(s.file, line, e.key,
+                       "controller type ardupilot takes only {at_s: 0, arm: true} (ArduPilot's own modes and "
+                       "arming are MAVLink commands, not timeline entries)");
+    armed_at_0 = true;
+  }
+  if (!armed_at_0)
+    throw InputError(s.file, s.controller_line, "timeline",
+                     "controller type ardupilot needs {at_s: 0, arm: true}: it hands the motors to ArduPilot, whose "
+                     "servo frames then drive every physics frame");
+}
+
 // The controller against the airframe: the built-in controllers need a mixer that controls
 // thrust, roll, pitch and yaw, at a rate that divides the physics rate; the HIL protocols
 // carry at most QSHL_MAX_MOTORS motors. Open loop flies any airframe.
 void validateController(const ScenarioConfig& s, const Sources& src) {
   const std::string name = s.vehicle.name;
+  if (s.controller == ControllerType::kArduPilot) validateArduPilotTimeline(s);
   if (s.controller == ControllerType::kExternal && s.vehicle.rotors.size() > QSHL_MAX_MOTORS)
     src.vehicle.fail(name + " has " + std::to_string(s.vehicle.rotors.size()) + " rotors; the HIL protocols of "
                      "controller type external carry at most " + std::to_string(QSHL_MAX_MOTORS));

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "autopilot/ardupilot/ardupilot_config.h"
 #include "engine/config/config_node.h"
 #include "engine/core/body_state.h"
 #include "engine/core/geodetic.h"
@@ -23,7 +24,7 @@
 
 namespace quadsim {
 
-enum class ControllerType { kOpenLoop, kCascaded, kPd, kExternal };
+enum class ControllerType { kOpenLoop, kCascaded, kPd, kExternal, kArduPilot };
 enum class EstimatorType { kNone, kComplementary, kTruth };
 
 
@@ -58,6 +59,7 @@ struct ScenarioConfig {
   OutputsConfig outputs;  // `outputs:` streams (FlightGear)
   PilotConfig pilot;      // `pilot:` joystick axis mapping, for `quadsim run --joystick`
   LinkConfig link;  // controller type external: the HIL link (hil/link_config.h)
+  ArduPilotConfig ardupilot;  // controller type ardupilot: the JSON backend (autopilot/ardupilot/)
   // Lines of the scenario file for the checks a run makes of its command line (app/main.cc:
   // --joystick needs a flight controller; the model a snapshot draws); 0 when unknown.
   int vehicle_line = 0;     // the `vehicle:` key

@@ -1,0 +1,65 @@
+#include "autopilot/ardupilot/ardupilot_config.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace quadsim {
+namespace {
+
+std::vector<int> parseChannels(const ConfigNode& n, size_t n_rotors) {
+  if (!n.isSequence()) n.fail("expected a list of servo channels, one per rotor");
+  if (n.size() != n_rotors)
+    n.fail("expected " + std::to_string(n_rotors) + " servo channels (one per rotor of the vehicle), got " +
+           std::to_string(n.size()));
+  std::vector<int> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const int ch = static_cast<int>(n[i].inRange(1, kArduPilotServoChannels));
+    if (static_cast<double>(ch) != n[i].asDouble()) n[i].fail("expected a whole channel number 1..32");
+    if (std::find(out.begin(), out.end(), ch) != out.end())
+      n[i].fail("servo channel " + std::to_string(ch) + " drives two rotors");
+    out.push_back(ch);
+  }
+  return out;
+}
+
+}  // namespace
+
+ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
+  ArduPilotConfig a;
+  c.expectMap({"type", "estimator", "instance", "rate_hz", "channels", "timeout_s", "startup_timeout_s",
+               "failsafe", "firmware"});
+  if (c.has("instance")) {
+    const ConfigNode n = c.get("instance");
+    a.instance = static_cast<int>(n.inRange(0, kArduPilotMaxInstance));
+    if (static_cast<double>(a.instance) != n.asDouble()) n.fail("expected a whole number 0..99");
+  }
+  if (c.has("rate_hz")) a.rate_hz = c.get("rate_hz").inRange(50, 10000);
+  if (c.has("channels")) {
+    a.channels = parseChannels(c.get("channels"), n_rotors);
+  } else if (n_rotors != a.channels.size()) {
+    c.fail("the default channels [1, 2, 3, 4] are for a quad; this vehicle has " + std::to_string(n_rotors) +
+           " rotors: give channels, one servo channel per rotor");
+  }
+  if (c.has("timeout_s")) a.timeout_s = c.get("timeout_s").inRange(1e-3, 60);
+  if (c.has("startup_timeout_s")) a.startup_timeout_s = c.get("startup_timeout_s").inRange(1e-3, 3600);
+  if (c.has("failsafe")) {
+    const std::string f = c.get("failsafe").asString();
+    if (f == "hold") a.failsafe = LinkFailsafe::kHold;
+    else if (f == "cut") a.failsafe = LinkFailsafe::kCut;
+    else c.get("failsafe").fail("expected hold or cut, got \"" + f + "\"");
+  }
+  if (c.has("firmware")) {
+    a.firmware = c.get("firmware").asString();
+    if (::access(a.firmware.c_str(), X_OK) != 0)
+      c.get("firmware").fail("\"" + a.firmware + "\" is not an executable file (the arducopter SITL binary)");
+  } else if (const char* dir = std::getenv("QUADSIM_ARDUPILOT_DIR"); dir != nullptr && *dir != '\0') {
+    a.firmware = std::string(dir) + "/arducopter";
+    if (::access(a.firmware.c_str(), X_OK) != 0)
+      c.fail("QUADSIM_ARDUPILOT_DIR is set but \"" + a.firmware + "\" is not an executable file");
+  }
+  return a;
+}
+
+}  // namespace quadsim

@@ -1,0 +1,241 @@
+#include "autopilot/ardupilot/ardupilot_controller.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+#include "engine/core/errors.h"
+#include "engine/core/format.h"
+
+namespace quadsim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Datagrams refused in a row before the link says so (once).
+constexpr uint64_t kRefusedToWarn = 5;
+
+}  // namespace
+
+nlohmann::json ArduPilotCounters::toJson() const {
+  nlohmann::json j = link.toJson();
+  j["protocol"] = "ardupilot_json";
+  j["servo_packets"] = servo_packets;
+  j["resends"] = resends;
+  j["answers_sent"] = answers_sent;
+  j["frame_rate_hz"] = frame_rate_hz;
+  j["first_frame_count"] = first_frame_count;
+  j["last_frame_count"] = last_frame_count;
+  j["pwm_min_us"] = pwm_min_us;
+  j["pwm_max_us"] = pwm_max_us;
+  j["mavlink_bytes"] = mavlink_bytes;
+  return j;
+}
+
+ArduPilotController::ArduPilotController(const ArduPilotConfig& config, const VehicleConfig& vehicle,
+                                         double physics_rate_hz, const GeodeticPoint& home, double home_heading_deg)
+    : config_(config), dt_s_(1.0 / physics_rate_hz), command_(vehicle.rotors.size(), 0.0) {
+  QUADSIM_DEMAND(config_.channels.size() == vehicle.rotors.size());
+  socket_ = std::make_unique<UdpSocket>(HostPort{"127.0.0.1", config_.physicsPort()});
+  if (!config_.firmware.empty()) {
+    FirmwareLaunch l;
+    l.binary = config_.firmware;
+    l.instance = config_.instance;
+    l.home = home;
+    l.home_heading_deg = home_heading_deg;
+    l.connect_timeout_s = config_.startup_timeout_s;
+    firmware_ = std::make_unique<FirmwareProcess>(l);
+  }
+}
+
+ArduPilotController::~ArduPilotController() = default;
+
+void ArduPilotController::observeSamples(int64_t /*tick*/, const SensorSamples& s) {
+  if (!s.imu.fresh) return;  // between IMU samples SITL gets the last one again
+  gyro_B_radps_ = s.imu.gyro_B_radps;
+  accel_B_mps2_ = s.imu.accel_B_mps2;
+}
+
+void ArduPilotController::observeTruth(int64_t tick, const BodyState& truth, std::span<const double>) {
+  tick_ = tick;
+  truth_ = truth;
+}
+
+// The state of this tick in ArduPilot's frames: IMU from the sensor model (its noise and
+// faults), position, velocity and attitude from the truth (SITL makes GPS, baro, compass).
+void ArduPilotController::sendAnswer() {
+  JsonState s;
+  s.timestamp_s = static_cast<double>(tick_) * dt_s_;
+  s.gyro_FRD_radps = frdFromFlu(gyro_B_radps_);
+  s.accel_FRD_mps2 = frdFromFlu(accel_B_mps2_);
+  s.p_NED_m = nedFromEnu(truth_.p_WB);
+  s.v_NED_mps = nedFromEnu(truth_.v_WB_W);
+  s.q_NED_FRD = qNedFrdFromEnuFlu(truth_.q_WB);
+  answer_ = formatJsonState(s);
+  socket_->send(reinterpret_cast<const uint8_t*>(answer_.data()), answer_.size());
+  ++counters_.answers_sent;
+  ++counters_.link.states_sent;
+}
+
+bool ArduPilotController::refuse(uint64_t* counter, size_t bytes, const char* reason) {
+  ++*counter;
+  ++refused_in_a_row_;
+  if (!warned_refused_ && refused_in_a_row_ >= kRefusedToWarn) {
+    warned_refused_ = true;
+    const std::string text = "ardupilot: " + std::to_string(refused_in_a_row_) + " datagrams in a row on udp 127.0.0.1:" +
+                             std::to_string(config_.physicsPort()) + " are no servo packet (last: " +
+                             std::to_string(bytes) + " bytes, " + reason + "; expected 40 or 72 bytes, magic " +
+                             std::to_string(kServoMagic16) + " or " + std::to_string(kServoMagic32) + ")";
+    std::fprintf(stderr, "quadsim: warning: %s\n", text.c_str());
+    events_.push_back({"warning", text});
+  }
+  return false;
+}
+
+bool ArduPilotController::accept(const std::vector<uint8_t>& bytes) {
+  ServoPacket p;
+  switch (parseServoPacket(bytes, &p)) {
+    case ServoParse::kOk: break;
+    case ServoParse::kWrongSize: return refuse(&counters_.link.wrong_size, bytes.size(), "wrong_size");
+    case ServoParse::kBadMagic: return refuse(&counters_.link.bad_magic, bytes.size(), "bad_magic");
+  }
+  refused_in_a_row_ = 0;
+  if (p.frame_rate_hz != static_cast<uint16_t>(config_.rate_hz))
+    throw RuntimeFailure("ardupilot: SITL steps at " + std::to_string(p.frame_rate_hz) +
+                         " Hz (the frame_rate of its servo packets, parameter SIM_RATE_HZ) but controller.rate_hz is " +
+                         formatNumber(config_.rate_hz) + " Hz: make them equal (and a divisor of physics.rate_hz)");
+  socket_->answerLastSender();
+  ++counters_.servo_packets;
+  if (any_frame_ && p.frame_count == counters_.last_frame_count) {
+    // SITL sent the frame again: it did not get the answer. Give it the same answer.
+    ++counters_.resends;
+    socket_->send(reinterpret_cast<const uint8_t*>(answer_.data()), answer_.size());
+    ++counters_.answers_sent;
+    return false;
+  }
+  if (!any_frame_) counters_.first_frame_count = p.frame_count;
+  counters_.last_frame_count = p.frame_count;
+  counters_.frame_rate_hz = p.frame_rate_hz;
+  for (size_t i = 0; i < command_.size(); ++i) {
+    const uint16_t pwm = p.pwm_us[static_cast<size_t>(config_.channels[i] - 1) % p.pwm_us.size()];
+    command_[i] = throttleFromPwm(pwm);
+    counters_.pwm_min_us = counters_.pwm_min_us < 0 ? pwm : std::min<int>(counters_.pwm_min_us, pwm);
+    counters_.pwm_max_us = std::max<int>(counters_.pwm_max_us, pwm);
+  }
+  any_frame_ = true;
+  ++counters_.link.commands_accepted;
+  return true;
+}
+
+bool ArduPilotController::awaitFrame(double limit_s) {
+  const auto t0 = Clock::now();
+  std::vector<uint8_t> msg;
+  while (true) {
+    const double left = limit_s - secondsSince(t0);
+    if (left <= 0) return false;
+    const Received r = socket_->receive(&msg, left);
+    if (r == Received::kNothing) continue;
+    if (r == Received::kOversized) {
+      refuse(&counters_.link.oversized, msg.size(), "oversized");
+      continue;
+    }
+    if (accept(msg)) return true;
+  }
+}
+
+void ArduPilotController::applyFailsafe(const std::string& why) {
+  ++counters_.link.failsafe_applied;
+  if (config_.failsafe == LinkFailsafe::kCut) std::fill(command_.begin(), command_.end(), 0.0);
+  if (!on_failsafe_)
+    events_.push_back({"link_failsafe", why + ": failsafe " + (config_.failsafe == LinkFailsafe::kCut ? "cut" : "hold")});
+  on_failsafe_ = true;
+}
+
+void ArduPilotController::noFrame(bool first) {
+  if (first) {
+    std::ostringstream t;
+    t << "ardupilot: no servo packet on udp 127.0.0.1:" << config_.physicsPort() << " within "
+      << formatNumber(config_.startup_timeout_s) << " s (startup_timeout_s)";
+    if (counters_.link.dropped() > 0) t << "; " << counters_.link.dropped() << " datagrams refused";
+    t << ": is arducopter running with --model JSON:127.0.0.1 -I" << config_.instance
+      << ", and has a MAVLink client connected to TCP " << config_.mavlinkPort() << "?";
+    if (firmware_) t << " (quadsim started " << config_.firmware << " in " << firmware_->workDir() << ")";
+    throw RuntimeFailure(t.str());
+  }
+  ++counters_.link.timeouts;
+  applyFailsafe("no servo packet for frame " + std::to_string(counters_.link.exchanges) + " within " +
+                formatNumber(config_.timeout_s) + " s");
+  if (secondsSince(last_frame_wall_) < config_.startup_timeout_s) return;
+  lost_ = true;
+  ++counters_.link.peer_lost;
+  lost_at_exchange_ = counters_.link.exchanges;
+  events_.push_back({"peer_lost", "ArduPilot sent no servo packet for " + formatNumber(config_.startup_timeout_s) +
+                                      " s (startup_timeout_s); the frames go on without waiting, on the failsafe"});
+}
+
+// Given up for lost: only what already arrived is read; a frame brings the peer back.
+void ArduPilotController::pollWhileLost() {
+  ++counters_.link.lost_exchanges;
+  std::vector<uint8_t> msg;
+  bool fresh = false;
+  for (int i = 0; i < 1024 && !fresh; ++i) {
+    const Received r = socket_->receive(&msg, 0);
+    if (r == Received::kNothing) break;
+    if (r == Received::kMessage) fresh = accept(msg);
+  }
+  if (!fresh) {
+    ++counters_.link.timeouts;
+    applyFailsafe("ArduPilot is given up for lost");
+    return;
+  }
+  lost_ = false;
+  last_frame_wall_ = Clock::now();
+  owed_ = true;
+  events_.push_back({"peer_recovered", "ArduPilot sends again, after " +
+                                           std::to_string(counters_.link.exchanges - lost_at_exchange_) +
+                                           " frames given up for lost"});
+}
+
+void ArduPilotController::update(const Setpoint& /*setpoint*/, const Estimate& /*estimate*/,
+                                 std::vector<double>* sigma) {
+  if (firmware_) {
+    firmware_->drain();
+    counters_.mavlink_bytes = firmware_->mavlinkBytes();
+  }
+  ++counters_.link.exchanges;
+  const uint64_t failsafe_before = counters_.link.failsafe_applied;
+  // The frame received last time has run for one frame: its answer is this tick's state.
+  if (owed_) sendAnswer();
+  owed_ = false;
+  if (lost_) {
+    pollWhileLost();
+  } else {
+    const bool first = !any_frame_;
+    if (awaitFrame(first ? config_.startup_timeout_s : config_.timeout_s)) {
+      owed_ = true;
+      last_frame_wall_ = Clock::now();
+    } else {
+      noFrame(first);
+    }
+  }
+  if (counters_.link.failsafe_applied == failsafe_before) on_failsafe_ = false;
+  sigma->assign(command_.begin(), command_.end());
+}
+
+void ArduPilotController::finish() {
+  if (firmware_) firmware_->stop();
+}
+
+std::vector<ControllerEvent> ArduPilotController::takeEvents() {
+  std::vector<ControllerEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+std::optional<LinkTotals> ArduPilotController::linkTotals() const {
+  return LinkTotals{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
+}
+
+}  // namespace quadsim

@@ -1,0 +1,51 @@
+// The arducopter SITL process quadsim starts itself (controller.firmware), and the MAVLink
+// TCP connection that makes it boot: SITL waits for a client on 5760 + 10 instance before
+// it sends a servo packet. quadsim does not speak MAVLink here; it holds the socket open
+// and drains what SITL writes to it.
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+
+#include "engine/core/geodetic.h"
+
+namespace quadsim {
+
+struct FirmwareLaunch {
+  std::string binary;  // .../arducopter; copter.parm and copter-X.parm beside it
+  int instance = 0;
+  GeodeticPoint home;      // --home lat,lon,alt,heading
+  double home_heading_deg = 0;  // clockwise from north
+  double connect_timeout_s = 30;  // wall clock, for SITL's MAVLink port to accept
+};
+
+class FirmwareProcess {
+ public:
+  /// Starts the binary in a fresh temporary working directory (SITL writes eeprom.bin,
+  /// logs/ and terrain/ there; its output goes to arducopter.log) and connects to its
+  /// MAVLink port. Throws RuntimeFailure naming what failed.
+  explicit FirmwareProcess(const FirmwareLaunch& launch);
+  /// Kills the process and removes the working directory.
+  ~FirmwareProcess();
+  FirmwareProcess(const FirmwareProcess&) = delete;
+  FirmwareProcess& operator=(const FirmwareProcess&) = delete;
+
+  /// Reads and discards whatever SITL sent on the MAVLink socket (never blocks).
+  void drain();
+  /// Stops the process (SIGTERM, then SIGKILL); idempotent.
+  void stop();
+  uint64_t mavlinkBytes() const { return mavlink_bytes_; }
+  const std::string& workDir() const { return work_dir_; }
+
+ private:
+  void spawn(const FirmwareLaunch& launch);
+  void connectMavlink(const FirmwareLaunch& launch);
+
+  std::string work_dir_;
+  pid_t pid_ = -1;
+  int tcp_fd_ = -1;
+  uint64_t mavlink_bytes_ = 0;
+};
+
+}  // namespace quadsim
