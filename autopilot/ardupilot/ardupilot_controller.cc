@@ -30,7 +30,10 @@ nlohmann::json ArduPilotCounters::toJson() const {
   j["last_frame_count"] = last_frame_count;
   j["pwm_min_us"] = pwm_min_us;
   j["pwm_max_us"] = pwm_max_us;
+  j["frames_unset"] = frames_unset;
+  j["frames_above_idle"] = frames_above_idle;
   j["mavlink_bytes"] = mavlink_bytes;
+  j["sitl_read_json"] = sitl_read_json;
   return j;
 }
 
@@ -118,12 +121,19 @@ bool ArduPilotController::accept(const std::vector<uint8_t>& bytes) {
   if (!any_frame_) counters_.first_frame_count = p.frame_count;
   counters_.last_frame_count = p.frame_count;
   counters_.frame_rate_hz = p.frame_rate_hz;
+  bool unset = false, above_idle = false;
   for (size_t i = 0; i < command_.size(); ++i) {
-    const uint16_t pwm = p.pwm_us[static_cast<size_t>(config_.channels[i] - 1) % p.pwm_us.size()];
+    // A channel beyond a 16-channel packet reads 0 µs: that rotor stays off.
+    const auto ch = static_cast<size_t>(config_.channels[i] - 1);
+    const uint16_t pwm = ch < p.pwm_us.size() ? p.pwm_us[ch] : 0;
     command_[i] = throttleFromPwm(pwm);
     counters_.pwm_min_us = counters_.pwm_min_us < 0 ? pwm : std::min<int>(counters_.pwm_min_us, pwm);
     counters_.pwm_max_us = std::max<int>(counters_.pwm_max_us, pwm);
+    unset |= pwm == 0;
+    above_idle |= pwm > 1000;
   }
+  counters_.frames_unset += unset ? 1 : 0;
+  counters_.frames_above_idle += above_idle ? 1 : 0;
   any_frame_ = true;
   ++counters_.link.commands_accepted;
   return true;
@@ -225,7 +235,9 @@ void ArduPilotController::update(const Setpoint& /*setpoint*/, const Estimate& /
 }
 
 void ArduPilotController::finish() {
-  if (firmware_) firmware_->stop();
+  if (!firmware_) return;
+  firmware_->stop();
+  counters_.sitl_read_json = firmware_->logContains("JSON received:");
 }
 
 std::vector<ControllerEvent> ArduPilotController::takeEvents() {

@@ -44,7 +44,10 @@ struct ArduPilotCounters {
   uint32_t last_frame_count = 0;
   int pwm_min_us = -1;           // over the mapped channels of every accepted packet
   int pwm_max_us = -1;
+  uint64_t frames_unset = 0;     // frames with a mapped channel at 0 µs (SITL's outputs not up yet)
+  uint64_t frames_above_idle = 0;  // frames with a mapped channel above 1000 µs (motors turning)
   uint64_t mavlink_bytes = 0;    // drained from SITL's MAVLink port (when quadsim started it)
+  bool sitl_read_json = false;   // SITL printed "JSON received:" (when quadsim started it)
   nlohmann::json toJson() const;
 };
 

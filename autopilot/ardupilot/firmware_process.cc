@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -65,8 +66,19 @@ FirmwareProcess::FirmwareProcess(const FirmwareLaunch& launch) {
 
 FirmwareProcess::~FirmwareProcess() {
   stop();
+  if (const char* keep = std::getenv("QUADSIM_ARDUPILOT_KEEP"); keep != nullptr && *keep == '1') {
+    std::fprintf(stderr, "quadsim: ardupilot: SITL's working directory (arducopter.log) kept in %s\n", work_dir_.c_str());
+    return;
+  }
   std::error_code ec;
   std::filesystem::remove_all(work_dir_, ec);
+}
+
+bool FirmwareProcess::logContains(const std::string& text) const {
+  std::ifstream in(work_dir_ + "/arducopter.log");
+  for (std::string line; std::getline(in, line);)
+    if (line.find(text) != std::string::npos) return true;
+  return false;
 }
 
 // fork + execv, the child in the working directory with its output in arducopter.log.

@@ -26,7 +26,8 @@ class FirmwareProcess {
   /// logs/ and terrain/ there; its output goes to arducopter.log) and connects to its
   /// MAVLink port. Throws RuntimeFailure naming what failed.
   explicit FirmwareProcess(const FirmwareLaunch& launch);
-  /// Kills the process and removes the working directory.
+  /// Kills the process and removes the working directory (kept, and its path printed,
+  /// when the environment has QUADSIM_ARDUPILOT_KEEP=1).
   ~FirmwareProcess();
   FirmwareProcess(const FirmwareProcess&) = delete;
   FirmwareProcess& operator=(const FirmwareProcess&) = delete;
@@ -35,6 +36,8 @@ class FirmwareProcess {
   void drain();
   /// Stops the process (SIGTERM, then SIGKILL); idempotent.
   void stop();
+  /// Whether a line of SITL's output (arducopter.log) contains `text`.
+  bool logContains(const std::string& text) const;
   uint64_t mavlinkBytes() const { return mavlink_bytes_; }
   const std::string& workDir() const { return work_dir_; }
 

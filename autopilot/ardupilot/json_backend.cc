@@ -70,7 +70,7 @@ Eigen::Quaterniond qNedFrdFromEnuFlu(const Eigen::Quaterniond& q_WB) {
 
 std::string formatJsonState(const JsonState& s) {
   char head[64];
-  std::snprintf(head, sizeof(head), "\n{\"timestamp\":%.9f,", s.timestamp_s);
+  std::snprintf(head, sizeof(head), "\n{\"timestamp\":%.12f,", s.timestamp_s);
   const Eigen::Quaterniond& q = s.q_NED_FRD;
   char quat[128];
   std::snprintf(quat, sizeof(quat), "[%.9g,%.9g,%.9g,%.9g]", q.w(), q.x(), q.y(), q.z());

@@ -1,0 +1,264 @@
+// The ardupilot controller against a fake SITL in the test: a UDP client that sends servo
+// packets to 127.0.0.1:9002 + 10 instance and reads the JSON answers, as arducopter does.
+// Each test has its own instance (ctest runs them in parallel). Nothing here bounds wall time:
+// counts are what was waited for.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "autopilot/ardupilot/ardupilot_controller.h"
+#include "engine/core/errors.h"
+#include "engine/core/euler.h"
+#include "tests/test_support.h"
+#include "tests/test_vehicles.h"
+
+namespace quadsim {
+namespace {
+
+constexpr double kPhysicsHz = 1200;
+
+// SITL's side: an unbound UDP socket that sends to the physics port, answers read back.
+class FakeSitl {
+ public:
+  explicit FakeSitl(int instance) {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    to_.sin_family = AF_INET;
+    to_.sin_port = htons(static_cast<uint16_t>(9002 + 10 * instance));
+    to_.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    timeval tv{5, 0};  // a lost answer fails the test instead of hanging it
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
+  }
+  ~FakeSitl() { ::close(fd_); }
+  void sendBytes(const std::vector<uint8_t>& b) {
+    ::sendto(fd_, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&to_), sizeof(to_));
+  }
+  void sendFrame(uint32_t frame, std::vector<uint16_t> pwm = std::vector<uint16_t>(16, 1000), uint16_t rate = 1200) {
+    ServoPacket p;
+    p.frame_rate_hz = rate;
+    p.frame_count = frame;
+    p.pwm_us = std::move(pwm);
+    sendBytes(packServoPacket(p));
+  }
+  std::string receive() {
+    char buf[65536];
+    const ssize_t n = ::recv(fd_, buf, sizeof(buf), 0);
+    return n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string();
+  }
+
+ private:
+  int fd_;
+  sockaddr_in to_{};
+};
+
+ArduPilotConfig config(int instance) {
+  ArduPilotConfig c;
+  c.instance = instance;
+  c.timeout_s = 0.05;
+  c.startup_timeout_s = 2;
+  c.firmware.clear();
+  return c;
+}
+
+// The vehicle level at rest, nose north (ENU yaw 90 deg), 1 m east and 2 m north of home.
+struct Rig {
+  explicit Rig(const ArduPilotConfig& c)
+      : controller(c, test::shippedVehicle("iris"), kPhysicsHz, GeodeticPoint{}, 0), sigma(4, 0.0) {
+    truth.p_WB = {1, 2, 0.1};
+    truth.q_WB = quatFromEuler(0, 0, M_PI / 2);
+    samples.imu.fresh = true;
+    samples.imu.accel_B_mps2 = {0, 0, 9.80665};
+    samples.imu.gyro_B_radps = {0.01, 0.02, 0.03};
+  }
+  // One frame: the tick the controller is at, then its update.
+  void frame(int64_t tick) {
+    controller.observeSamples(tick, samples);
+    controller.observeTruth(tick, truth, {});
+    controller.update(Setpoint{}, Estimate{}, &sigma);
+  }
+  ArduPilotController controller;
+  BodyState truth;
+  SensorSamples samples;
+  std::vector<double> sigma;
+};
+
+nlohmann::json parseAnswer(const std::string& line) {
+  EXPECT_EQ(line.front(), '\n');
+  EXPECT_EQ(line.back(), '\n');
+  return nlohmann::json::parse(line);
+}
+
+// GIVEN a SITL that sends M frames, each after the answer to the one before WHEN the
+// controller runs M + 1 frames THEN every frame was one exchange, each answer carries the
+// state one frame later, in NED/FRD.
+TEST(ArduPilotController, LockstepAnswersEachFrameWithTheStateOneFrameLater) {
+  constexpr int kFrames = 50;
+  Rig rig(config(61));
+  std::vector<std::string> answers;
+  std::thread sitl([&] {
+    FakeSitl f(61);
+    for (uint32_t n = 0; n < kFrames; ++n) {
+      f.sendFrame(n);
+      answers.push_back(f.receive());
+    }
+    f.sendFrame(kFrames);
+  });
+  for (int64_t k = 0; k <= kFrames; ++k) rig.frame(k);
+  sitl.join();
+  const ArduPilotCounters& c = rig.controller.counters();
+  EXPECT_EQ(c.link.exchanges, kFrames + 1u);
+  EXPECT_EQ(c.servo_packets, kFrames + 1u);
+  EXPECT_EQ(c.answers_sent, static_cast<uint64_t>(kFrames));
+  EXPECT_EQ(c.link.timeouts, 0u);
+  EXPECT_EQ(c.last_frame_count, static_cast<uint32_t>(kFrames));
+  ASSERT_EQ(answers.size(), static_cast<size_t>(kFrames));
+  for (size_t n = 0; n < answers.size(); ++n) {
+    const nlohmann::json j = parseAnswer(answers[n]);
+    EXPECT_NEAR(j["timestamp"].get<double>(), static_cast<double>(n + 1) / kPhysicsHz, 1e-12);  // %.12f
+  }
+  const nlohmann::json j = parseAnswer(answers.back());
+  EXPECT_EQ(j["imu"]["accel_body"], nlohmann::json::array({0, 0, -9.80665}));
+  EXPECT_EQ(j["imu"]["gyro"], nlohmann::json::array({0.01, -0.02, -0.03}));
+  EXPECT_EQ(j["position"], nlohmann::json::array({2, 1, -0.1}));
+  for (int i = 0; i < 4; ++i)  // nose north, level: the identity
+    EXPECT_NEAR(j["quaternion"][i].get<double>(), i == 0 ? 1 : 0, 1e-9);
+  EXPECT_EQ(rig.sigma, std::vector<double>(4, 0.0));  // 1000 µs: idle
+}
+
+TEST(ArduPilotController, PwmDrivesTheRotorsThroughTheChannelMap) {
+  ArduPilotConfig c = config(62);
+  c.channels = {4, 3, 2, 1};
+  Rig rig(c);
+  std::thread sitl([] {
+    FakeSitl f(62);
+    std::vector<uint16_t> pwm(16, 0);
+    pwm[0] = 1100, pwm[1] = 1200, pwm[2] = 1300, pwm[3] = 1400, pwm[4] = 2000;
+    f.sendFrame(0, pwm);
+  });
+  rig.frame(0);
+  sitl.join();
+  ASSERT_EQ(rig.sigma.size(), 4u);
+  EXPECT_NEAR(rig.sigma[0], 0.4, 1e-12);
+  EXPECT_NEAR(rig.sigma[1], 0.3, 1e-12);
+  EXPECT_NEAR(rig.sigma[2], 0.2, 1e-12);
+  EXPECT_NEAR(rig.sigma[3], 0.1, 1e-12);
+  EXPECT_EQ(rig.controller.counters().pwm_max_us, 1400);
+  EXPECT_EQ(rig.controller.counters().frames_above_idle, 1u);
+}
+
+TEST(ArduPilotController, GarbageAndShortPacketsAreCountedAndIgnored) {
+  Rig rig(config(63));
+  std::thread sitl([] {
+    FakeSitl f(63);
+    f.sendBytes({0x1A, 0x48, 3});                 // short, with the 40-byte magic (18458)
+    std::vector<uint8_t> foreign(40, 0x55);        // right size, wrong magic
+    f.sendBytes(foreign);
+    ServoPacket p;
+    p.pwm_us.assign(16, 1500);
+    std::vector<uint8_t> longer = packServoPacket(p);
+    longer.push_back(0);                           // 41 bytes with the 40-byte magic
+    f.sendBytes(longer);
+    f.sendFrame(0, std::vector<uint16_t>(16, 1250));
+  });
+  rig.frame(0);
+  sitl.join();
+  const ArduPilotCounters& c = rig.controller.counters();
+  EXPECT_EQ(c.link.wrong_size, 2u);
+  EXPECT_EQ(c.link.bad_magic, 1u);
+  EXPECT_EQ(c.servo_packets, 1u);
+  EXPECT_NEAR(rig.sigma[0], 0.25, 1e-12);  // the good packet's, not the refused 1500
+}
+
+TEST(ArduPilotController, AResentFrameGetsTheSameAnswerAgain) {
+  Rig rig(config(64));
+  std::string first, second;
+  std::thread sitl([&] {
+    FakeSitl f(64);
+    f.sendFrame(0);
+    first = f.receive();
+    f.sendFrame(0);  // as if the answer had been lost
+    second = f.receive();
+    f.sendFrame(1);
+  });
+  rig.frame(0);
+  rig.frame(1);
+  sitl.join();
+  EXPECT_EQ(first, second);
+  EXPECT_EQ(rig.controller.counters().resends, 1u);
+  EXPECT_EQ(rig.controller.counters().last_frame_count, 1u);
+  EXPECT_EQ(rig.controller.counters().link.timeouts, 0u);
+}
+
+TEST(ArduPilotController, AFrameRateOtherThanRateHzIsAClearFailure) {
+  Rig rig(config(65));
+  std::thread sitl([] { FakeSitl(65).sendFrame(0, std::vector<uint16_t>(16, 1000), 400); });
+  try {
+    rig.frame(0);
+    ADD_FAILURE() << "no RuntimeFailure";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_TRUE(test::contains(e.what(), "SITL steps at 400 Hz")) << e.what();
+    EXPECT_TRUE(test::contains(e.what(), "controller.rate_hz is 1200 Hz")) << e.what();
+  }
+  sitl.join();
+}
+
+TEST(ArduPilotController, APeerThatNeverSendsIsAFailureAfterTheStartupTimeout) {
+  ArduPilotConfig c = config(66);
+  c.startup_timeout_s = 0.1;
+  Rig rig(c);
+  try {
+    rig.frame(0);
+    ADD_FAILURE() << "no RuntimeFailure";
+  } catch (const RuntimeFailure& e) {
+    EXPECT_TRUE(test::contains(e.what(), "no servo packet on udp 127.0.0.1:9662 within 0.1 s")) << e.what();
+    EXPECT_TRUE(test::contains(e.what(), "--model JSON:127.0.0.1 -I66")) << e.what();
+  }
+}
+
+// GIVEN a SITL that sends 3 frames and goes silent WHEN 6 more frames run THEN each is a
+// timeout on the failsafe (hold: the last PWM), said once as link_failsafe.
+TEST(ArduPilotController, APeerThatGoesSilentPutsEveryFrameOnTheFailsafe) {
+  Rig rig(config(67));
+  std::thread sitl([] {
+    FakeSitl f(67);
+    for (uint32_t n = 0; n < 3; ++n) {
+      f.sendFrame(n, std::vector<uint16_t>(16, 1300));
+      if (n < 2) f.receive();
+    }
+  });
+  for (int64_t k = 0; k < 3; ++k) rig.frame(k);
+  sitl.join();
+  for (int64_t k = 3; k < 9; ++k) rig.frame(k);
+  const ArduPilotCounters& c = rig.controller.counters();
+  EXPECT_EQ(c.link.exchanges, 9u);
+  EXPECT_EQ(c.link.timeouts, 6u);
+  EXPECT_EQ(c.link.failsafe_applied, 6u);
+  EXPECT_EQ(rig.controller.linkTotals()->failsafe_exchanges, 6u);
+  EXPECT_NEAR(rig.sigma[0], 0.3, 1e-12);  // held
+  const std::vector<ControllerEvent> events = rig.controller.takeEvents();
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().kind, "link_failsafe");
+  EXPECT_TRUE(test::contains(events.front().detail, "no servo packet for frame 4 within 0.05 s: failsafe hold"))
+      << events.front().detail;
+}
+
+// Through the CLI: nothing on the port -> exit 3 with the reason, every output written.
+TEST(ArduPilotRun, NoSitlEndsTheRunWithExit3) {
+  ::unsetenv("QUADSIM_ARDUPILOT_DIR");  // quadsim must not start a firmware here
+  const std::string out = ::testing::TempDir() + "/ardupilot-no-sitl";
+  const test::Result r = test::quadsim({"run", "tests/autopilot/ardupilot_ground.yaml", "--quiet", "--set",
+                                        "controller.instance=68", "--set", "controller.startup_timeout_s=0.2",
+                                        "--out", out});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_TRUE(test::contains(r.err, "no servo packet on udp 127.0.0.1:9682 within 0.2 s")) << r.err;
+  const nlohmann::json s = nlohmann::json::parse(test::readFile(out + "/summary.json"));
+  EXPECT_EQ(s["link"]["servo_packets"], 0);
+}
+
+}  // namespace
+}  // namespace quadsim
