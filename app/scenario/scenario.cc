@@ -286,7 +286,8 @@ void readArduPilot(const ConfigNode& c, ScenarioConfig* s) {
   if (dividesPhysics(s->ardupilot.rate_hz, s->world.rate_hz)) return;
   rate.fail("ArduPilot's servo frame rate " + formatNumber(s->ardupilot.rate_hz) +
             " Hz (controller.rate_hz = SITL's SIM_RATE_HZ) must divide the physics rate " +
-            formatNumber(s->world.rate_hz) + " Hz: set physics: {rate_hz: " + formatNumber(s->ardupilot.rate_hz) + "}");
+            formatNumber(s->world.rate_hz) + " Hz: set physics: {rate_hz: " + formatNumber(s->ardupilot.rate_hz) +
+            "} and a sensors.imu.rate_hz that divides it (1200 Hz: a sample per frame)");
 }
 
 void readController(const ConfigNode& root, ScenarioConfig* s, Sources* src) {
