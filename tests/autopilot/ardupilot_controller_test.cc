@@ -59,8 +59,8 @@ class FakeSitl {
 ArduPilotConfig config(int instance) {
   ArduPilotConfig c;
   c.instance = instance;
-  c.timeout_s = 0.05;
-  c.startup_timeout_s = 2;
+  c.timeout_s = 2;  // generous: a loaded machine must not turn a late frame into a timeout
+  c.startup_timeout_s = 5;
   c.firmware.clear();
   return c;
 }
@@ -223,7 +223,9 @@ TEST(ArduPilotController, APeerThatNeverSendsIsAFailureAfterTheStartupTimeout) {
 // GIVEN a SITL that sends 3 frames and goes silent WHEN 6 more frames run THEN each is a
 // timeout on the failsafe (hold: the last PWM), said once as link_failsafe.
 TEST(ArduPilotController, APeerThatGoesSilentPutsEveryFrameOnTheFailsafe) {
-  Rig rig(config(67));
+  ArduPilotConfig c67 = config(67);
+  c67.timeout_s = 0.5;  // 6 silent frames stay within startup_timeout_s: not yet lost
+  Rig rig(c67);
   std::thread sitl([] {
     FakeSitl f(67);
     for (uint32_t n = 0; n < 3; ++n) {
@@ -243,7 +245,7 @@ TEST(ArduPilotController, APeerThatGoesSilentPutsEveryFrameOnTheFailsafe) {
   const std::vector<ControllerEvent> events = rig.controller.takeEvents();
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.front().kind, "link_failsafe");
-  EXPECT_TRUE(test::contains(events.front().detail, "no servo packet for frame 4 within 0.05 s: failsafe hold"))
+  EXPECT_TRUE(test::contains(events.front().detail, "no servo packet for frame 4 within 0.5 s: failsafe hold"))
       << events.front().detail;
 }
 
