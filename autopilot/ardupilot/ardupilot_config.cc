@@ -29,7 +29,7 @@ std::vector<int> parseChannels(const ConfigNode& n, size_t n_rotors) {
 ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
   ArduPilotConfig a;
   c.expectMap({"type", "estimator", "instance", "rate_hz", "channels", "timeout_s", "startup_timeout_s",
-               "failsafe", "firmware"});
+               "failsafe", "firmware", "speedup"});
   if (c.has("instance")) {
     const ConfigNode n = c.get("instance");
     a.instance = static_cast<int>(n.inRange(0, kArduPilotMaxInstance));
@@ -50,6 +50,7 @@ ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
     else if (f == "cut") a.failsafe = LinkFailsafe::kCut;
     else c.get("failsafe").fail("expected hold or cut, got \"" + f + "\"");
   }
+  if (c.has("speedup")) a.speedup = c.get("speedup").inRange(0.1, 100);
   if (c.has("firmware")) {
     a.firmware = c.get("firmware").asString();
     if (::access(a.firmware.c_str(), X_OK) != 0)

@@ -31,6 +31,9 @@ struct ArduPilotConfig {
   // The arducopter binary quadsim starts itself ("" = none: someone else runs SITL). The
   // scenario's `firmware:`, else the environment's QUADSIM_ARDUPILOT_DIR/arducopter.
   std::string firmware;
+  // SITL's --speedup when quadsim starts it: how many times real time SITL paces itself at.
+  // Lockstep holds at any value (SITL waits for each answer); quadsim's physics sets the limit.
+  double speedup = 1;
 
   uint16_t physicsPort() const { return static_cast<uint16_t>(9002 + 10 * instance); }
   uint16_t mavlinkPort() const { return static_cast<uint16_t>(5760 + 10 * instance); }

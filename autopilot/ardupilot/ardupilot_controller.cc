@@ -49,6 +49,7 @@ ArduPilotController::ArduPilotController(const ArduPilotConfig& config, const Ve
     l.home = home;
     l.home_heading_deg = home_heading_deg;
     l.connect_timeout_s = config_.startup_timeout_s;
+    l.speedup = config_.speedup;
     firmware_ = std::make_unique<FirmwareProcess>(l);
   }
 }

@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "engine/core/errors.h"
+#include "engine/core/format.h"
 
 namespace quadsim {
 namespace {
@@ -87,7 +89,7 @@ void FirmwareProcess::spawn(const FirmwareLaunch& l) {
   const std::string defaults = (dir.empty() ? std::string(".") : dir) + "/copter.parm," +
                                (dir.empty() ? std::string(".") : dir) + "/copter-X.parm";
   std::vector<std::string> args = {l.binary, "--model", "JSON:127.0.0.1", "-I" + std::to_string(l.instance), "-w",
-                                   "--defaults", defaults, "--home", homeArgument(l), "--speedup", "1"};
+                                   "--defaults", defaults, "--home", homeArgument(l), "--speedup", formatNumber(l.speedup)};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -95,6 +97,7 @@ void FirmwareProcess::spawn(const FirmwareLaunch& l) {
   const pid_t pid = ::fork();
   if (pid < 0) throw RuntimeFailure(std::string("ardupilot: fork failed: ") + std::strerror(errno));
   if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // quadsim killed outright: SITL goes with it
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       ::dup2(fd, STDOUT_FILENO);

@@ -18,6 +18,7 @@ struct FirmwareLaunch {
   GeodeticPoint home;      // --home lat,lon,alt,heading
   double home_heading_deg = 0;  // clockwise from north
   double connect_timeout_s = 30;  // wall clock, for SITL's MAVLink port to accept
+  double speedup = 1;             // --speedup: SITL's pace against the wall clock
 };
 
 class FirmwareProcess {

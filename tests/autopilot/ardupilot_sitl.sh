@@ -12,6 +12,9 @@ if [ -z "${QUADSIM_ARDUPILOT_DIR:-}" ]; then
 fi
 # Instance 7: UDP 9072 and TCP 5830, apart from the unit tests' fake SITL (61..68).
 "$quadsim" run "$scenario" --quiet --set controller.instance=7 --out "$out"
+# Lockstep: a second run with a fresh SITL writes the same log, byte for byte.
+"$quadsim" run "$scenario" --quiet --set controller.instance=7 --out "$out-again"
+cmp "$out/log.csv" "$out-again/log.csv" || { echo "FAIL: two runs wrote different logs" >&2; exit 1; }
 python3 - "$out/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))

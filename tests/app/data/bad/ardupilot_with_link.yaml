@@ -1,6 +1,6 @@
 # Bad input: quadsim check and quadsim run must both refuse it with this line
 # (tests/app/bad_input_corpus_test.cc; FILE is this file, DIR its folder).
-# expect: FILE:8: controller.link: unknown key (allowed: type, estimator, instance, rate_hz, channels, timeout_s, startup_timeout_s, failsafe, firmware)
+# expect: FILE:8: controller.link: unknown key (allowed: type, estimator, instance, rate_hz, channels, timeout_s, startup_timeout_s, failsafe, firmware, speedup)
 vehicle: iris
 duration_s: 1
 physics: {rate_hz: 1200}
