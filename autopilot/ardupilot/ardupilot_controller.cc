@@ -172,7 +172,7 @@ void ArduPilotController::noFrame(bool first) {
     if (counters_.link.dropped() > 0) t << "; " << counters_.link.dropped() << " datagrams refused";
     t << ": is arducopter running with --model JSON:127.0.0.1 -I" << config_.instance
       << ", and has a MAVLink client connected to TCP " << config_.mavlinkPort() << "?";
-    if (firmware_) t << " (quadsim started " << config_.firmware << " in " << firmware_->workDir() << ")";
+    if (firmware_) t << " (quadsim started " << config_.firmware << "; its last output:" << firmware_->lastOutput() << ")";
     throw RuntimeFailure(t.str());
   }
   ++counters_.link.timeouts;

@@ -76,6 +76,8 @@ FirmwareProcess::~FirmwareProcess() {
   std::filesystem::remove_all(work_dir_, ec);
 }
 
+std::string FirmwareProcess::lastOutput() const { return logTail(work_dir_); }
+
 bool FirmwareProcess::logContains(const std::string& text) const {
   std::ifstream in(work_dir_ + "/arducopter.log");
   for (std::string line; std::getline(in, line);)

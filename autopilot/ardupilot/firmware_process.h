@@ -37,6 +37,8 @@ class FirmwareProcess {
   void drain();
   /// Stops the process (SIGTERM, then SIGKILL); idempotent.
   void stop();
+  /// The last lines SITL wrote (each after a newline and two spaces), for messages.
+  std::string lastOutput() const;
   /// Whether a line of SITL's output (arducopter.log) contains `text`.
   bool logContains(const std::string& text) const;
   uint64_t mavlinkBytes() const { return mavlink_bytes_; }

@@ -264,3 +264,27 @@ TEST(ArduPilotRun, NoSitlEndsTheRunWithExit3) {
 
 }  // namespace
 }  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+// A "firmware" that prints its command line and exits: quadsim says so with its output, exit 3.
+TEST(ArduPilotRun, AFirmwareThatExitsAtOnceIsExit3WithItsOutput) {
+  test::TempDir dir;
+  const std::string fake = dir.str("arducopter");
+  test::writeFile(fake, "#!/bin/sh\necho \"fake sitl: $*\"\nexit 1\n");
+  ASSERT_EQ(std::system(("chmod +x " + test::shellQuote(fake)).c_str()), 0);
+  const test::Result r = test::quadsim({"run", "tests/autopilot/ardupilot_ground.yaml", "--quiet", "--set",
+                                        "controller.instance=69", "--set", "controller.firmware=" + fake, "--out",
+                                        dir.str("out")});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_TRUE(test::contains(r.err, "exited before it accepted a MAVLink connection on TCP 6450")) << r.err;
+  // The command line of the reference: JSON model, instance, wiped parameters, X frame, home, speedup.
+  EXPECT_TRUE(test::contains(r.err, "fake sitl: --model JSON:127.0.0.1 -I69 -w --defaults " + dir.str("copter.parm") +
+                                        "," + dir.str("copter-X.parm") + " --home 37.618900000,-122.375000000,4.000,90.0"
+                                        " --speedup 10"))
+      << r.err;
+}
+
+}  // namespace
+}  // namespace quadsim
