@@ -288,3 +288,39 @@ TEST(ArduPilotRun, AFirmwareThatExitsAtOnceIsExit3WithItsOutput) {
 
 }  // namespace
 }  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+// GIVEN a SITL silent for startup_timeout_s after two frames WHEN it sends again THEN it was
+// given up for lost once (frames then did not wait) and is back: peer_lost, peer_recovered.
+// The frames are sent before each update, so no thread is needed.
+TEST(ArduPilotController, ALostPeerThatSendsAgainIsRecovered) {
+  ArduPilotConfig c = config(60);
+  c.timeout_s = 0.05;
+  c.startup_timeout_s = 0.2;
+  Rig rig(c);
+  FakeSitl sitl(60);
+  int64_t k = 0;
+  for (uint32_t n = 0; n < 2; ++n, ++k) {
+    sitl.sendFrame(n);
+    rig.frame(k);
+  }
+  for (int i = 0; i < 1000 && rig.controller.counters().link.peer_lost == 0; ++i, ++k) rig.frame(k);
+  ASSERT_EQ(rig.controller.counters().link.peer_lost, 1u);
+  const uint64_t timeouts = rig.controller.counters().link.timeouts;
+  rig.frame(k++);  // lost: no wait, a timeout on the failsafe
+  EXPECT_EQ(rig.controller.counters().link.lost_exchanges, 1u);
+  EXPECT_EQ(rig.controller.counters().link.timeouts, timeouts + 1);
+  sitl.sendFrame(2, std::vector<uint16_t>(16, 1500));
+  // The datagram is on the loopback already; a lost peer is only polled, so give it frames.
+  for (int i = 0; i < 1000 && rig.controller.counters().servo_packets < 3; ++i) rig.frame(k++);
+  EXPECT_EQ(rig.controller.counters().servo_packets, 3u);
+  EXPECT_NEAR(rig.sigma[0], 0.5, 1e-12);
+  std::vector<std::string> kinds;
+  for (const ControllerEvent& e : rig.controller.takeEvents()) kinds.push_back(e.kind);
+  EXPECT_EQ(kinds, (std::vector<std::string>{"link_failsafe", "peer_lost", "peer_recovered"}));
+}
+
+}  // namespace
+}  // namespace quadsim
