@@ -38,8 +38,8 @@ RULES = {
     "render": ENGINE_ALL,
     "monitor": ENGINE_ALL,
     # The scenario reader builds every component's config; the runner and CLI see all.
-    "app/scenario": ENGINE_ALL | {"vehicles", "faults", "hil", "realtime", "render"},
-    "app": ENGINE_ALL | {"vehicles", "faults", "hil", "realtime", "render", "monitor",
+    "app/scenario": ENGINE_ALL | {"vehicles", "faults", "hil", "autopilot", "realtime", "render"},
+    "app": ENGINE_ALL | {"vehicles", "faults", "hil", "autopilot", "realtime", "render", "monitor",
                          "app/scenario"},
     # The reference firmware reads scenario files but never links the runner.
     "fc": ENGINE_ALL | {"hil", "app/scenario"},

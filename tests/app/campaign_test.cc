@@ -327,7 +327,17 @@ std::string movedSweep(const TempDir& dir, const std::string& boundary) {
   return plan;
 }
 
+// The shipped sweep flies 44 cases of 20 s: a second or two in the release build, a quarter
+// of an hour in the sanitizer build, where flying the same code 44 times finds nothing the
+// other campaign tests do not. The release build runs these (and ctest campaign/motor_loss_sweep).
+#if defined(__SANITIZE_ADDRESS__)
+#define QUADSIM_SKIP_FULL_SWEEP() GTEST_SKIP() << "the full sweep runs in the release build"
+#else
+#define QUADSIM_SKIP_FULL_SWEEP() (void)0
+#endif
+
 TEST(ShippedSweepTest, PassesAsShippedAndQuietlyExpectsEveryCrashBelowHalfEffectiveness) {
+  QUADSIM_SKIP_FULL_SWEEP();
   TempDir dir;
   const Result r = quadsim({"campaign", kShippedSweep, "-q", "-j", "2", "--out", dir.str("out")});
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -337,6 +347,7 @@ TEST(ShippedSweepTest, PassesAsShippedAndQuietlyExpectsEveryCrashBelowHalfEffect
 }
 
 TEST(ShippedSweepTest, FailsNamingTheCasesWhenTheBoundaryMoves) {
+  QUADSIM_SKIP_FULL_SWEEP();
   // GIVEN the boundary put a step too high: the 0.5 cases, which hold, are expected to fail
   TempDir dir;
   const Result high = quadsim({"campaign", movedSweep(dir, "{effectiveness: {below: 0.6}}"), "-q", "-j", "2",

@@ -1,5 +1,10 @@
-quadsim_add_test_suite(autopilot_test mavlink_test.cc mavlink_parser_test.cc)
-target_link_libraries(autopilot_test PRIVATE quadsim_mavlink)
+# The MAVLink codec (mavlink_*_test.cc) and ArduPilot's JSON backend: the wire format and
+# frames, the controller against a fake SITL in the test (label unit), and the real arducopter
+# when QUADSIM_ARDUPILOT_DIR is set (label autopilot; skipped, exit 77, without it).
+quadsim_add_test_suite(autopilot_test mavlink_test.cc mavlink_parser_test.cc
+  ardupilot_json_test.cc ardupilot_config_test.cc ardupilot_controller_test.cc)
+target_link_libraries(autopilot_test PRIVATE quadsim_mavlink quadsim_ardupilot)
+add_dependencies(autopilot_test quadsim)
 
 # Against an independent implementation, the npm package node-mavlink (node/): installed into
 # the build tree by the test itself; skipped (77) without node, npm or the registry.
@@ -9,3 +14,8 @@ add_test(NAME autopilot/mavlink_node_crosscheck
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node_crosscheck.sh $<TARGET_FILE:mavlink_node_crosscheck>
           ${CMAKE_CURRENT_SOURCE_DIR}/node ${CMAKE_CURRENT_BINARY_DIR}/node)
 set_tests_properties(autopilot/mavlink_node_crosscheck PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
+add_test(NAME autopilot/ardupilot_sitl_ground
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ardupilot_sitl.sh $<TARGET_FILE:quadsim>
+          ${CMAKE_CURRENT_SOURCE_DIR}/ardupilot_ground.yaml ${CMAKE_BINARY_DIR}/autopilot-runs/ardupilot_ground)
+set_tests_properties(autopilot/ardupilot_sitl_ground PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 120)
