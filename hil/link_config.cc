@@ -18,6 +18,13 @@ const char* toString(LinkProtocol p) {
 
 const char* toString(LinkTransport t) { return t == LinkTransport::kUdp ? "udp" : "serial"; }
 
+LinkFailsafe parseFailsafe(const ConfigNode& node) {
+  const std::string f = node.asString();
+  if (f == "hold") return LinkFailsafe::kHold;
+  if (f == "cut") return LinkFailsafe::kCut;
+  node.fail("expected hold or cut, got \"" + f + "\"");
+}
+
 HostPort parseHostPort(const std::string& text, const ConfigNode& where) {
   const auto colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
@@ -68,12 +75,7 @@ LinkConfig parseLinkConfig(const ConfigNode& n) {
   c.lockstep = n.getBool("lockstep", c.lockstep);
   if (n.has("timeout_s")) c.timeout_s = n.get("timeout_s").inRange(1e-4, 60);
   if (n.has("startup_timeout_s")) c.startup_timeout_s = n.get("startup_timeout_s").inRange(1e-3, 3600);
-  if (n.has("failsafe")) {
-    const std::string f = n.get("failsafe").asString();
-    if (f == "hold") c.failsafe = LinkFailsafe::kHold;
-    else if (f == "cut") c.failsafe = LinkFailsafe::kCut;
-    else n.get("failsafe").fail("expected hold or cut, got \"" + f + "\"");
-  }
+  if (n.has("failsafe")) c.failsafe = parseFailsafe(n.get("failsafe"));
   if (n.has("device")) c.device = n.get("device").asString();
   if (n.has("baud")) {
     static const std::array<int, 12> kBauds = {9600,   19200,  38400,  57600,   115200,  230400,

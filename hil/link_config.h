@@ -39,6 +39,8 @@ LinkConfig parseLinkConfig(const ConfigNode& link);
 
 /// "127.0.0.1:9002" -> HostPort; throws InputError at `where` when malformed.
 HostPort parseHostPort(const std::string& text, const ConfigNode& where);
+/// A `failsafe:` key: hold or cut (InputError at the node otherwise).
+LinkFailsafe parseFailsafe(const ConfigNode& node);
 
 const char* toString(LinkProtocol p);
 const char* toString(LinkTransport t);

@@ -44,12 +44,7 @@ ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
   }
   if (c.has("timeout_s")) a.timeout_s = c.get("timeout_s").inRange(1e-3, 60);
   if (c.has("startup_timeout_s")) a.startup_timeout_s = c.get("startup_timeout_s").inRange(1e-3, 3600);
-  if (c.has("failsafe")) {
-    const std::string f = c.get("failsafe").asString();
-    if (f == "hold") a.failsafe = LinkFailsafe::kHold;
-    else if (f == "cut") a.failsafe = LinkFailsafe::kCut;
-    else c.get("failsafe").fail("expected hold or cut, got \"" + f + "\"");
-  }
+  if (c.has("failsafe")) a.failsafe = parseFailsafe(c.get("failsafe"));
   if (c.has("speedup")) a.speedup = c.get("speedup").inRange(0.1, 100);
   if (c.has("firmware")) {
     a.firmware = c.get("firmware").asString();
