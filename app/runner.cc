@@ -18,6 +18,7 @@
 #include "engine/sim/recorders.h"
 #include "faults/fault_set.h"
 #include "autopilot/ardupilot/ardupilot_controller.h"
+#include "autopilot/px4/px4_controller.h"
 #include "hil/external_controller.h"
 #include "render/render_plugin.h"
 #include "vehicles/airframe_builder.h"
@@ -119,7 +120,7 @@ struct Run {
     v.simulate_sensors = sc.simulate_sensors;
     v.estimator = makeEstimator(sc);
     v.has_estimate = sc.estimator != EstimatorType::kNone;
-    v.controller = makeController(sc);
+    v.controller = makeController(sc, options.out_dir);
     v.initial = sc.initial;
     v.initial_omega_radps = sc.initial_omega_radps;
     v.start_flying = sc.start_flying;
@@ -133,7 +134,12 @@ struct Run {
     sim.setPhaseTimes(options.phases);
   }
 
-  std::unique_ptr<Controller> makeController(const ScenarioConfig& sc) {
+  std::unique_ptr<Controller> makeController(const ScenarioConfig& sc, const std::string& out_dir) {
+    if (sc.controller == ControllerType::kPx4) {
+      auto p = std::make_unique<Px4Controller>(sc.px4, sc.vehicle, sc.world.rate_hz, out_dir);
+      px4 = p.get();
+      return p;
+    }
     if (sc.controller == ControllerType::kArduPilot) {
       // SITL's --home heading: the initial yaw, clockwise from north.
       const double heading_deg = 90.0 - eulerFromQuat(sc.initial.q_WB)[2] * 180.0 / M_PI;
@@ -152,6 +158,7 @@ struct Run {
   FaultSet faults;
   ExternalController* external = nullptr;  // the HIL link, when the controller is one
   ArduPilotController* ardupilot = nullptr;  // the ArduPilot JSON link, when it is one
+  Px4Controller* px4 = nullptr;              // PX4's simulator link, when it is one
   TickHooks hooks;
   std::unique_ptr<Snapshots> snapshots;
   std::optional<Progress> progress;
@@ -288,6 +295,7 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
   run.hooks.addSummary(&summary);
   if (run.external) summary["link"] = run.external->counters().toJson();
   if (run.ardupilot) summary["link"] = run.ardupilot->counters().toJson();
+  if (run.px4) summary["link"] = run.px4->counters().toJson();
   return summary;
 }
 

@@ -25,6 +25,24 @@ LinkFailsafe parseFailsafe(const ConfigNode& node) {
   node.fail("expected hold or cut, got \"" + f + "\"");
 }
 
+std::vector<int> parseChannelMap(const ConfigNode& n, size_t n_rotors, int max_channel, const std::string& output) {
+  const std::string outputs = output + "s";
+  if (!n.isSequence()) n.fail("expected a list of " + outputs + ", one per rotor");
+  if (n.size() != n_rotors)
+    n.fail("expected " + std::to_string(n_rotors) + " " + outputs + " (one per rotor of the vehicle), got " +
+           std::to_string(n.size()));
+  std::vector<int> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const int ch = static_cast<int>(n[i].inRange(1, max_channel));
+    if (static_cast<double>(ch) != n[i].asDouble())
+      n[i].fail("expected a whole channel number 1.." + std::to_string(max_channel));
+    if (std::find(out.begin(), out.end(), ch) != out.end())
+      n[i].fail(output + " " + std::to_string(ch) + " drives two rotors");
+    out.push_back(ch);
+  }
+  return out;
+}
+
 HostPort parseHostPort(const std::string& text, const ConfigNode& where) {
   const auto colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/config/config_node.h"
 
@@ -41,6 +42,10 @@ LinkConfig parseLinkConfig(const ConfigNode& link);
 HostPort parseHostPort(const std::string& text, const ConfigNode& where);
 /// A `failsafe:` key: hold or cut (InputError at the node otherwise).
 LinkFailsafe parseFailsafe(const ConfigNode& node);
+/// A `channels:` key of an autopilot link: one whole 1-based output channel per rotor
+/// (1..max_channel), no channel twice. `output` names one of the firmware's outputs in
+/// messages ("servo channel", "PX4 output"). InputError at the node or entry otherwise.
+std::vector<int> parseChannelMap(const ConfigNode& node, size_t n_rotors, int max_channel, const std::string& output);
 
 const char* toString(LinkProtocol p);
 const char* toString(LinkTransport t);

@@ -40,6 +40,7 @@ std::unique_ptr<Controller> makeBuiltInController(ControllerType type, const Veh
     case ControllerType::kOpenLoop:
     case ControllerType::kExternal:
     case ControllerType::kArduPilot:
+    case ControllerType::kPx4:
       return nullptr;
   }
   return nullptr;

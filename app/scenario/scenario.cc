@@ -252,7 +252,8 @@ ControllerType controllerType(const ConfigNode& type) {
   if (t == "pd") return ControllerType::kPd;
   if (t == "external") return ControllerType::kExternal;
   if (t == "ardupilot") return ControllerType::kArduPilot;
-  type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop, external, ardupilot)");
+  if (t == "px4") return ControllerType::kPx4;
+  type.fail("unknown controller \"" + t + "\" (available: cascaded, pd, open_loop, external, ardupilot, px4)");
 }
 
 // controller: {type: external, link: {...}}: the HIL link, which must carry every IMU
@@ -290,6 +291,19 @@ void readArduPilot(const ConfigNode& c, ScenarioConfig* s) {
             "} and a sensors.imu.rate_hz that divides it (1200 Hz: a sample per frame)");
 }
 
+// controller: {type: px4, ...}: PX4's simulator link, one HIL_SENSOR per exchange, every
+// exchange with a fresh IMU sample.
+void readPx4(const ConfigNode& c, ScenarioConfig* s) {
+  s->px4 = parsePx4Config(c, s->vehicle.rotors.size());
+  const ConfigNode rate = c.has("rate_hz") ? c.get("rate_hz") : c;
+  if (!dividesPhysics(s->px4.rate_hz, s->world.rate_hz))
+    rate.fail("PX4's HIL_SENSOR rate " + formatNumber(s->px4.rate_hz) + " Hz (controller.rate_hz) must divide the physics rate " +
+              formatNumber(s->world.rate_hz) + " Hz");
+  if (s->sensors.imu.rate_hz + 1e-9 < s->px4.rate_hz)
+    rate.fail("PX4's HIL_SENSOR rate " + formatNumber(s->px4.rate_hz) + " Hz is above the IMU rate " +
+              formatNumber(s->sensors.imu.rate_hz) + " Hz (sensors.imu.rate_hz): PX4 would get the same sample twice");
+}
+
 void readController(const ConfigNode& root, ScenarioConfig* s, Sources* src) {
   s->controller = ControllerType::kCascaded;  // the default (DESIGN.md §4)
   if (root.has("controller")) {
@@ -297,6 +311,8 @@ void readController(const ConfigNode& root, ScenarioConfig* s, Sources* src) {
     if (c.isMap() && c.has("type")) s->controller = controllerType(c.get("type"));
     if (s->controller == ControllerType::kArduPilot) {
       readArduPilot(c, s);
+    } else if (s->controller == ControllerType::kPx4) {
+      readPx4(c, s);
     } else {
       c.expectMap({"type", "estimator", "link"});
     }
@@ -721,12 +737,32 @@ void validateArduPilotTimeline(const ScenarioConfig& s) {
                      "servo frames then drive every physics frame");
 }
 
+// PX4 flies by its own modes, set over its MAVLink ground-station link: until the timeline
+// speaks it, the only command is `arm` at 0, which hands the motors to PX4.
+void validatePx4Timeline(const ScenarioConfig& s) {
+  bool armed_at_0 = false;
+  for (const TimelineEntry& e : s.timeline) {
+    if (e.kind != TimelineEntry::Kind::kCommand) continue;
+    const size_t colon = e.where.rfind(':');
+    const int line = colon == std::string::npos ? 0 : std::atoi(e.where.c_str() + colon + 1);
+    if (e.command.kind != Command::Kind::kArm || e.tick != 0)
+      throw InputError(s.file, line, e.key, "controller type px4 takes only {at_s: 0, arm: true} (PX4's own modes and "
+                                            "arming are MAVLink commands)");
+    armed_at_0 = true;
+  }
+  if (!armed_at_0)
+    throw InputError(s.file, s.controller_line, "timeline",
+                     "controller type px4 needs {at_s: 0, arm: true}: it hands the motors to PX4, whose actuator "
+                     "outputs then drive every exchange");
+}
+
 // The controller against the airframe: the built-in controllers need a mixer that controls
 // thrust, roll, pitch and yaw, at a rate that divides the physics rate; the HIL protocols
 // carry at most QSHL_MAX_MOTORS motors. Open loop flies any airframe.
 void validateController(const ScenarioConfig& s, const Sources& src) {
   const std::string name = s.vehicle.name;
   if (s.controller == ControllerType::kArduPilot) validateArduPilotTimeline(s);
+  if (s.controller == ControllerType::kPx4) validatePx4Timeline(s);
   if (s.controller == ControllerType::kExternal && s.vehicle.rotors.size() > QSHL_MAX_MOTORS)
     src.vehicle.fail(name + " has " + std::to_string(s.vehicle.rotors.size()) + " rotors; the HIL protocols of "
                      "controller type external carry at most " + std::to_string(QSHL_MAX_MOTORS));

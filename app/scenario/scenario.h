@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "autopilot/ardupilot/ardupilot_config.h"
+#include "autopilot/px4/px4_config.h"
 #include "engine/config/config_node.h"
 #include "engine/core/body_state.h"
 #include "engine/core/geodetic.h"
@@ -24,7 +25,7 @@
 
 namespace quadsim {
 
-enum class ControllerType { kOpenLoop, kCascaded, kPd, kExternal, kArduPilot };
+enum class ControllerType { kOpenLoop, kCascaded, kPd, kExternal, kArduPilot, kPx4 };
 enum class EstimatorType { kNone, kComplementary, kTruth };
 
 
@@ -60,6 +61,7 @@ struct ScenarioConfig {
   PilotConfig pilot;      // `pilot:` joystick axis mapping, for `quadsim run --joystick`
   LinkConfig link;  // controller type external: the HIL link (hil/link_config.h)
   ArduPilotConfig ardupilot;  // controller type ardupilot: the JSON backend (autopilot/ardupilot/)
+  Px4Config px4;              // controller type px4: PX4's simulator link (autopilot/px4/)
   // Lines of the scenario file for the checks a run makes of its command line (app/main.cc:
   // --joystick needs a flight controller; the model a snapshot draws); 0 when unknown.
   int vehicle_line = 0;     // the `vehicle:` key

@@ -2,29 +2,9 @@
 
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdlib>
 
 namespace quadsim {
-namespace {
-
-std::vector<int> parseChannels(const ConfigNode& n, size_t n_rotors) {
-  if (!n.isSequence()) n.fail("expected a list of servo channels, one per rotor");
-  if (n.size() != n_rotors)
-    n.fail("expected " + std::to_string(n_rotors) + " servo channels (one per rotor of the vehicle), got " +
-           std::to_string(n.size()));
-  std::vector<int> out;
-  for (size_t i = 0; i < n.size(); ++i) {
-    const int ch = static_cast<int>(n[i].inRange(1, kArduPilotServoChannels));
-    if (static_cast<double>(ch) != n[i].asDouble()) n[i].fail("expected a whole channel number 1..32");
-    if (std::find(out.begin(), out.end(), ch) != out.end())
-      n[i].fail("servo channel " + std::to_string(ch) + " drives two rotors");
-    out.push_back(ch);
-  }
-  return out;
-}
-
-}  // namespace
 
 ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
   ArduPilotConfig a;
@@ -37,7 +17,7 @@ ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
   }
   if (c.has("rate_hz")) a.rate_hz = c.get("rate_hz").inRange(50, 10000);
   if (c.has("channels")) {
-    a.channels = parseChannels(c.get("channels"), n_rotors);
+    a.channels = parseChannelMap(c.get("channels"), n_rotors, kArduPilotServoChannels, "servo channel");
   } else if (n_rotors != a.channels.size()) {
     c.fail("the default channels [1, 2, 3, 4] are for a quad; this vehicle has " + std::to_string(n_rotors) +
            " rotors: give channels, one servo channel per rotor");

@@ -239,7 +239,7 @@ TEST(ScenarioBadInput, PhysicsRateOutOfRange) {
 TEST(ScenarioBadInput, UnknownControllerType) {
   EXPECT_EQ(scenarioError(scenarioText({{5, "controller: {type: pid}"}})),
             "scenarios/x.yaml:5: controller.type: unknown controller \"pid\" (available: cascaded, pd, "
-            "open_loop, external, ardupilot)");
+            "open_loop, external, ardupilot, px4)");
   EXPECT_EQ(scenarioError(scenarioText({{5, "controller: {}"}})),
             "scenarios/x.yaml:7: timeline[0].motors: motors commands need controller type open_loop");
 }

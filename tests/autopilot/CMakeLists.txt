@@ -1,9 +1,10 @@
-# The MAVLink codec (mavlink_*_test.cc) and ArduPilot's JSON backend: the wire format and
-# frames, the controller against a fake SITL in the test (label unit), and the real arducopter
-# when QUADSIM_ARDUPILOT_DIR is set (label autopilot; skipped, exit 77, without it).
+# The MAVLink codec (mavlink_*_test.cc), PX4's simulator link and ArduPilot's JSON backend:
+# the wire format and frames, each controller against a fake firmware in the test (label
+# unit), and the real PX4 and arducopter when QUADSIM_PX4_DIR / QUADSIM_ARDUPILOT_DIR are
+# set (label autopilot; skipped, exit 77, without them).
 quadsim_add_test_suite(autopilot_test mavlink_test.cc mavlink_parser_test.cc
-  ardupilot_json_test.cc ardupilot_config_test.cc ardupilot_controller_test.cc)
-target_link_libraries(autopilot_test PRIVATE quadsim_mavlink quadsim_ardupilot)
+  ardupilot_json_test.cc ardupilot_config_test.cc ardupilot_controller_test.cc px4_controller_test.cc)
+target_link_libraries(autopilot_test PRIVATE quadsim_mavlink quadsim_ardupilot quadsim_px4)
 add_dependencies(autopilot_test quadsim)
 
 # Against an independent implementation, the npm package node-mavlink (node/): installed into
@@ -19,3 +20,8 @@ add_test(NAME autopilot/ardupilot_sitl_ground
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ardupilot_sitl.sh $<TARGET_FILE:quadsim>
           ${CMAKE_CURRENT_SOURCE_DIR}/ardupilot_ground.yaml ${CMAKE_BINARY_DIR}/autopilot-runs/ardupilot_ground)
 set_tests_properties(autopilot/ardupilot_sitl_ground PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+add_test(NAME autopilot/px4_sitl_ground
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/px4_sitl.sh $<TARGET_FILE:quadsim>
+          ${CMAKE_CURRENT_SOURCE_DIR}/px4_ground.yaml ${CMAKE_BINARY_DIR}/autopilot-runs/px4_ground)
+set_tests_properties(autopilot/px4_sitl_ground PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
