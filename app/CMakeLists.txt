@@ -4,6 +4,8 @@ add_subdirectory(scenario)
 add_library(quadsim_app
   campaign.cc
   campaign_plan.cc
+  campaign_slurm.cc
+  campaign_slurm_run.cc
   interrupt.cc
   progress.cc
   progress_bar.cc

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "app/campaign.h"
+#include "app/campaign_slurm.h"
 #include "app/interrupt.h"
 #include "app/progress_bar.h"
 #include "app/replay.h"
@@ -48,6 +49,7 @@ const char* kUsage =
     "  list WHAT         list shipped vehicles, scenarios or campaign plans\n"
     "  campaign PLAN     run a matrix of scenarios x fault values x seeds in parallel\n"
     "  campaign merge DIR...  join the outputs of sharded campaign runs\n"
+    "  campaign status|collect DIR  a campaign submitted to Slurm (campaign PLAN --slurm)\n"
     "  replay LOG        play a recorded log.csv to FlightGear in real time\n"
     "  replay-sticks LOG turn a log's recorded stick input into a scenario that re-flies it\n"
     "  render LOG.csv    numbered PNG frames of a flight log (and a video with ffmpeg)\n"
@@ -428,13 +430,158 @@ int campaignMergeVerb(const std::vector<std::string>& args) {
   return r.exit_code;
 }
 
+// The options of a Slurm campaign that `campaign PLAN --slurm`, `status` and `collect` share.
+void addSlurmWaitOptions(po::options_description* opts) {
+  opts->add_options()("poll", po::value<double>(),
+                      "with --slurm: seconds between looks at the folder and squeue (default 10)")(
+      "resume", "with --slurm: resubmit only the shards whose tasks ended without results (same --out)");
+}
+
+SlurmOptions slurmOptions(const po::variables_map& vm) {
+  SlurmOptions so;
+  if (vm.count("partition")) {
+    so.partition = vm["partition"].as<std::string>();
+    checkSlurmPartition(so.partition);
+  }
+  if (vm.count("time")) {
+    so.time = vm["time"].as<std::string>();
+    checkSlurmTime(so.time);
+  }
+  if (vm.count("array-max")) so.array_max = positiveCount("--array-max", vm["array-max"].as<std::string>());
+  if (vm.count("cases-per-task"))
+    so.cases_per_task = positiveCount("--cases-per-task", vm["cases-per-task"].as<std::string>());
+  if (vm.count("jobs")) so.cpus_per_task = positiveCount("--jobs", vm["jobs"].as<std::string>());
+  if (vm.count("sbatch-option")) {
+    so.sbatch_options = vm["sbatch-option"].as<std::vector<std::string>>();
+    for (const std::string& opt : so.sbatch_options)
+      if (opt.empty() || opt[0] != '-' || opt.find('\n') != std::string::npos)
+        throw InputError("--sbatch-option", 0, "",
+                         "expected one sbatch option such as --account=lab, got \"" + opt + "\"");
+  }
+  if (vm.count("poll")) {
+    so.poll_s = vm["poll"].as<double>();
+    if (!(so.poll_s >= 0.05 && so.poll_s <= 3600)) throw InputError("--poll", 0, "", "expected 0.05 to 3600 seconds");
+  }
+  so.quiet = vm.count("quiet") > 0;
+  return so;
+}
+
+int slurmResult(const std::string& name, const SlurmOutcome& r, const std::string& out, bool quiet) {
+  if (r.report) printCampaignResult(name, *r.report, out, quiet);
+  return r.exit_code;
+}
+
+// `quadsim campaign status DIR` and `quadsim campaign collect DIR`.
+int campaignSlurmVerb(const std::string& verb, const std::vector<std::string>& args) {
+  const bool collect = verb == "collect";
+  po::options_description opts(
+      std::string("usage: quadsim campaign ") + verb + " DIR [--resume] [-q]\n\n" +
+      (collect ? "Waits until no array task of the Slurm campaign in DIR (quadsim campaign PLAN --slurm\n"
+                 "--out DIR) is pending or running, with a progress line on stderr, then merges the\n"
+                 "shards (DIR/shards/K) into DIR/campaign.csv, .md and .json (as a local run writes\n"
+                 "them) and moves the case folders to DIR/<case id>/. Exits like quadsim campaign (0,\n"
+                 "1, 3); 3 also when a task ended without results (each such shard is named with its\n"
+                 "cases): --resume resubmits exactly those shards first.\n"
+               : "Shows the state of the Slurm campaign in DIR (quadsim campaign PLAN --slurm --out DIR):\n"
+                 "shards done, running, pending and lost (a task that ended without results: failed,\n"
+                 "cancelled, timed out), each lost shard named with its cases. Exits 0 when no shard\n"
+                 "is lost, 3 when one is; --resume resubmits the lost shards (sbatch --array=LIST).\n") +
+      "\noptions");
+  opts.add_options()("help,h", "show this help")("quiet,q", "no progress line, no result line");
+  addSlurmWaitOptions(&opts);
+  const Parsed p = parseVerb(args, opts, "dir", 1);
+  if (p.help) return kExitOk;
+  if (!p.vm.count("dir")) {
+    std::cerr << "quadsim campaign " << verb << ": missing DIR (see quadsim campaign " << verb << " --help)\n";
+    return kExitBadInput;
+  }
+  const std::string dir = p.vm["dir"].as<std::string>();
+  const SlurmOptions so = slurmOptions(p.vm);
+  const bool resume = p.vm.count("resume") > 0;
+  if (!collect) return slurmCampaignStatus(dir, so, resume).exit_code;
+  const SlurmOutcome r = collectSlurmCampaign(dir, so, resume);
+  return slurmResult(readSlurmCampaign(dir).plan_name, r, dir, so.quiet);
+}
+
+// Options that mean something only with --slurm are refused without it.
+void checkSlurmOnly(const po::variables_map& vm) {
+  const bool slurm = vm.count("slurm") > 0;
+  for (const char* o : {"partition", "time", "array-max", "cases-per-task", "sbatch-option", "poll", "dry-run",
+                        "no-wait", "resume"})
+    if (!slurm && vm.count(o)) throw InputError(std::string("--") + o, 0, "", "needs --slurm");
+  if (slurm && vm.count("shard"))
+    throw InputError("--shard", 0, "", "--slurm shards the plan itself (see --cases-per-task)");
+  if (slurm && vm.count("list")) throw InputError("--list", 0, "", "not with --slurm (try --dry-run)");
+}
+
+// The options of `quadsim campaign PLAN --slurm`.
+void addSlurmSubmitOptions(po::options_description* opts) {
+  opts->add_options()("slurm", "submit the cases to Slurm as one job array (sbatch), wait, merge; see above")(
+      "partition", po::value<std::string>(), "with --slurm: the partition (default: the cluster's)")(
+      "time", po::value<std::string>(),
+      "with --slurm: time limit per task, e.g. 30 or 1:00:00 (default: the partition's)")(
+      "array-max", po::value<std::string>(), "with --slurm: at most N tasks running at once (--array=...%N)")(
+      "cases-per-task", po::value<std::string>(),
+      "with --slurm: cases per array task (default: about 5 minutes' worth)")(
+      "sbatch-option", po::value<std::vector<std::string>>()->composing(),
+      "with --slurm: one more #SBATCH line, e.g. --sbatch-option=--account=lab; repeatable")(
+      "dry-run", "with --slurm: print the batch script, submit nothing")(
+      "no-wait", "with --slurm: return after submitting (then quadsim campaign status / collect DIR)");
+  addSlurmWaitOptions(opts);
+}
+
+const char* kSlurmHelp =
+    "\nWith --slurm the cases go to a Slurm cluster as ONE job array: the plan is split into N\n"
+    "shards, array task K runs `quadsim campaign PLAN --shard K/N --out DIR/shards/K` with this\n"
+    "program's absolute path and the plan's (both must be on a filesystem every node shares, as\n"
+    "must DIR). Shard size: a task should run about 5 minutes on one CPU assumed to fly 20x real\n"
+    "time, so cases per task = 6000 s x --jobs / (mean duration_s of the cases), at least 1, at\n"
+    "most 1000 tasks; --cases-per-task overrides it. DIR/slurm.sh is the batch script (sbatch\n"
+    "exports the environment: load modules before submitting), DIR/slurm.json what status and\n"
+    "collect read. The command then waits with a progress line (a task counts as done when\n"
+    "DIR/shards/K/campaign.json exists; squeue and sacct tell pending, running and lost apart),\n"
+    "merges the shards into DIR/campaign.csv/.md/.json, byte-identical to a local run, and moves\n"
+    "the case folders to DIR/<case id>/. A task that ended without results is named with its\n"
+    "cases (exit 3); --resume with the same --out, or `campaign collect DIR --resume`, resubmits\n"
+    "only those shards. Ctrl-C stops the waiting, not the job: `quadsim campaign collect DIR`.\n"
+    "sbatch missing or refusing the job: exit 3 with its message, nothing submitted.\n";
+
+// `quadsim campaign PLAN --list`: the cases of this shard with the command each runs.
+int listCampaignCases(const CampaignPlan& plan, const CampaignOptions& co) {
+  const std::vector<CampaignCase> all_cases = enumerateCases(plan);
+  validateCases(plan, all_cases);
+  for (const CampaignCase& c : shardCases(all_cases, co.shard_index, co.shard_count)) {
+    std::cout << c.id << "  quadsim run " << plan.scenario_paths[c.scenario];
+    for (const std::string& o : c.overrides) std::cout << " --set '" << o << "'";
+    std::cout << "\n";
+  }
+  return kExitOk;
+}
+
+// `quadsim campaign PLAN --slurm ...`.
+int campaignSlurm(const po::variables_map& vm, const CampaignPlan& plan) {
+  const std::string out = vm.count("out") ? vm["out"].as<std::string>() : "runs/" + plan.name;
+  checkOutputFolder(out);
+  const SlurmOptions so = slurmOptions(vm);
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw RuntimeFailure("cannot read /proc/self/exe: " + ec.message());
+  const SlurmOutcome r = submitSlurmCampaign(plan, vm["plan"].as<std::string>(), out, self.string(), so,
+                                             vm.count("dry-run") > 0, vm.count("no-wait") > 0, vm.count("resume") > 0);
+  return slurmResult(plan.name, r, out, so.quiet);
+}
+
 int campaignVerb(const std::vector<std::string>& args) {
   if (!args.empty() && args[0] == "merge")
     return campaignMergeVerb(std::vector<std::string>(args.begin() + 1, args.end()));
+  if (!args.empty() && (args[0] == "status" || args[0] == "collect"))
+    return campaignSlurmVerb(args[0], std::vector<std::string>(args.begin() + 1, args.end()));
   const std::string usage =
       std::string(
           "usage: quadsim campaign PLAN [options]\n"
-          "       quadsim campaign merge DIR... --out OUT   (see quadsim campaign merge --help)\n\n"
+          "       quadsim campaign PLAN --slurm [--partition P] [--time T] [--array-max N] [--dry-run] [--no-wait]\n"
+          "       quadsim campaign merge DIR... --out OUT   (see quadsim campaign merge --help)\n"
+          "       quadsim campaign status|collect DIR [--resume]   (a --slurm campaign)\n\n"
           "Runs every case of PLAN (scenarios x matrix values x seeds) as a child `quadsim run`,\n"
           "at most --jobs at a time, and writes into the output folder one folder per case\n"
           "(<case id>/: log.csv, events.csv, summary.json, run.log with the run's messages),\n"
@@ -448,23 +595,27 @@ int campaignVerb(const std::vector<std::string>& args) {
           "Exits 0 when every case got its expected verdict (expect_verdict; default pass), 1\n"
           "when a case deviates (each is named on stderr: \"<id>: expected fail, got pass\"), 2\n"
           "on bad input (naming the plan file, line and key, and the case), 3 when a case errored.\n") +
-      kPlanFormat + "\noptions";
+      kPlanFormat + kSlurmHelp + "\noptions";
   po::options_description opts(usage);
   opts.add_options()("help,h", "show this help")(
       "out,o", po::value<std::string>(), "output folder (default: runs/<plan name>)")(
-      "jobs,j", po::value<std::string>(), "cases run at once (default: the number of cores)")(
+      "jobs,j", po::value<std::string>(),
+      "cases run at once (default: the number of cores; with --slurm: CPUs per array task, default 1)")(
       "shard", po::value<std::string>(),
       "run only slice K of N (cases with index % N == K-1), e.g. --shard 2/4 in a job array; "
       "join the slices with quadsim campaign merge")(
       "list", "print the cases (id and run command) of this shard, run nothing")(
       "quiet,q", "print only the cases that deviate from their expected verdict");
+  addSlurmSubmitOptions(&opts);
   const Parsed p = parseVerb(args, opts, "plan", 1);
   if (p.help) return kExitOk;
   if (!p.vm.count("plan")) {
     std::cerr << "quadsim campaign: missing PLAN (see quadsim campaign --help)\n";
     return kExitBadInput;
   }
+  checkSlurmOnly(p.vm);
   const CampaignPlan plan = loadCampaignPlan(p.vm["plan"].as<std::string>());
+  if (p.vm.count("slurm")) return campaignSlurm(p.vm, plan);
   CampaignOptions co;
   co.out_dir = p.vm.count("out") ? p.vm["out"].as<std::string>() : "runs/" + plan.name;
   co.jobs = std::max(1u, std::thread::hardware_concurrency());
@@ -473,16 +624,7 @@ int campaignVerb(const std::vector<std::string>& args) {
     parseShard(p.vm["shard"].as<std::string>(), &co.shard_index, &co.shard_count);
   const bool quiet = p.vm.count("quiet") > 0;
   co.progress = !quiet;
-  if (p.vm.count("list")) {
-    const std::vector<CampaignCase> all_cases = enumerateCases(plan);
-    validateCases(plan, all_cases);
-    for (const CampaignCase& c : shardCases(all_cases, co.shard_index, co.shard_count)) {
-      std::cout << c.id << "  quadsim run " << plan.scenario_paths[c.scenario];
-      for (const std::string& o : c.overrides) std::cout << " --set '" << o << "'";
-      std::cout << "\n";
-    }
-    return kExitOk;
-  }
+  if (p.vm.count("list")) return listCampaignCases(plan, co);
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) co.binary = self.string();
