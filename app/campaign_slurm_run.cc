@@ -235,6 +235,19 @@ void moveCaseFolders(const SlurmCampaign& c, const std::vector<CampaignCase>& ca
   }
 }
 
+// A deviating case that did not pass says why, as in a local run: "<id>: expected pass, got
+// fail: <the first line of its run.log>".
+void addRunMessages(const SlurmCampaign& c, CampaignReport* r) {
+  for (std::string& problem : r->problems) {
+    if (problem.size() >= 10 && problem.compare(problem.size() - 10, 10, ", got pass") == 0) continue;
+    std::ifstream log(fs::path(c.out_dir) / problem.substr(0, problem.find(':')) / "run.log");
+    std::string line;
+    while (std::getline(log, line) && line.empty()) {
+    }
+    problem.append(": ").append(line.empty() ? "(no message)" : line);
+  }
+}
+
 // sbatch --parsable [--array=LIST] SCRIPT; the job id, or RuntimeFailure with sbatch's words.
 std::string sbatch(const std::string& script, const std::string& array) {
   std::vector<std::string> args = {"sbatch", "--parsable"};
@@ -296,6 +309,7 @@ SlurmOutcome waitAndMerge(SlurmCampaign c, const SlurmOptions& o, const std::vec
     dirs.push_back((fs::path(c.out_dir) / "shards" / std::to_string(k)).string());
   CampaignReport r = mergeCampaigns(dirs, c.out_dir, false);
   moveCaseFolders(c, cases);
+  addRunMessages(c, &r);
   return {r.exit_code, r};
 }
 

@@ -283,6 +283,29 @@ TEST_F(FakeSlurmTest, ALostTaskIsNamedByCaseAndResumeResubmitsOnlyIt) {
   EXPECT_EQ(again.out, "slurm_hop: no shard to resubmit\n");
 }
 
+// The lines of `text` that start with a case id ("0003_...: expected pass, got fail: ...").
+std::vector<std::string> caseLines(const std::string& text) {
+  std::vector<std::string> out;
+  for (const std::string& line : test::splitLines(text))
+    if (!line.empty() && line[0] == '0') out.push_back(line);
+  return out;
+}
+
+TEST_F(FakeSlurmTest, DeviatingCasesAreNamedAsALocalRunNamesThem) {
+  // GIVEN a hop that cannot reach 3 m from the later starts, every case expected to pass
+  writeFile(dir_.path() / "base.yaml", std::string(kBase) + "  - {metric: max_altitude_m, above: 3}\n");
+  const test::Result local = test::quadsim({"campaign", plan(), "--jobs", "2", "--out", out("local")});
+  ASSERT_EQ(local.exit_code, 1) << local.err;
+  ASSERT_FALSE(caseLines(local.err).empty()) << local.err;
+  const test::Result r =
+      test::quadsim({"campaign", plan(), "--slurm", "--cases-per-task", "2", "--poll", "0.05", "--out", out("s")});
+  // THEN the same exit code and the same lines, with each run's first message
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(caseLines(r.err), caseLines(local.err));
+  EXPECT_TRUE(contains(r.err, ": expected pass, got fail: ")) << r.err;
+  EXPECT_EQ(readFile(fs::path(out("s")) / "campaign.csv"), readFile(fs::path(out("local")) / "campaign.csv"));
+}
+
 TEST_F(FakeSlurmTest, DryRunPrintsTheScriptAndTouchesNothing) {
   const test::Result r = test::quadsim({"campaign", plan(), "--slurm", "--dry-run", "--partition", "short",
                                         "--time", "10", "--out", out("s")});

@@ -72,7 +72,7 @@ export SLURM_CONF=$work/slurm.conf
 cat > "$SLURM_CONF" <<EOF
 # One node, this machine; written by tests/app/slurm_campaign_test.sh.
 ClusterName=quadsimtest
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=$ctld_port
 SlurmdPort=$slurmd_port
 SlurmUser=root
@@ -99,7 +99,7 @@ JobCompType=jobcomp/none
 InactiveLimit=0
 MinJobAge=600
 KillWait=5
-NodeName=$host CPUs=$(nproc) State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=quadsim Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
 slurmctld -i
