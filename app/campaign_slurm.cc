@@ -55,7 +55,7 @@ std::string slurmBatchScript(const SlurmCampaign& c, const SlurmOptions& o) {
   s << "#!/bin/bash\n"
     << "# Written by quadsim campaign --slurm: array task K runs shard K/" << c.shards << " of plan "
     << c.plan_name << "\n# (" << c.total_cases << " cases, at most " << c.cases_per_task
-    << " per task) into shards/K/. Submit again with: sbatch " << shellQuote(out + "/slurm.sh") << "\n"
+    << " per task) into shards/K/; quadsim campaign status|collect " << shellQuote(out) << " follow it.\n"
     << "#SBATCH --job-name=quadsim-" << jobName(c.plan_name) << "\n"
     << "#SBATCH --array=1-" << c.shards;
   if (c.array_max > 0) s << "%" << c.array_max;
