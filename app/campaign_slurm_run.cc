@@ -100,6 +100,7 @@ bool activeState(const std::string& s) {
 struct JobStates {
   std::map<unsigned, std::string> tasks;
   bool reachable = true;
+  std::string error;  // what squeue said when it failed
 };
 
 JobStates queryJob(const std::string& job_id, const std::vector<unsigned>& wanted) {
@@ -110,6 +111,7 @@ JobStates queryJob(const std::string& job_id, const std::vector<unsigned>& wante
     js.tasks = parseArrayStates(q.output, false);
   } else if (q.output.find("Invalid job id") == std::string::npos) {
     js.reachable = false;
+    js.error = trimmed(q.output);
   }
   bool all_known = true;
   for (unsigned k : wanted) all_known = all_known && js.tasks.count(k);
@@ -122,8 +124,8 @@ JobStates queryJob(const std::string& job_id, const std::vector<unsigned>& wante
 
 // The state of every shard: Slurm is asked first and the folder second, so a task that
 // ends between the two looks is seen done, never lost. `unknown` counts shards whose job
-// squeue could not answer for (they are neither done nor lost yet).
-std::vector<ShardState> shardStates(const SlurmCampaign& c, size_t* unknown) {
+// squeue could not answer for (they are neither done nor lost yet); *error is its message.
+std::vector<ShardState> shardStates(const SlurmCampaign& c, size_t* unknown, std::string* error = nullptr) {
   std::vector<ShardState> st(c.shards);
   std::vector<size_t> latest(c.shards, 0);  // submission that ran each shard last
   std::map<size_t, std::vector<unsigned>> by_submission;
@@ -134,6 +136,7 @@ std::vector<ShardState> shardStates(const SlurmCampaign& c, size_t* unknown) {
   *unknown = 0;
   for (const auto& [s, tasks] : by_submission) {
     const JobStates js = queryJob(c.submissions[s].job_id, tasks);
+    if (error && !js.reachable) *error = js.error;
     for (unsigned k : tasks) {
       ShardState& x = st[k - 1];
       x.job = c.submissions[s].job_id + "_" + std::to_string(k);
@@ -184,6 +187,10 @@ std::string countsLine(const SlurmCampaign& c, const Counts& n) {
   return line;
 }
 
+// Polls in a row that squeue may fail (the controller restarting, say) before the waiting
+// gives up; the job is not touched.
+constexpr int kMaxFailedPolls = 30;
+
 // Waits until no shard is pending or running. The progress line is redrawn on a terminal
 // and printed when it changes otherwise (a log).
 std::vector<ShardState> waitForShards(const SlurmCampaign& c, const SlurmOptions& o) {
@@ -191,9 +198,15 @@ std::vector<ShardState> waitForShards(const SlurmCampaign& c, const SlurmOptions
   const auto start = std::chrono::steady_clock::now();
   Counts last;
   bool printed = false;
+  int failed_polls = 0;
   for (;;) {
     size_t unknown = 0;
-    std::vector<ShardState> st = shardStates(c, &unknown);
+    std::string error;
+    std::vector<ShardState> st = shardStates(c, &unknown, &error);
+    failed_polls = unknown > 0 ? failed_polls + 1 : 0;
+    if (failed_polls > kMaxFailedPolls)
+      throw RuntimeFailure("squeue failed " + std::to_string(failed_polls) + " times in a row (" + error +
+                           "); the job may still run: quadsim campaign collect " + c.out_dir + " later");
     const Counts n = countStates(c, st);
     const bool finished = n.running == 0 && n.pending == 0;
     if (!o.quiet && (tty || !printed || n != last)) {

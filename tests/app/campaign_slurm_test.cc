@@ -209,6 +209,7 @@ class FakeSlurmTest : public ::testing::Test {
     setenv("FAKE_SLURM_DIR", dir_.str("state").c_str(), 1);
     unsetenv("FAKE_SLURM_SKIP");
     unsetenv("FAKE_SBATCH_REFUSE");
+    unsetenv("FAKE_SQUEUE_FAIL");
   }
   void TearDown() override { setenv("PATH", old_path_.c_str(), 1); }
 
@@ -304,6 +305,24 @@ TEST_F(FakeSlurmTest, DeviatingCasesAreNamedAsALocalRunNamesThem) {
   EXPECT_EQ(caseLines(r.err), caseLines(local.err));
   EXPECT_TRUE(contains(r.err, ": expected pass, got fail: ")) << r.err;
   EXPECT_EQ(readFile(fs::path(out("s")) / "campaign.csv"), readFile(fs::path(out("local")) / "campaign.csv"));
+}
+
+TEST_F(FakeSlurmTest, ASilentControllerEndsTheWaitAfterACountOfPollsLeavingTheJob) {
+  // GIVEN a task not done and squeue failing at every look
+  setenv("FAKE_SLURM_SKIP", "1", 1);
+  setenv("FAKE_SQUEUE_FAIL", "1", 1);
+  const test::Result r =
+      test::quadsim({"campaign", plan(), "--slurm", "--cases-per-task", "3", "--poll", "0.05", "--out", out("s")});
+  // THEN the wait ends with squeue's words (31 failed polls), and status says what it knows
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "quadsim campaign: squeue failed 31 times in a row (squeue: error: Unable to contact "
+                              "slurm controller (connect failure)); the job may still run: quadsim campaign "
+                              "collect " + out("s") + " later"))
+      << r.err;
+  const test::Result st = test::quadsim({"campaign", "status", out("s")});
+  EXPECT_EQ(st.exit_code, 0) << st.err;
+  EXPECT_EQ(st.out, "slurm_hop: job 101: 1/2 shards done (3/6 cases), 0 running, 1 pending, 0 lost\n"
+                    "(squeue did not answer for 1 shard(s): counted as pending)\n");
 }
 
 TEST_F(FakeSlurmTest, DryRunPrintsTheScriptAndTouchesNothing) {

@@ -43,8 +43,10 @@ stop_daemons() {
     kill -9 "$pid" 2>/dev/null || true
   done
 }
+waiter=""
 on_exit() {
   rc=$?
+  [ -n "$waiter" ] && kill "$waiter" 2>/dev/null
   stop_daemons
   if [ "$rc" -ne 0 ]; then
     echo "--- slurmctld.log (tail)" >&2; tail -n 20 "$work/log/slurmctld.log" 2>/dev/null >&2 || true
@@ -199,6 +201,7 @@ done
 [ -n "$cancelled" ] || fail "never caught a shard mid-run to cancel (tried:$tried)"
 rc=0
 wait "$waiter" || rc=$?
+waiter=""
 [ "$rc" -eq 3 ] || { cat "$work/killed.out" "$work/killed.err"; fail "expected exit 3 after a cancelled task, got $rc"; }
 grep "^shard " "$work/killed.err"
 expected_cases=$("$quadsim" campaign "$plan" --list --shard "$cancelled/4" | cut -d' ' -f1 | paste -sd, | sed 's/,/, /g')
