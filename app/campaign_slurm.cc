@@ -54,7 +54,7 @@ std::string slurmBatchScript(const SlurmCampaign& c, const SlurmOptions& o) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# Written by quadsim campaign --slurm: array task K runs shard K/" << c.shards << " of plan "
-    << c.plan_name << "\n# (" << c.total_cases << " cases, at most " << c.cases_per_task
+    << jobName(c.plan_name) << "\n# (" << c.total_cases << " cases, at most " << c.cases_per_task
     << " per task) into shards/K/; quadsim campaign status|collect " << shellQuote(out) << " follow it.\n"
     << "#SBATCH --job-name=quadsim-" << jobName(c.plan_name) << "\n"
     << "#SBATCH --array=1-" << c.shards;

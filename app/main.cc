@@ -562,6 +562,9 @@ int listCampaignCases(const CampaignPlan& plan, const CampaignOptions& co) {
 int campaignSlurm(const po::variables_map& vm, const CampaignPlan& plan) {
   const std::string out = vm.count("out") ? vm["out"].as<std::string>() : "runs/" + plan.name;
   checkOutputFolder(out);
+  if (out.find_first_of(" \t\n\"'\\") != std::string::npos)
+    throw InputError("--out", 0, "", "\"" + out + "\": a --slurm output folder cannot hold spaces, quotes or "
+                     "backslashes (it is written into the batch script's #SBATCH --output line)");
   const SlurmOptions so = slurmOptions(vm);
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);

@@ -5,6 +5,7 @@
 // result and --resume are checked here too. The real Slurm is in slurm_campaign_test.sh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -365,9 +366,11 @@ TEST_F(FakeSlurmTest, SlurmOptionsAreBadInputWithoutSlurmOrOutOfForm) {
       {{"--slurm", "--array-max", "0"}, "--array-max: expected a positive integer, got \"0\""},
       {{"--slurm", "--shard", "1/2"}, "--shard: --slurm shards the plan itself (see --cases-per-task)"},
       {{"--slurm", "--sbatch-option", "account=lab"}, "--sbatch-option: expected one sbatch option"},
+      {{"--slurm", "--out", "my runs"}, "--out: \"my runs\": a --slurm output folder cannot hold spaces"},
   };
   for (const auto& [extra, message] : bad) {
-    std::vector<std::string> args = {"campaign", plan(), "--out", out("s")};
+    std::vector<std::string> args = {"campaign", plan()};
+    if (std::find(extra.begin(), extra.end(), "--out") == extra.end()) args.insert(args.end(), {"--out", out("s")});
     args.insert(args.end(), extra.begin(), extra.end());
     const test::Result r = test::quadsim(args);
     EXPECT_EQ(r.exit_code, 2) << message;
