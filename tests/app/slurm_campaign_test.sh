@@ -14,6 +14,7 @@
 # installs it); it prints the throughput figures it measured (not asserted).
 # Usage: slurm_campaign_test.sh QUADSIM_BINARY SOURCE_DIR
 set -euo pipefail
+export PATH=$PATH:/usr/sbin:/sbin  # munged, slurmctld and slurmd live in sbin
 quadsim=$1
 src=$2
 plan=$src/scenarios/campaigns/motor_loss_sweep.yaml
