@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include <thread>
 
 #include "app/campaign_slurm.h"
+#include "app/interrupt.h"
 #include "app/scenario/scenario.h"
 #include "engine/core/errors.h"
 #include "engine/core/output_file.h"
@@ -191,9 +194,21 @@ std::string countsLine(const SlurmCampaign& c, const Counts& n) {
 // gives up; the job is not touched.
 constexpr int kMaxFailedPolls = 30;
 
+// Sleeps `poll_s` in steps, so that a signal ends the wait soon; false when one came.
+bool pollPause(double poll_s, const std::atomic<int>& interrupt) {
+  constexpr double kStep_s = 0.1;
+  for (double slept_s = 0; slept_s < poll_s; slept_s += kStep_s) {
+    if (interrupt.load() != 0) return false;
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::min(kStep_s, poll_s - slept_s)));
+  }
+  return interrupt.load() == 0;
+}
+
 // Waits until no shard is pending or running. The progress line is redrawn on a terminal
-// and printed when it changes otherwise (a log).
-std::vector<ShardState> waitForShards(const SlurmCampaign& c, const SlurmOptions& o) {
+// and printed when it changes otherwise (a log). SIGINT or SIGTERM ends the wait (nullopt),
+// not the job.
+std::optional<std::vector<ShardState>> waitForShards(const SlurmCampaign& c, const SlurmOptions& o) {
+  const std::atomic<int>& interrupt = watchInterrupts();
   const bool tty = isatty(STDERR_FILENO) == 1;
   const auto start = std::chrono::steady_clock::now();
   Counts last;
@@ -218,7 +233,7 @@ std::vector<ShardState> waitForShards(const SlurmCampaign& c, const SlurmOptions
       last = n;
     }
     if (finished) return st;
-    std::this_thread::sleep_for(std::chrono::duration<double>(o.poll_s));
+    if (!pollPause(o.poll_s, interrupt)) return std::nullopt;
   }
 }
 
@@ -315,7 +330,14 @@ SlurmOutcome reportLost(const SlurmCampaign& c, const std::vector<CampaignCase>&
 }
 
 SlurmOutcome waitAndMerge(SlurmCampaign c, const SlurmOptions& o, const std::vector<CampaignCase>& cases) {
-  const std::vector<ShardState> st = waitForShards(c, o);
+  const std::optional<std::vector<ShardState>> waited = waitForShards(c, o);
+  if (!waited) {
+    const int signal = watchInterrupts().load();
+    std::cerr << "\nquadsim campaign: stopped waiting (signal " << signal << "); job "
+              << c.submissions.back().job_id << " goes on: quadsim campaign collect " << c.out_dir << "\n";
+    return {interruptedExitCode(signal), std::nullopt};
+  }
+  const std::vector<ShardState>& st = *waited;
   if (!lostShards(st).empty()) return reportLost(c, cases, st);
   std::vector<std::string> dirs;
   for (unsigned k = 1; k <= c.shards; ++k)

@@ -543,7 +543,7 @@ const char* kSlurmHelp =
     "merges the shards into DIR/campaign.csv/.md/.json, byte-identical to a local run, and moves\n"
     "the case folders to DIR/<case id>/. A task that ended without results is named with its\n"
     "cases (exit 3); --resume with the same --out, or `campaign collect DIR --resume`, resubmits\n"
-    "only those shards. Ctrl-C stops the waiting, not the job: `quadsim campaign collect DIR`.\n"
+    "only those shards. Ctrl-C stops the waiting (exit 130), not the job: `campaign collect DIR`.\n"
     "sbatch missing or refusing the job: exit 3 with its message, nothing submitted.\n";
 
 // `quadsim campaign PLAN --list`: the cases of this shard with the command each runs.

@@ -211,6 +211,7 @@ class FakeSlurmTest : public ::testing::Test {
     unsetenv("FAKE_SLURM_SKIP");
     unsetenv("FAKE_SBATCH_REFUSE");
     unsetenv("FAKE_SQUEUE_FAIL");
+    unsetenv("FAKE_SQUEUE_INTERRUPT");
   }
   void TearDown() override { setenv("PATH", old_path_.c_str(), 1); }
 
@@ -324,6 +325,20 @@ TEST_F(FakeSlurmTest, ASilentControllerEndsTheWaitAfterACountOfPollsLeavingTheJo
   EXPECT_EQ(st.exit_code, 0) << st.err;
   EXPECT_EQ(st.out, "slurm_hop: job 101: 1/2 shards done (3/6 cases), 0 running, 1 pending, 0 lost\n"
                     "(squeue did not answer for 1 shard(s): counted as pending)\n");
+}
+
+TEST_F(FakeSlurmTest, CtrlCStopsTheWaitingNotTheJob) {
+  // GIVEN task 1 still running when the user presses Ctrl-C
+  setenv("FAKE_SLURM_SKIP", "1", 1);
+  setenv("FAKE_SQUEUE_INTERRUPT", "1", 1);
+  const test::Result r =
+      test::quadsim({"campaign", plan(), "--slurm", "--cases-per-task", "3", "--poll", "0.05", "--out", out("s")});
+  // THEN exit 130 with the way back, and nothing cancelled or merged
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_TRUE(contains(r.err, "quadsim campaign: stopped waiting (signal 2); job 101 goes on: quadsim campaign "
+                              "collect " + out("s") + "\n"))
+      << r.err;
+  EXPECT_FALSE(fs::exists(fs::path(out("s")) / "campaign.csv"));
 }
 
 TEST_F(FakeSlurmTest, DryRunPrintsTheScriptAndTouchesNothing) {
