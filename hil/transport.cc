@@ -242,13 +242,14 @@ bool StreamFramer::extractAscii(std::vector<uint8_t>* msg) {
       drop(static_cast<size_t>(next - rx_.begin()));
       continue;
     }
-    if (end == rx_.end()) {
-      if (rx_.size() > QSHL_ASCII_MAX_LINE + 2) {  // no end in sight: drop the start
-        drop(1);
-        continue;
-      }
-      return false;
+    // Longer than the longest sentence (+ "\r\n"): garbage, whether its end has come or not,
+    // so that how reads cut the stream does not change what comes out.
+    const size_t line_bytes = static_cast<size_t>(end - rx_.begin()) + (end == rx_.end() ? 0 : 1);
+    if (line_bytes > QSHL_ASCII_MAX_LINE + 2) {
+      drop(1);
+      continue;
     }
+    if (end == rx_.end()) return false;
     msg->assign(rx_.begin(), end + 1);
     rx_.erase(rx_.begin(), end + 1);
     return true;

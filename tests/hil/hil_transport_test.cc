@@ -119,6 +119,28 @@ TEST(HilFramer, AFrameOfAnotherVersionWithAGoodCrcIsAMessageForTheParser) {
   EXPECT_EQ(f.garbageBytes(), 2u);
 }
 
+TEST(HilFramer, AnAsciiLineLongerThanTheLongestSentenceIsGarbageHoweverTheStreamIsCut) {
+  // GIVEN a 300-byte line (the longest sentence is QSHL_ASCII_MAX_LINE + "\r\n") and then a
+  // good command. Found by fuzz/serial_framer: cut in 8-byte reads the long line came out
+  // as a message when its '\n' arrived with the read that took it past the limit.
+  std::string long_line = "$CMD,1";
+  while (long_line.size() < 297) long_line += ",0.5";
+  long_line.resize(297);
+  long_line += "*00\n";
+  const float sigma[4] = {0.5f, 0.5f, 0.5f, 0.5f};
+  char good[QSHL_ASCII_MAX_LINE];
+  const size_t good_bytes = qshl_ascii_format_command(good, sizeof(good), 2, sigma, 4);
+  std::vector<uint8_t> stream(long_line.begin(), long_line.end());
+  stream.insert(stream.end(), good, good + good_bytes);
+  for (const size_t chunk : {size_t{1}, size_t{8}, size_t{64}, stream.size()}) {
+    StreamFramer f(StreamFraming::kAscii);
+    const auto messages = cut(stream, chunk, &f);
+    ASSERT_EQ(messages.size(), 1u) << "chunk " << chunk;
+    EXPECT_EQ(messages[0], std::vector<uint8_t>(good, good + good_bytes)) << "chunk " << chunk;
+    EXPECT_EQ(f.garbageBytes(), long_line.size()) << "chunk " << chunk;
+  }
+}
+
 TEST(HilFramer, APtyCarryingADamagedLengthDeliversTheGoodFrames) {
   std::string slave;
   const int master = openPtyMaster(&slave);
