@@ -10,12 +10,24 @@ endif()
 
 option(QUADSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QUADSIM_WERROR "Treat warnings as errors" ON)
+# libFuzzer targets (fuzz/, docs/fuzzing.md): clang only, in a build folder of its own
+# (`make fuzz`: build-fuzz/). Every library is instrumented for coverage and built with
+# AddressSanitizer + UndefinedBehaviorSanitizer; only the fuzz_* programs link libFuzzer.
+option(QUADSIM_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 # Warnings are set per target through this interface library, not directory-wide.
 add_library(quadsim_warnings INTERFACE)
 target_compile_options(quadsim_warnings INTERFACE -Wall -Wextra $<$<BOOL:${QUADSIM_WERROR}>:-Werror>)
 if(QUADSIM_SANITIZE)
   target_compile_options(quadsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(quadsim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(QUADSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "QUADSIM_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  target_compile_options(quadsim_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=all -gline-tables-only)
   target_link_options(quadsim_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -62,6 +74,7 @@ add_subdirectory(tests)
 add_subdirectory(bench)
 add_subdirectory(fc)
 add_subdirectory(examples)
+add_subdirectory(fuzz)
 
 # The shipped data: vehicle and scenario files, models, the FlightGear aircraft, the plot script.
 install(DIRECTORY vehicles/ DESTINATION ${QUADSIM_INSTALL_DATADIR}/vehicles

@@ -47,6 +47,9 @@ RULES = {
                            "app/scenario", "app", "autopilot"},
     # In-process controller examples build a Simulation as the runner does.
     "examples": ENGINE_ALL | {"vehicles", "app/scenario"},
+    # The fuzz targets (fuzz/) call the parsers of outside input, wherever they live.
+    "fuzz": ENGINE_ALL | {"vehicles", "faults", "hil", "autopilot", "realtime", "render",
+                          "app/scenario", "app"},
     "tests": None,  # may include anything
 }
 
