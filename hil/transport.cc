@@ -311,18 +311,18 @@ bool StreamFramer::extractFramed(std::vector<uint8_t>* msg) {
     if (rx_.size() < length) {
       // Incomplete. If a complete frame with a good CRC already starts at a later magic,
       // this candidate's length is wrong (damaged, or the magic was in other bytes):
-      // resynchronise there now rather than wait for bytes that may not come.
-      bool resynchronised = false;
-      for (size_t j = inner; j != SIZE_MAX && !resynchronised; j = findMagic(rx_, j + 1, rx_.size())) {
+      // resynchronise now rather than wait for bytes that may not come. Resume at the
+      // first magic inside the candidate, as a complete candidate with a bad CRC would, so
+      // the candidates before the good frame count the same however reads cut the stream.
+      bool resynchronise = false;
+      for (size_t j = inner; j != SIZE_MAX && !resynchronise; j = findMagic(rx_, j + 1, rx_.size())) {
         if (rx_.size() - j < 8) break;
         const size_t n = announcedLength(rx_.data() + j);
-        if (n != 0 && j + n <= rx_.size() && crcHolds(rx_.data() + j, n)) {
-          drop(j);
-          resynchronised = true;
-        }
+        resynchronise = n != 0 && j + n <= rx_.size() && crcHolds(rx_.data() + j, n);
       }
-      if (resynchronised) continue;
-      return false;
+      if (!resynchronise) return false;
+      drop(inner);
+      continue;
     }
     const bool good = crcHolds(rx_.data(), length);
     // A bad CRC with no other magic inside, at this version: a frame with damaged bytes,

@@ -119,6 +119,29 @@ TEST(HilFramer, AFrameOfAnotherVersionWithAGoodCrcIsAMessageForTheParser) {
   EXPECT_EQ(f.garbageBytes(), 2u);
 }
 
+TEST(HilFramer, ADamagedFrameInsideALongCandidateCountsTheSameHoweverTheStreamIsCut) {
+  // GIVEN a frame whose length field says 200 bytes, then a frame with a damaged payload,
+  // then three good ones (220 bytes in all). Read at once, the long candidate fails its CRC
+  // and the damaged frame is a bad_crc message; found by fuzz/serial_framer: read in pieces,
+  // the resynchronisation jumped to the first good frame and the damaged one became garbage.
+  std::vector<uint8_t> stream = command(1);
+  stream[6] = 200;
+  stream[7] = 0;
+  std::vector<uint8_t> damaged = command(2);
+  damaged[30] ^= 0x40;
+  append(&stream, damaged);
+  for (uint32_t s = 3; s <= 5; ++s) append(&stream, command(s));
+  for (const size_t chunk : {size_t{1}, size_t{16}, size_t{44}, stream.size()}) {
+    StreamFramer f(StreamFraming::kFramed);
+    const auto messages = cut(stream, chunk, &f);
+    ASSERT_EQ(messages.size(), 4u) << "chunk " << chunk;
+    qshl_command c;
+    EXPECT_EQ(qshl_parse_command(messages[0].data(), messages[0].size(), &c), QSHL_ERR_CRC) << "chunk " << chunk;
+    EXPECT_EQ(goodSeqs(messages), (std::vector<uint32_t>{3, 4, 5})) << "chunk " << chunk;
+    EXPECT_EQ(f.garbageBytes(), qshl_command_bytes(4)) << "chunk " << chunk;  // the long candidate's own
+  }
+}
+
 TEST(HilFramer, AnAsciiLineLongerThanTheLongestSentenceIsGarbageHoweverTheStreamIsCut) {
   // GIVEN a 300-byte line (the longest sentence is QSHL_ASCII_MAX_LINE + "\r\n") and then a
   // good command. Found by fuzz/serial_framer: cut in 8-byte reads the long line came out
