@@ -635,7 +635,8 @@ VehicleConfig renderVehicle(const po::variables_map& vm, const std::optional<Run
   if (!run)
     throw InputError("--vehicle", 0, "",
                      "no summary.json beside the log names its vehicle: give --vehicle NAME or FILE");
-  if (!fs::is_regular_file(run->vehicle_file))
+  std::error_code ec;  // a name the system cannot look up is no file, not an exception
+  if (!fs::is_regular_file(run->vehicle_file, ec))
     throw InputError(run->path, 0, "vehicle_file",
                      "no vehicle file " + run->vehicle_file + " (vehicle " + run->vehicle +
                          "): give --vehicle NAME or FILE");

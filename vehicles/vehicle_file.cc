@@ -14,6 +14,17 @@ namespace quadsim {
 namespace fs = std::filesystem;
 namespace {
 
+// Whether `p` is a regular file; never throws. A name the system cannot look up (longer
+// than NAME_MAX, a loop of links, no permission) is no file, its reason in *why (empty when
+// the file is simply not there).
+bool isRegularFile(const fs::path& p, std::string* why) {
+  std::error_code ec;
+  const bool regular = fs::is_regular_file(p, ec);
+  const bool absent = !ec || ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory;
+  *why = absent ? "" : " (" + ec.message() + ")";
+  return regular;
+}
+
 const std::vector<std::string> kMotorKeys = {
     "thrust_model", "kf_Ns2", "km_Nms2", "a_N", "b_N", "c_Nm", "d_Nm", "tau_up_s",
     "tau_down_s", "omega_min_radps", "omega_max_radps", "command", "rotor_inertia_kgm2"};
@@ -151,7 +162,8 @@ ModelConfig readModel(const ConfigNode& m, const std::string& vehicle_file) {
   } else if (p.is_relative()) {
     p = fs::path(vehicle_file).parent_path() / p;
   }
-  if (!fs::is_regular_file(p)) file.fail("no model file " + p.string());
+  std::string why;
+  if (!isRegularFile(p, &why)) file.fail("no model file " + p.string() + why);
   model.path = p.string();
   return model;
 }
@@ -275,14 +287,16 @@ std::string resolveVehicleFile(const std::string& name_or_path, const std::strin
   if (is_path) {
     fs::path p(name_or_path);
     if (p.is_relative()) p = fs::path(base_dir) / p;
-    if (!fs::is_regular_file(p)) where.fail("no vehicle file " + p.string());
+    std::string why;
+    if (!isRegularFile(p, &why)) where.fail("no vehicle file " + p.string() + why);
     return p.string();
   }
   const fs::path p = fs::path(dataDir()) / "vehicles" / (name_or_path + ".yaml");
-  if (!fs::is_regular_file(p)) {
+  std::string why;
+  if (!isRegularFile(p, &why)) {
     std::string known;
     for (const auto& n : listVehicles()) known += (known.empty() ? "" : ", ") + n;
-    where.fail("unknown vehicle \"" + name_or_path + "\" (known: " + known + ")");
+    where.fail("unknown vehicle \"" + name_or_path + "\"" + why + " (known: " + known + ")");
   }
   return p.string();
 }

@@ -165,6 +165,17 @@ TEST(ScenarioBadInput, UnknownVehicleListsTheKnownOnes) {
     EXPECT_NE(msg.find(name), std::string::npos) << name << " missing from: " << msg;
 }
 
+TEST(ScenarioBadInput, AVehicleNameTooLongForTheSystemIsAnUnknownVehicle) {
+  // Found by fuzz/scenario: a name past NAME_MAX made std::filesystem throw (exit 3).
+  const std::string name(300, 'v');
+  const std::string msg = scenarioError(scenarioText({{2, "vehicle: " + name}}));
+  EXPECT_EQ(msg.rfind("scenarios/x.yaml:2: vehicle: unknown vehicle \"" + name + "\" (File name too long) (known: ", 0),
+            0u)
+      << msg;
+  EXPECT_EQ(scenarioError(scenarioText({{2, "vehicle: " + name + ".yaml"}})),
+            "scenarios/x.yaml:2: vehicle: no vehicle file scenarios/" + name + ".yaml (File name too long)");
+}
+
 TEST(ScenarioBadInput, MissingVehicleAndDuration) {
   EXPECT_EQ(scenarioError(scenarioText({{2, ""}})), "scenarios/x.yaml:1: vehicle: missing (required)");
   EXPECT_EQ(scenarioError(scenarioText({{3, ""}})),
