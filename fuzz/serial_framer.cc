@@ -6,7 +6,9 @@
 // ASCII: "$" .. "\n", at most QSHL_ASCII_MAX_LINE + 2 bytes); no byte is counted twice
 // (messages + garbage <= bytes in); and the good message after any garbage comes out intact
 // ("a damaged length field never swallows the good frames after it"); and the stream cut in
-// reads of that size gives the same messages and garbage count as the stream in one piece.
+// reads of that size gives the same messages and garbage count as the stream in one piece
+// (unless two good frames overlap: then the first complete one wins, by design).
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -49,6 +51,21 @@ void checkMessage(const std::vector<uint8_t>& m, bool ascii) {
           "a framed message that does not start with the magic or is too long");
   require((static_cast<size_t>(m[6]) | (static_cast<size_t>(m[7]) << 8)) == m.size(), kTarget,
           "a framed message of another length than its header announces");
+}
+
+// Whether a frame with a good CRC starts inside another one in the stream.
+bool goodFramesOverlap(const uint8_t* stream, size_t n) {
+  size_t end_of_good = 0;  // the end of the good frames seen so far
+  for (size_t k = 0; k + 8 <= n; ++k) {
+    if (std::memcmp(stream + k, "QSHL", 4) != 0) continue;
+    const size_t length = static_cast<size_t>(stream[k + 6]) | (static_cast<size_t>(stream[k + 7]) << 8);
+    if (length < QSHL_HEADER_BYTES + QSHL_CRC_BYTES || length > QSHL_MAX_MESSAGE_BYTES || k + length > n) continue;
+    const uint8_t* crc_at = stream + k + length - QSHL_CRC_BYTES;
+    if (qshl_get_u32(&crc_at) != qshl_crc32(stream + k, length - QSHL_CRC_BYTES)) continue;
+    if (k < end_of_good) return true;
+    end_of_good = std::max(end_of_good, k + length);
+  }
+  return false;
 }
 
 // What the framer makes of the stream, then of the good message after it, cut in `chunk`s.
@@ -96,7 +113,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (const auto& m : cut.messages) message_bytes += m.size();
   require(message_bytes + cut.garbage <= n + good.size(), kTarget, "bytes counted twice");
   require(cut.found_good, kTarget, "the good message after the stream did not come out");
-  // The same stream in one piece: how reads cut it must not change what comes out.
+  // The same stream in one piece: how reads cut it must not change what comes out, except
+  // where two good frames overlap: the framer takes a complete good frame at once rather
+  // than wait for the end of a longer candidate around it (hil/transport.cc).
+  std::vector<uint8_t> all(stream, stream + n);
+  all.insert(all.end(), good.begin(), good.end());
+  if (!ascii && goodFramesOverlap(all.data(), all.size())) return 0;
   const Outcome whole = frame(stream, n, n + 1, ascii, good);
   require(whole.messages == cut.messages && whole.garbage == cut.garbage, kTarget,
           "the stream cut in " + std::to_string(chunk) + "-byte reads gives other messages than in one piece");

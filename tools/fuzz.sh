@@ -28,9 +28,10 @@ for t in "$@"; do
   log="$build/logs/$t.log"
   mkdir -p "$work" "$crashes" "$build/logs"
   # Files are YAML of up to a few kB; link messages are at most 1 kB (a serial stream a few).
+  # The YAML targets also get the parsers' keys as a dictionary (fuzz/yaml.dict).
   case "$t" in
-    scenario|vehicle|campaign_plan|set_override) max_len=16384 ;;
-    *) max_len=4096 ;;
+    scenario|vehicle|campaign_plan|set_override) max_len=16384; dict="-dict=$root/fuzz/yaml.dict" ;;
+    *) max_len=4096; dict="" ;;
   esac
   dirs="$work $root/fuzz/corpus/$t"
   for d in $(awk -v t="$t" '$1 == t { print $2 }' "$root/fuzz/shipped-seeds.txt"); do
@@ -40,7 +41,7 @@ for t in "$@"; do
   echo "fuzz: $t for $seconds s"
   # shellcheck disable=SC2086
   "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=64 \
-    -max_len="$max_len" -print_final_stats=1 -artifact_prefix="$crashes/" $dirs >"$log" 2>&1
+    -max_len="$max_len" $dict -print_final_stats=1 -artifact_prefix="$crashes/" $dirs >"$log" 2>&1
   rc=$?
   done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$log" | tail -n 1)
   [ -n "$done_line" ] || done_line=$(grep -E '^#[0-9]+' "$log" | tail -n 1)
