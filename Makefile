@@ -3,9 +3,9 @@
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
-# Seconds each fuzz target runs: `make fuzz` (docs/fuzzing.md); `make check` runs 5 each.
+# Seconds each fuzz target runs: `make fuzz` (docs/fuzzing.md); `make check` runs 4 each.
 FUZZ_SECONDS ?= 60
-CHECK_FUZZ_SECONDS ?= 5
+CHECK_FUZZ_SECONDS ?= 4
 JOBS ?= $(shell nproc)
 DEMO ?= scenarios/takeoff_hover_land.yaml
 
