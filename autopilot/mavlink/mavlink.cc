@@ -5,8 +5,9 @@
 namespace quadsim::mavlink {
 namespace {
 
-constexpr std::array<MessageInfo, 13> kMessages{
+constexpr std::array<MessageInfo, 15> kMessages{
     Heartbeat::kInfo,          SystemTime::kInfo,          SetMode::kInfo,
+    ParamValue::kInfo,         ParamSet::kInfo,
     GlobalPositionInt::kInfo,  CommandInt::kInfo,          CommandLong::kInfo,
     CommandAck::kInfo,         HilActuatorControls::kInfo, HilSensor::kInfo,
     HilGps::kInfo,             HilStateQuaternion::kInfo,  ExtendedSysState::kInfo,
@@ -58,6 +59,17 @@ StatusText makeStatusText(std::uint8_t severity, std::string_view text) {
 std::string statusText(const StatusText& m) {
   const auto end = std::find(m.text.begin(), m.text.end(), '\0');
   return std::string(m.text.begin(), end);
+}
+
+std::array<char, 16> paramId(std::string_view name) {
+  std::array<char, 16> id{};
+  std::copy_n(name.begin(), std::min(name.size(), id.size()), id.begin());
+  return id;
+}
+
+std::string paramName(const std::array<char, 16>& id) {
+  const auto end = std::find(id.begin(), id.end(), '\0');
+  return std::string(id.begin(), end);
 }
 
 namespace detail {

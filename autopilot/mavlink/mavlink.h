@@ -98,6 +98,39 @@ struct SetMode {
   }
 };
 
+// PARAM_VALUE (22), common.xml. CRC_EXTRA 220. The name is NUL-padded, not NUL-terminated
+// when it fills all 16 characters (paramName()).
+struct ParamValue {
+  static constexpr MessageInfo kInfo{22, "PARAM_VALUE", 220, 25, 25};
+  float param_value = 0;
+  std::uint16_t param_count = 0;
+  std::uint16_t param_index = 0;
+  std::array<char, 16> param_id{};
+  std::uint8_t param_type = 0;  // MAV_PARAM_TYPE (9 REAL32)
+  template <class M, class F> static void wire(M& m, F&& f) {
+    f("param_value", m.param_value), f("param_count", m.param_count),
+    f("param_index", m.param_index), f("param_id", m.param_id), f("param_type", m.param_type);
+  }
+};
+
+// PARAM_SET (23), common.xml. CRC_EXTRA 168.
+struct ParamSet {
+  static constexpr MessageInfo kInfo{23, "PARAM_SET", 168, 23, 23};
+  float param_value = 0;
+  std::uint8_t target_system = 0, target_component = 0;
+  std::array<char, 16> param_id{};
+  std::uint8_t param_type = 0;  // MAV_PARAM_TYPE (9 REAL32)
+  template <class M, class F> static void wire(M& m, F&& f) {
+    f("param_value", m.param_value), f("target_system", m.target_system),
+    f("target_component", m.target_component), f("param_id", m.param_id),
+    f("param_type", m.param_type);
+  }
+};
+
+// A parameter name cut to 16 characters, NUL-padded; and back, up to its first NUL.
+std::array<char, 16> paramId(std::string_view name);
+std::string paramName(const std::array<char, 16>& id);
+
 // GLOBAL_POSITION_INT (33), standard.xml. CRC_EXTRA 104.
 struct GlobalPositionInt {
   static constexpr MessageInfo kInfo{33, "GLOBAL_POSITION_INT", 104, 28, 28};
@@ -371,7 +404,8 @@ template <class F> bool withMessageType(std::uint32_t msgid, F&& f) {
     return true;
   };
   return (one(std::type_identity<Heartbeat>{}) || one(std::type_identity<SystemTime>{}) ||
-          one(std::type_identity<SetMode>{}) || one(std::type_identity<GlobalPositionInt>{}) ||
+          one(std::type_identity<SetMode>{}) || one(std::type_identity<ParamValue>{}) ||
+          one(std::type_identity<ParamSet>{}) || one(std::type_identity<GlobalPositionInt>{}) ||
           one(std::type_identity<CommandInt>{}) || one(std::type_identity<CommandLong>{}) ||
           one(std::type_identity<CommandAck>{}) ||
           one(std::type_identity<HilActuatorControls>{}) ||

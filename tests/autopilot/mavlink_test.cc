@@ -77,6 +77,16 @@ TEST(MavlinkCrc, CrcExtraRecomputedFromDefinitions) {
                       "landed_state"},
                      {0, 0}),
             ExtendedSysState::kInfo.crc_extra);
+  // The ground station's parameter messages (the name is a char[16] array).
+  EXPECT_EQ(crcExtra({"PARAM_VALUE", "float", "param_value", "uint16_t", "param_count",
+                      "uint16_t", "param_index", "char", "param_id", "uint8_t", "param_type"},
+                     {0, 0, 0, 16, 0}),
+            ParamValue::kInfo.crc_extra);
+  EXPECT_EQ(crcExtra({"PARAM_SET", "float", "param_value", "uint8_t", "target_system",
+                      "uint8_t", "target_component", "char", "param_id", "uint8_t",
+                      "param_type"},
+                     {0, 0, 0, 16, 0}),
+            ParamSet::kInfo.crc_extra);
 }
 
 TEST(MavlinkCrc, ReferenceCrcExtraValues) {
@@ -121,7 +131,7 @@ TEST(MavlinkMessages, KnownIdsAreFoundAndOthersNot) {
     ASSERT_NE(findMessage(info.id), nullptr) << info.name;
     EXPECT_EQ(findMessage(info.id)->name, info.name);
   }
-  EXPECT_EQ(knownMessages().size(), 13u);
+  EXPECT_EQ(knownMessages().size(), 15u);
   EXPECT_EQ(findMessage(1), nullptr);
   EXPECT_EQ(findMessage(0xFFFFFF), nullptr);
 }
@@ -210,6 +220,14 @@ TEST(MavlinkMessages, RoundTripOfEveryMessage) {
   tx.id = 3, tx.chunk_seq = 1;
   EXPECT_TRUE(sameFields(roundTrip(tx), tx));
   EXPECT_EQ(statusText(roundTrip(tx)), "Ready for takeoff!");
+  ParamSet ps{.param_value = 0.25f, .target_system = 1, .target_component = 1,
+              .param_id = paramId("SIM_GPS_GLITCH_X"), .param_type = 9};
+  EXPECT_TRUE(sameFields(roundTrip(ps), ps));
+  EXPECT_EQ(paramName(roundTrip(ps).param_id), "SIM_GPS_GLITCH_X");  // 16 characters, no NUL
+  ParamValue pv{.param_value = -3.5f, .param_count = 1200, .param_index = 65535,
+                .param_id = paramId("DISARM_DELAY"), .param_type = 9};
+  EXPECT_TRUE(sameFields(roundTrip(pv), pv));
+  EXPECT_EQ(paramName(roundTrip(pv).param_id), "DISARM_DELAY");
 }
 
 TEST(MavlinkMessages, StatusTextOfFiftyCharactersHasNoTerminator) {
