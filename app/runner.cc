@@ -287,7 +287,7 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
   summary["world"] = worldJson(sc.world);
   run.hooks.addSummary(&summary);
   if (run.external) summary["link"] = run.external->counters().toJson();
-  if (run.ardupilot) summary["link"] = run.ardupilot->counters().toJson();
+  if (run.ardupilot) summary["link"] = run.ardupilot->toJson();
   return summary;
 }
 

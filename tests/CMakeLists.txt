@@ -40,6 +40,8 @@ add_subdirectory(docs)
 set(QUADSIM_SCENARIO_DIR "${PROJECT_SOURCE_DIR}/scenarios")
 file(GLOB_RECURSE QUADSIM_SCENARIO_FILES CONFIGURE_DEPENDS "${QUADSIM_SCENARIO_DIR}/*.yaml")
 list(FILTER QUADSIM_SCENARIO_FILES EXCLUDE REGEX "/campaigns/")
+# The autopilot suites need their firmware: tests/autopilot registers them (label autopilot).
+list(FILTER QUADSIM_SCENARIO_FILES EXCLUDE REGEX "/ardupilot/")
 file(GLOB QUADSIM_CAMPAIGN_FILES CONFIGURE_DEPENDS "${QUADSIM_SCENARIO_DIR}/campaigns/*.yaml")
 foreach(plan ${QUADSIM_CAMPAIGN_FILES})
   get_filename_component(name "${plan}" NAME_WE)

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "autopilot/mavlink/gcs_session.h"
 #include "engine/config/config_node.h"
 #include "engine/control/cascaded_controller.h"
 #include "engine/control/mixer.h"
@@ -39,8 +40,8 @@ const std::vector<std::string> kTopKeys = {"name", "description", "vehicle", "du
                                            "sensors", "timeline", "expect", "end_on_crash",
                                            "outputs", "pilot"};
 
-const std::vector<std::string> kActions = {"motors", "arm",  "disarm", "takeoff",     "hold",    "goto",
-                                           "land",   "sticks", "fault", "clear_fault", "snapshot"};
+const std::vector<std::string> kActions = {"motors", "arm",  "disarm", "takeoff",     "hold",     "goto",
+                                           "land",   "sticks", "mode",  "param", "fault",       "clear_fault", "snapshot"};
 
 // Where the values that the cross-checks of validateScenario blame were written.
 struct Sources {
@@ -404,7 +405,7 @@ void readInitial(const ConfigNode& root, ScenarioConfig* s) {
 // ---------------------------------------------------------------------------- timeline
 
 WhenTrigger readWhen(const ConfigNode& w) {
-  w.expectMap({"altitude_above_m", "altitude_below_m", "speed_above_mps", "after_event"});
+  w.expectMap({"altitude_above_m", "altitude_below_m", "speed_above_mps", "after_event", "delay_s"});
   WhenTrigger t;
   if (w.has("altitude_above_m")) t.altitude_above_m = w.get("altitude_above_m").asDouble();
   if (w.has("altitude_below_m")) t.altitude_below_m = w.get("altitude_below_m").asDouble();
@@ -413,7 +414,8 @@ WhenTrigger readWhen(const ConfigNode& w) {
     t.after_event = w.get("after_event").asString();
     if (t.after_event.empty()) w.get("after_event").fail("must name an event kind");
   }
-  if (w.keys().empty()) w.fail("needs at least one condition");
+  if (w.has("delay_s")) t.delay_s = w.get("delay_s").nonNegativeSeconds();
+  if (w.keys().empty() || (w.keys().size() == 1 && w.has("delay_s"))) w.fail("needs at least one condition");
   return t;
 }
 
@@ -423,8 +425,8 @@ void expectEmptyOr(const ConfigNode& n, std::initializer_list<std::string_view> 
   n.expectMap(allowed);
 }
 
-// A flight command for the commander (arm, takeoff, goto, ...).
-void readCommand(const ConfigNode& a, const std::string& action, Command* c) {
+// A flight command for the commander (arm, takeoff, goto, ...), or for an autopilot (mode).
+void readCommand(const ConfigNode& a, const std::string& action, const ScenarioConfig& s, Command* c) {
   if (action == "arm" || action == "disarm") {
     if (!a.asBool()) a.fail("expected true");
     c->kind = action == "arm" ? Command::Kind::kArm : Command::Kind::kDisarm;
@@ -445,7 +447,30 @@ void readCommand(const ConfigNode& a, const std::string& action, Command* c) {
     expectEmptyOr(a, {"speed_mps"});
     c->kind = Command::Kind::kLand;
     if (!a.isNull() && a.has("speed_mps")) c->speed_mps = a.get("speed_mps").positive();
+  } else if (action == "mode") {
+    // A flight mode of the autopilot, by the firmware's own name (autopilot/mavlink/gcs_session.h).
+    c->kind = Command::Kind::kMode;
+    c->mode = a.asString();
+    if (s.controller != ControllerType::kArduPilot)
+      a.fail("mode " + c->mode + ": flight modes are an autopilot's (controller type ardupilot); the built-in "
+             "controllers have none (they fly takeoff, goto, hold and land as given)");
+    if (!mavlink::customModeOf(mavlink::Firmware::kArduCopter, c->mode))
+      a.fail("unknown ArduCopter mode \"" + c->mode + "\" (known: " + mavlink::modeNames(mavlink::Firmware::kArduCopter) +
+             ")");
+  } else if (action == "param") {
+    // Parameters of the autopilot set at this time (PARAM_SET, checked against its echo).
+    c->kind = Command::Kind::kParam;
+    if (s.controller != ControllerType::kArduPilot)
+      a.fail("param sets an autopilot's parameters (controller type ardupilot); the built-in controllers have none");
+    if (!a.isMap() || a.keys().empty()) a.fail("expected {NAME: value, ...}");
+    for (const std::string& name : a.keys()) {
+      if (name.size() > 16) a.get(name).fail("a MAVLink parameter name has at most 16 characters");
+      c->params.emplace_back(name, a.get(name).asDouble());
+    }
   } else if (action == "sticks") {
+    if (s.controller == ControllerType::kArduPilot)
+      a.fail("ArduPilot takes no sticks from the timeline (it would need RC input): fly it with mode, takeoff, "
+             "goto, hold and land");
     a.expectMap({"throttle_deg", "roll_deg", "pitch_deg", "yaw_deg"});
     c->kind = Command::Kind::kSticks;
     c->throttle_deg = a.require("throttle_deg").inRange(0, 65);
@@ -484,7 +509,7 @@ void readAction(const ConfigNode& e, const std::string& action, const ScenarioCo
   } else {
     if (open_loop) a.fail("needs a flight controller (controller type cascaded or pd)");
     entry->kind = Kind::kCommand;
-    readCommand(a, action, &entry->command);
+    readCommand(a, action, s, &entry->command);
   }
 }
 
@@ -701,24 +726,28 @@ std::string withoutVehiclePrefix(const std::string& what, const std::string& nam
   return what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
 }
 
-// ArduPilot flies by its own modes, set over MAVLink (not spoken yet): the timeline's only
-// command is `arm` at 0, which hands the motors to ArduPilot (whose own arming is its own).
-void validateArduPilotTimeline(const ScenarioConfig& s) {
-  bool armed_at_0 = false;
-  for (const TimelineEntry& e : s.timeline) {
-    if (e.kind != TimelineEntry::Kind::kCommand) continue;
-    const size_t colon = e.where.rfind(':');
-    const int line = colon == std::string::npos ? 0 : std::atoi(e.where.c_str() + colon + 1);
-    if (e.command.kind != Command::Kind::kArm || e.tick != 0)
-      throw InputError(s.file, line, e.key,
-                       "controller type ardupilot takes only {at_s: 0, arm: true} (ArduPilot's own modes and "
-                       "arming are MAVLink commands, not timeline entries)");
-    armed_at_0 = true;
+// ArduPilot makes its own GPS, barometer and compass from the state quadsim sends (the
+// reference's "made by SITL"): only the IMU faults reach it. A fault on another sensor is
+// refused with the way to get it in ArduPilot: its SIM_* parameters.
+void validateArduPilotFaults(const ScenarioConfig& s) {
+  for (const FaultSpec& f : s.faults) {
+    if (f.target != FaultTarget::kSensor) continue;
+    const char* param = nullptr;
+    switch (f.signal) {
+      case SensorSignal::kImu:
+      case SensorSignal::kGyro:
+      case SensorSignal::kAccel:
+        continue;  // in the JSON state's imu
+      case SensorSignal::kGps: param = "SIM_GPS_* (SIM_GPS_DISABLE, SIM_GPS_GLITCH_X, SIM_GPS_NOISE, ...)"; break;
+      case SensorSignal::kBaro: param = "SIM_BARO_* (SIM_BARO_DRIFT, SIM_BARO_RND, SIM_BARO_DISABLE, ...)"; break;
+      case SensorSignal::kMag: param = "SIM_MAG_* (SIM_MAG1_DEVID, SIM_MAG_ERROR, ...)"; break;
+    }
+    throw InputError(f.file, f.line, f.key + ".sensor",
+                     "ArduPilot SITL makes its own " + f.sensor.substr(0, f.sensor.find('.')) +
+                         " from the state quadsim sends, so this fault would not reach it (only imu faults do): "
+                         "set ArduPilot's " + param + " in controller.params, or in a timeline entry "
+                         "{at_s: T, param: {NAME: value}}");
   }
-  if (!armed_at_0)
-    throw InputError(s.file, s.controller_line, "timeline",
-                     "controller type ardupilot needs {at_s: 0, arm: true}: it hands the motors to ArduPilot, whose "
-                     "servo frames then drive every physics frame");
 }
 
 // The controller against the airframe: the built-in controllers need a mixer that controls
@@ -726,7 +755,7 @@ void validateArduPilotTimeline(const ScenarioConfig& s) {
 // carry at most QSHL_MAX_MOTORS motors. Open loop flies any airframe.
 void validateController(const ScenarioConfig& s, const Sources& src) {
   const std::string name = s.vehicle.name;
-  if (s.controller == ControllerType::kArduPilot) validateArduPilotTimeline(s);
+  if (s.controller == ControllerType::kArduPilot) validateArduPilotFaults(s);
   if (s.controller == ControllerType::kExternal && s.vehicle.rotors.size() > QSHL_MAX_MOTORS)
     src.vehicle.fail(name + " has " + std::to_string(s.vehicle.rotors.size()) + " rotors; the HIL protocols of "
                      "controller type external carry at most " + std::to_string(QSHL_MAX_MOTORS));

@@ -29,7 +29,7 @@ std::vector<int> parseChannels(const ConfigNode& n, size_t n_rotors) {
 ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
   ArduPilotConfig a;
   c.expectMap({"type", "estimator", "instance", "rate_hz", "channels", "timeout_s", "startup_timeout_s",
-               "failsafe", "firmware", "speedup"});
+               "failsafe", "firmware", "speedup", "gcs", "ack_timeout_s", "ready_timeout_s", "params"});
   if (c.has("instance")) {
     const ConfigNode n = c.get("instance");
     a.instance = static_cast<int>(n.inRange(0, kArduPilotMaxInstance));
@@ -46,6 +46,17 @@ ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
   if (c.has("startup_timeout_s")) a.startup_timeout_s = c.get("startup_timeout_s").inRange(1e-3, 3600);
   if (c.has("failsafe")) a.failsafe = parseFailsafe(c.get("failsafe"));
   if (c.has("speedup")) a.speedup = c.get("speedup").inRange(0.1, 100);
+  a.gcs = c.getBool("gcs", true);
+  if (c.has("ack_timeout_s")) a.ack_timeout_s = c.get("ack_timeout_s").inRange(0.01, 60);
+  if (c.has("ready_timeout_s")) a.ready_timeout_s = c.get("ready_timeout_s").inRange(0, 3600);
+  if (c.has("params")) {
+    const ConfigNode p = c.get("params");
+    if (!p.isMap()) p.fail("expected {NAME: value, ...} (ArduPilot parameters)");
+    for (const std::string& name : p.keys()) {
+      if (name.size() > 16) p.get(name).fail("a MAVLink parameter name has at most 16 characters");
+      a.params.emplace_back(name, p.get(name).asDouble());
+    }
+  }
   if (c.has("firmware")) {
     a.firmware = c.get("firmware").asString();
     if (::access(a.firmware.c_str(), X_OK) != 0)

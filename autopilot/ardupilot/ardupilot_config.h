@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/config/config_node.h"
@@ -34,6 +35,15 @@ struct ArduPilotConfig {
   // SITL's --speedup when quadsim starts it: how many times real time SITL paces itself at.
   // Lockstep holds at any value (SITL waits for each answer); quadsim's physics sets the limit.
   double speedup = 1;
+  // The ground-station link on TCP 5760 + 10 instance (autopilot/mavlink/gcs_session.h): sim
+  // time for a COMMAND_ACK before a command is sent again, and how long a command SITL is
+  // not ready for (arm before its EKF uses GPS, ~45 s after boot) is retried.
+  bool gcs = true;  // false: quadsim does not connect (another client must, for SITL to boot)
+  double ack_timeout_s = 1.5;
+  double ready_timeout_s = 120;
+  // Parameters set over MAVLink once SITL is heard (PARAM_SET, each checked by its echo),
+  // in file order, before any timeline command.
+  std::vector<std::pair<std::string, double>> params;
 
   uint16_t physicsPort() const { return static_cast<uint16_t>(9002 + 10 * instance); }
   uint16_t mavlinkPort() const { return static_cast<uint16_t>(5760 + 10 * instance); }

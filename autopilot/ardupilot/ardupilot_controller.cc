@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/core/errors.h"
+#include "engine/core/euler.h"
 #include "engine/core/format.h"
 
 namespace quadsim {
@@ -37,12 +38,58 @@ nlohmann::json ArduPilotCounters::toJson() const {
   return j;
 }
 
+nlohmann::json ArduPilotController::toJson() const {
+  nlohmann::json j = counters_.toJson();
+  if (!gcs_) return j;
+  const mavlink::GcsCounters& g = gcs_->counters();
+  const mavlink::ParserCounters& p = gcs_->parserCounters();
+  j["gcs"] = {{"transport", "tcp 127.0.0.1:" + std::to_string(config_.mavlinkPort())},
+              {"connected", gcs_->connected()},
+              {"commands", g.commands},
+              {"sends", g.sends},
+              {"resends", g.resends},
+              {"accepted", g.accepted},
+              {"refused", g.refused},
+              {"timeouts", g.timeouts},
+              {"stray_acks", g.stray_acks},
+              {"pending", gcs_->pending()},
+              {"heartbeats_sent", g.heartbeats_sent},
+              {"heartbeats_received", g.heartbeats_received},
+              {"status_texts", g.status_texts},
+              {"armed_at_end", gcs_->armed()},
+              {"mode_at_end", gcs_->mode()},
+              {"landed_state_at_end", mavlink::landedStateName(gcs_->landedState())},
+              {"bytes_in", g.bytes_in},
+              {"bytes_out", g.bytes_out},
+              {"frames_in", p.frames},
+              {"garbage_bytes", p.garbage_bytes},
+              {"bad_crc", p.bad_crc},
+              {"unknown_msgid", p.unknown_msgid}};
+  return j;
+}
+
 ArduPilotController::ArduPilotController(const ArduPilotConfig& config, const VehicleConfig& vehicle,
                                          double physics_rate_hz, const GeodeticPoint& home, double home_heading_deg)
-    : config_(config), dt_s_(1.0 / physics_rate_hz), command_(vehicle.rotors.size(), 0.0) {
+    : config_(config), dt_s_(1.0 / physics_rate_hz), enu_(home), command_(vehicle.rotors.size(), 0.0) {
   QUADSIM_DEMAND(config_.channels.size() == vehicle.rotors.size());
   socket_ = std::make_unique<UdpSocket>(HostPort{"127.0.0.1", config_.physicsPort()});
-  if (!config_.firmware.empty()) {
+  if (config_.gcs) {
+    mavlink::GcsConfig g;
+    g.firmware = mavlink::Firmware::kArduCopter;
+    g.ack_timeout_s = config_.ack_timeout_s;
+    g.ready_timeout_s = config_.ready_timeout_s;
+    g.home_amsl_m = home.alt_m;
+    g.ready_text = "ArduPilot Ready";
+    gcs_ = std::make_unique<mavlink::GcsSession>(g);
+    // The landed state (on the ground, in the air) is not streamed unless asked for.
+    gcs_->requestMessage(mavlink::ExtendedSysState::kInfo.id, 2);
+    // No RC flight-mode switch: SITL's RC input (all channels at their defaults) takes the
+    // mode back to STABILIZE ~0.2 s after "ArduPilot Ready" otherwise, undoing the timeline's
+    // `mode`. The scenario's params may set it again.
+    gcs_->setParam("FLTMODE_CH", 0);
+    for (const auto& [name, value] : config_.params) gcs_->setParam(name, static_cast<float>(value));
+  }
+  if (!config_.firmware.empty() || config_.gcs) {
     FirmwareLaunch l;
     l.binary = config_.firmware;
     l.instance = config_.instance;
@@ -55,6 +102,57 @@ ArduPilotController::ArduPilotController(const ArduPilotConfig& config, const Ve
 }
 
 ArduPilotController::~ArduPilotController() = default;
+
+void ArduPilotController::command(int64_t /*tick*/, const Command& c, const Estimate& estimate) {
+  using Kind = Command::Kind;
+  if (!gcs_) {
+    events_.push_back({"command_refused", "controller.gcs is false: quadsim does not talk to ArduPilot"});
+    return;
+  }
+  switch (c.kind) {
+    case Kind::kArm: gcs_->arm(); return;
+    case Kind::kDisarm: gcs_->disarm(); return;
+    case Kind::kTakeoff: gcs_->takeoff(c.altitude_m); return;
+    case Kind::kLand: gcs_->land(); return;
+    case Kind::kMode:
+      if (!gcs_->setMode(c.mode)) events_.push_back({"command_refused", "mode " + c.mode + ": not an ArduCopter mode"});
+      return;
+    case Kind::kParam:
+      for (const auto& [name, value] : c.params) gcs_->setParam(name, static_cast<float>(value));
+      return;
+    case Kind::kHold: {
+      const GeodeticPoint g = enu_.geodeticFromEnu(estimate.p_WB);
+      gcs_->hold(g.lat_deg, g.lon_deg, estimate.p_WB.z());
+      return;
+    }
+    case Kind::kGoto: {
+      const GeodeticPoint g = enu_.geodeticFromEnu(c.position_m);
+      std::optional<double> yaw_deg;  // ENU yaw (counter-clockwise from east) -> heading
+      if (c.yaw_rad) yaw_deg = std::fmod(450.0 - radToDeg(*c.yaw_rad), 360.0);
+      gcs_->reposition(g.lat_deg, g.lon_deg, c.position_m.z(), yaw_deg);
+      return;
+    }
+    case Kind::kSticks:
+      events_.push_back({"command_refused", "sticks: ArduPilot takes no sticks from quadsim"});
+      return;
+  }
+}
+
+void ArduPilotController::pumpGcs() {
+  if (!gcs_ || !firmware_) return;
+  const double t_s = static_cast<double>(tick_) * dt_s_;
+  rx_.clear();
+  firmware_->receive(&rx_);
+  if (!rx_.empty()) gcs_->receive(rx_, t_s);
+  gcs_->update(t_s);
+  const std::vector<uint8_t> out = gcs_->takeOutput();
+  if (!out.empty() && !firmware_->send(out) && !warned_gcs_lost_) {
+    warned_gcs_lost_ = true;
+    events_.push_back({"warning", "ardupilot: the MAVLink connection on TCP " + std::to_string(config_.mavlinkPort()) +
+                                      " is gone: commands no longer reach SITL"});
+  }
+  for (mavlink::GcsEvent& e : gcs_->takeEvents()) events_.push_back({std::move(e.kind), std::move(e.detail)});
+}
 
 void ArduPilotController::observeSamples(int64_t /*tick*/, const SensorSamples& s) {
   if (!s.imu.fresh) return;  // between IMU samples SITL gets the last one again
@@ -211,10 +309,8 @@ void ArduPilotController::pollWhileLost() {
 
 void ArduPilotController::update(const Setpoint& /*setpoint*/, const Estimate& /*estimate*/,
                                  std::vector<double>* sigma) {
-  if (firmware_) {
-    firmware_->drain();
-    counters_.mavlink_bytes = firmware_->mavlinkBytes();
-  }
+  pumpGcs();
+  if (firmware_) counters_.mavlink_bytes = firmware_->mavlinkBytes();
   ++counters_.link.exchanges;
   const uint64_t failsafe_before = counters_.link.failsafe_applied;
   // The frame received last time has run for one frame: its answer is this tick's state.
@@ -248,7 +344,9 @@ std::vector<ControllerEvent> ArduPilotController::takeEvents() {
 }
 
 std::optional<LinkTotals> ArduPilotController::linkTotals() const {
-  return LinkTotals{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
+  LinkTotals t{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
+  if (gcs_) t.commands_refused = gcs_->counters().refused + gcs_->counters().timeouts;
+  return t;
 }
 
 }  // namespace quadsim

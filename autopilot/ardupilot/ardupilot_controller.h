@@ -25,8 +25,10 @@
 #include "autopilot/ardupilot/ardupilot_config.h"
 #include "autopilot/ardupilot/firmware_process.h"
 #include "autopilot/ardupilot/json_backend.h"
+#include "autopilot/mavlink/gcs_session.h"
 #include "engine/control/controller.h"
 #include "engine/core/body_state.h"
+#include "engine/core/geodetic.h"
 #include "engine/physics/vehicle_config.h"
 #include "hil/link_counters.h"
 #include "hil/transport.h"
@@ -46,7 +48,7 @@ struct ArduPilotCounters {
   int pwm_max_us = -1;
   uint64_t frames_unset = 0;     // frames with a mapped channel at 0 µs (SITL's outputs not up yet)
   uint64_t frames_above_idle = 0;  // frames with a mapped channel above 1000 µs (motors turning)
-  uint64_t mavlink_bytes = 0;    // drained from SITL's MAVLink port (when quadsim started it)
+  uint64_t mavlink_bytes = 0;    // read from SITL's MAVLink port
   bool sitl_read_json = false;   // SITL printed "JSON received:" (when quadsim started it)
   nlohmann::json toJson() const;
 };
@@ -68,8 +70,16 @@ class ArduPilotController : public Controller {
   void finish() override;
   std::vector<ControllerEvent> takeEvents() override;
   std::optional<LinkTotals> linkTotals() const override;
+  /// ArduPilot flies itself: the timeline's commands go to it over MAVLink (GUIDED mode,
+  /// arm, takeoff, reposition, mode LAND, parameters), through the ground-station session.
+  bool takesCommands() const override { return true; }
+  void command(int64_t tick, const Command& command, const Estimate& estimate) override;
 
   const ArduPilotCounters& counters() const { return counters_; }
+  /// The ground-station session (null with gcs: false).
+  const mavlink::GcsSession* gcs() const { return gcs_.get(); }
+  /// summary.json `link`: the JSON link's counters and the session's (`gcs`).
+  nlohmann::json toJson() const;
   /// The state line the last answer carried (tests).
   const std::string& lastAnswer() const { return answer_; }
 
@@ -83,11 +93,17 @@ class ArduPilotController : public Controller {
   void noFrame(bool first);
   void applyFailsafe(const std::string& why);
   void pollWhileLost();
+  // Moves the MAVLink bytes both ways and runs the session at this frame's sim time.
+  void pumpGcs();
 
   ArduPilotConfig config_;
   double dt_s_;
   std::unique_ptr<UdpSocket> socket_;
-  std::unique_ptr<FirmwareProcess> firmware_;
+  std::unique_ptr<FirmwareProcess> firmware_;  // the SITL process and/or its MAVLink connection
+  std::unique_ptr<mavlink::GcsSession> gcs_;
+  LocalEnuFrame enu_;                           // home: goto positions -> latitude, longitude
+  std::vector<uint8_t> rx_;
+  bool warned_gcs_lost_ = false;
   ArduPilotCounters counters_;
 
   // State of the exchange.

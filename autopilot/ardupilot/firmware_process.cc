@@ -52,6 +52,10 @@ std::string logTail(const std::string& work_dir) {
 }  // namespace
 
 FirmwareProcess::FirmwareProcess(const FirmwareLaunch& launch) {
+  if (launch.binary.empty()) {
+    connectMavlink(launch);
+    return;
+  }
   char tmpl[] = "/tmp/quadsim-ardupilot-XXXXXX";
   if (::mkdtemp(tmpl) == nullptr) throw RuntimeFailure(std::string("ardupilot: cannot make a working directory: ") + std::strerror(errno));
   work_dir_ = tmpl;
@@ -68,6 +72,7 @@ FirmwareProcess::FirmwareProcess(const FirmwareLaunch& launch) {
 
 FirmwareProcess::~FirmwareProcess() {
   stop();
+  if (work_dir_.empty()) return;
   if (const char* keep = std::getenv("QUADSIM_ARDUPILOT_KEEP"); keep != nullptr && *keep == '1') {
     std::fprintf(stderr, "quadsim: ardupilot: SITL's working directory (arducopter.log) kept in %s\n", work_dir_.c_str());
     return;
@@ -76,7 +81,7 @@ FirmwareProcess::~FirmwareProcess() {
   std::filesystem::remove_all(work_dir_, ec);
 }
 
-std::string FirmwareProcess::lastOutput() const { return logTail(work_dir_); }
+std::string FirmwareProcess::lastOutput() const { return work_dir_.empty() ? std::string() : logTail(work_dir_); }
 
 bool FirmwareProcess::logContains(const std::string& text) const {
   std::ifstream in(work_dir_ + "/arducopter.log");
@@ -123,7 +128,7 @@ void FirmwareProcess::connectMavlink(const FirmwareLaunch& l) {
   const auto t0 = Clock::now();
   while (true) {
     int status = 0;
-    if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+    if (pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) {
       pid_ = -1;
       throw RuntimeFailure("ardupilot: " + l.binary + " exited before it accepted a MAVLink connection on TCP " +
                            std::to_string(port) + "; its last output:" + logTail(work_dir_));
@@ -138,6 +143,11 @@ void FirmwareProcess::connectMavlink(const FirmwareLaunch& l) {
       return;
     }
     ::close(fd);
+    if (std::chrono::duration<double>(Clock::now() - t0).count() > l.connect_timeout_s && l.binary.empty())
+      throw RuntimeFailure("ardupilot: nothing accepted a MAVLink connection on TCP 127.0.0.1:" + std::to_string(port) +
+                           " within " + formatNumber(l.connect_timeout_s) + " s (startup_timeout_s): is arducopter "
+                           "running with --model JSON:127.0.0.1 -I" + std::to_string(l.instance) +
+                           " (it waits for quadsim on that port before it boots)? Or set controller.gcs: false");
     if (std::chrono::duration<double>(Clock::now() - t0).count() > l.connect_timeout_s)
       throw RuntimeFailure("ardupilot: " + l.binary + " did not accept a MAVLink connection on TCP " +
                            std::to_string(port) + " within " + std::to_string(l.connect_timeout_s) +
@@ -146,14 +156,31 @@ void FirmwareProcess::connectMavlink(const FirmwareLaunch& l) {
   }
 }
 
-void FirmwareProcess::drain() {
+void FirmwareProcess::receive(std::vector<uint8_t>* bytes) {
   if (tcp_fd_ < 0) return;
   uint8_t buf[4096];
   while (true) {
     const ssize_t n = ::recv(tcp_fd_, buf, sizeof(buf), MSG_DONTWAIT);
     if (n <= 0) return;
     mavlink_bytes_ += static_cast<uint64_t>(n);
+    bytes->insert(bytes->end(), buf, buf + n);
   }
+}
+
+bool FirmwareProcess::send(const std::vector<uint8_t>& bytes) {
+  if (tcp_fd_ < 0) return false;
+  size_t done = 0;
+  int waits = 0;  // up to 1 s for a reader that does not read
+  while (done < bytes.size()) {
+    const ssize_t n = ::send(tcp_fd_, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) && ++waits < 10000) {
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      continue;
+    }
+    if (n <= 0) return false;
+    done += static_cast<size_t>(n);
+  }
+  return true;
 }
 
 void FirmwareProcess::stop() {

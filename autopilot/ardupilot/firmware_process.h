@@ -1,19 +1,22 @@
 // The arducopter SITL process quadsim starts itself (controller.firmware), and the MAVLink
 // TCP connection that makes it boot: SITL waits for a client on 5760 + 10 instance before
-// it sends a servo packet. quadsim does not speak MAVLink here; it holds the socket open
-// and drains what SITL writes to it.
+// it sends a servo packet. The bytes on that connection are the ground-station session's
+// (autopilot/mavlink/gcs_session.h); this class only moves them. With no binary it only
+// connects (a SITL started by hand).
 #pragma once
 
 #include <sys/types.h>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/core/geodetic.h"
 
 namespace quadsim {
 
 struct FirmwareLaunch {
-  std::string binary;  // .../arducopter; copter.parm and copter-X.parm beside it
+  std::string binary;  // .../arducopter; copter.parm and copter-X.parm beside it ("" = connect only)
   int instance = 0;
   GeodeticPoint home;      // --home lat,lon,alt,heading
   double home_heading_deg = 0;  // clockwise from north
@@ -33,8 +36,11 @@ class FirmwareProcess {
   FirmwareProcess(const FirmwareProcess&) = delete;
   FirmwareProcess& operator=(const FirmwareProcess&) = delete;
 
-  /// Reads and discards whatever SITL sent on the MAVLink socket (never blocks).
-  void drain();
+  /// Appends what SITL sent on the MAVLink socket to *bytes (never blocks).
+  void receive(std::vector<uint8_t>* bytes);
+  /// Sends bytes on the MAVLink socket (blocks only while the kernel's buffer is full);
+  /// false once the connection is gone.
+  bool send(const std::vector<uint8_t>& bytes);
   /// Stops the process (SIGTERM, then SIGKILL); idempotent.
   void stop();
   /// The last lines SITL wrote (each after a newline and two spaces), for messages.

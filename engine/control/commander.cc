@@ -88,6 +88,11 @@ void Commander::apply(const Command& c, const Estimate& est) {
       phase_ = Phase::kLanding;
       event_("land", "at " + formatNumber(land_speed_mps_) + " m/s");
       return;
+    case Kind::kMode:
+      // The scenario reader refuses `mode` and `param` for the built-in controllers.
+      return event_("rejected", "mode " + c.mode + ": the built-in controllers have no flight modes");
+    case Kind::kParam:
+      return event_("rejected", "param: the built-in controllers have no parameters to set");
     case Kind::kSticks: {
       arm();
       const double k = kStickAttitudeDeg / kStickFullScaleDeg;

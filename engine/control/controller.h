@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/control/command.h"
 #include "engine/control/link_totals.h"
 #include "engine/core/body_state.h"
 #include "engine/estimation/estimate.h"
@@ -80,6 +81,19 @@ class Controller {
   virtual std::vector<ControllerEvent> takeEvents() { return {}; }
   /// The link's totals so far, when the controller talks over one.
   virtual std::optional<LinkTotals> linkTotals() const { return std::nullopt; }
+
+  // A controller that flies itself (an autopilot: ArduPilot, PX4). It takes the timeline's
+  // flight commands itself, instead of the Commander, and runs from the first tick whether
+  // it is armed or not: its own arming is one of those commands. The built-in controllers
+  // and the HIL link take none (the Commander makes their set point).
+
+  /// True for a controller that takes the timeline's flight commands itself.
+  virtual bool takesCommands() const { return false; }
+  /// A timeline command (arm, disarm, takeoff, hold, goto, land, mode; sticks only from a
+  /// controller that can take them) at `tick`, with the estimate of that tick (where a hold
+  /// holds). Only called when takesCommands(). What it sent and what the autopilot answered
+  /// come out of takeEvents(); a command it cannot send is an event there too.
+  virtual void command(int64_t /*tick*/, const Command& /*command*/, const Estimate& /*estimate*/) {}
 };
 
 }  // namespace quadsim

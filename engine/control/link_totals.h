@@ -12,6 +12,9 @@ struct LinkTotals {
   uint64_t failsafe_exchanges = 0;  // of those, the ones that ended on the failsafe
   uint64_t timeouts = 0;            // lockstep: exchanges without an accepted answer;
                                     // free-running: silences longer than timeout_s
+  // An autopilot's ground-station link: commands it refused (a final answer other than
+  // ACCEPTED, a parameter it kept) or never answered (metric commands_refused).
+  uint64_t commands_refused = 0;
 };
 
 }  // namespace quadsim

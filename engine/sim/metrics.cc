@@ -41,7 +41,7 @@ const std::vector<std::string>& knownMetrics() {
       "time_to_ground_s", "final_speed_mps",
       "max_yaw_rate_dps", "rms_accel_vibration_mps2", "max_estimate_position_error_m",
       "max_estimate_altitude_error_m", "rms_estimate_attitude_error_deg", "gps_fixes_dropped",
-      "link_failsafe_pct", "link_timeouts",
+      "link_failsafe_pct", "link_timeouts", "commands_refused",
       // Per rotor, with the channel in place of <i>: mean_cmd0, mean_omega3_radps, ...
       "mean_cmd<i>", "mean_omega<i>_radps", "std_omega<i>_radps"};
   return names;
@@ -82,7 +82,7 @@ enum class MetricAccumulator::Kind {
   kMaxYawRate, kMaxTilt, kMaxAltitude, kMaxSpeed, kMaxPositionError, kMaxAltitudeError,
   kRmsRoll, kRmsPitch, kRmsYaw, kRmsPosition, kRmsVibration,
   kMaxEstimatePosition, kMaxEstimateAltitude, kRmsEstimateAttitude, kGpsFixesDropped,
-  kLinkFailsafePct, kLinkTimeouts,
+  kLinkFailsafePct, kLinkTimeouts, kCommandsRefused,
   kOvershoot, kSettleTime, kLandingSpeed, kLandingBounces, kTimeToGround,
   kUnknown,  // no such metric (validation refuses it; computeMetric gives NaN)
 };
@@ -114,6 +114,7 @@ Kind kindOf(const std::string& name) {
       {"gps_fixes_dropped", Kind::kGpsFixesDropped},
       {"link_failsafe_pct", Kind::kLinkFailsafePct},
       {"link_timeouts", Kind::kLinkTimeouts},
+      {"commands_refused", Kind::kCommandsRefused},
       {"overshoot_pct", Kind::kOvershoot},
       {"settle_time_s", Kind::kSettleTime},
       {"landing_speed_mps", Kind::kLandingSpeed},
@@ -152,7 +153,8 @@ void MetricAccumulator::addStep(const AltitudeStep& step) {
 
 void MetricAccumulator::addSample(const MetricSample& s, std::span<const double> cmd,
                                   std::span<const double> omega_radps) {
-  if (kind_ == Kind::kLinkFailsafePct || kind_ == Kind::kLinkTimeouts) return addLink(s.t_s, s.link);
+  if (kind_ == Kind::kLinkFailsafePct || kind_ == Kind::kLinkTimeouts || kind_ == Kind::kCommandsRefused)
+    return addLink(s.t_s, s.link);
   if (!inWindow(s.t_s, window_)) return;
   auto fold_max = [this](double v) { extreme_ = std::isnan(extreme_) ? v : std::max(extreme_, v); };
   auto fold_square = [this](double e) {
@@ -168,6 +170,7 @@ void MetricAccumulator::addSample(const MetricSample& s, std::span<const double>
       return;  // from the facts
     case Kind::kLinkFailsafePct:
     case Kind::kLinkTimeouts:
+    case Kind::kCommandsRefused:
       return;  // addLink
     case Kind::kFinalAltitude:
       last_ = s.p_WB.z();
@@ -241,7 +244,7 @@ void MetricAccumulator::addSample(const MetricSample& s, std::span<const double>
 // The link metrics count what happened after the last totals before the window (the
 // whole run without one) up to the last in it.
 void MetricAccumulator::addLink(double t_s, const LinkTotals& totals) {
-  if (kind_ != Kind::kLinkFailsafePct && kind_ != Kind::kLinkTimeouts) return;
+  if (kind_ != Kind::kLinkFailsafePct && kind_ != Kind::kLinkTimeouts && kind_ != Kind::kCommandsRefused) return;
   if (window_ && t_s < window_->first - 1e-9) {
     link_before_ = totals;
     return;
@@ -300,6 +303,8 @@ double MetricAccumulator::value(const FlightFacts& facts) const {
       return n_ ? last_ - (window_ ? first_ : 0) : kNaN;
     case Kind::kLinkTimeouts:
       return n_ ? static_cast<double>(link_last_.timeouts - link_before_.timeouts) : kNaN;
+    case Kind::kCommandsRefused:
+      return n_ ? static_cast<double>(link_last_.commands_refused - link_before_.commands_refused) : kNaN;
     case Kind::kLinkFailsafePct: {
       // Percent of the exchanges that ended on the failsafe; 0 when there was none (no link,
       // or a vehicle never armed).

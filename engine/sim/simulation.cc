@@ -72,6 +72,7 @@ SimVehicle::SimVehicle(Vehicle* body, size_t index, VehicleSetup setup, double d
       commands_(body->rotorCount(), 0.0),
       rotor_speeds_(body->rotorCount(), 0.0) {
   if (controller_) {
+    autopilot_ = controller_->takesCommands();
     const int64_t per_control = ticksPer(controller_->rate_hz(), 1.0 / dt_s);
     control_due_ = TickPeriod(per_control);
     control_dt_s_ = static_cast<double>(per_control) * dt_s;
@@ -123,7 +124,8 @@ Simulation::Simulation(SimulationConfig config)
             static_cast<double>(std::max<int64_t>(1, std::llround(config_.world.rate_hz / 100.0))) * world_.dt_s()),
       has_wind_(!config_.wind.mean_mps.isZero() || !config_.wind.gusts.empty() ||
                 config_.wind.turbulence.kind != TurbulenceKind::kNone),
-      fired_(config_.timeline.size(), false) {
+      fired_(config_.timeline.size(), false),
+      when_held_(config_.timeline.size(), -1) {
   per_wind_ = std::max<int64_t>(1, std::llround(config_.world.rate_hz / 100.0));
   wind_due_ = TickPeriod(per_wind_);
   check_due_ = TickPeriod(std::max<int64_t>(1, config_.check_period_ticks));
@@ -303,7 +305,11 @@ void Simulation::timeline(SimVehicle& v) {
     size_t kept = 0;
     for (size_t j = 0; j < pending_when_.size(); ++j) {
       const size_t i = pending_when_[j];
-      if (whenHolds(*entries[i].when, v.truth_, *this)) {
+      const WhenTrigger& w = *entries[i].when;
+      if (when_held_[i] < 0 && whenHolds(w, v.truth_, *this)) when_held_[i] = k;
+      // The delay in whole ticks, as at_s is (within a microtick).
+      if (when_held_[i] >= 0 &&
+          k - when_held_[i] >= static_cast<int64_t>(std::ceil(w.delay_s / world_.dt_s() - 1e-6))) {
         fire(entries[i], v);
       } else {
         pending_when_[kept++] = i;
@@ -313,7 +319,7 @@ void Simulation::timeline(SimVehicle& v) {
   }
   if (pilot_) {
     if (const std::optional<StickAngles> sticks = pilot_->sticks(k); sticks && sticks != v.sticks_) {
-      v.commander_.apply(sticksCommand(*sticks), v.estimate_);
+      applyCommand(v, sticksCommand(*sticks));
       v.sticks_ = sticks;
     }
   }
@@ -345,7 +351,7 @@ void Simulation::fire(const TimelineEntry& e, SimVehicle& v) {
       snapshot(e.index);
       break;
     case Kind::kCommand:
-      v.commander_.apply(e.command, v.estimate_);
+      applyCommand(v, e.command);
       if (e.command.kind == Command::Kind::kSticks)
         v.sticks_ = StickAngles{e.command.throttle_deg, e.command.roll_deg, e.command.pitch_deg,
                                 e.command.yaw_stick_deg};
@@ -353,6 +359,54 @@ void Simulation::fire(const TimelineEntry& e, SimVehicle& v) {
   }
   double from_m = 0, to_m = 0;
   if (v.commander_.takeAltitudeStep(&from_m, &to_m)) facts_.steps.push_back({time_s(), from_m, to_m});
+}
+
+// What an autopilot was commanded, for the set-point columns (SimVehicle::setpoint()).
+static Setpoint commandedSetpoint(Setpoint sp, const Command& c, const Estimate& e) {
+  using Kind = Command::Kind;
+  const double yaw = eulerFromQuat(e.q_WB)[2];
+  switch (c.kind) {
+    case Kind::kTakeoff:
+      sp.mode = Setpoint::Mode::kPosition;
+      sp.p_W = {e.p_WB.x(), e.p_WB.y(), c.altitude_m};
+      sp.yaw_rad = yaw;
+      break;
+    case Kind::kGoto:
+      if (sp.mode != Setpoint::Mode::kPosition) sp.yaw_rad = yaw;
+      sp.mode = Setpoint::Mode::kPosition;
+      sp.p_W = c.position_m;
+      if (c.yaw_rad) sp.yaw_rad = *c.yaw_rad;
+      break;
+    case Kind::kHold:
+      sp.mode = Setpoint::Mode::kPosition;
+      sp.p_W = e.p_WB;
+      sp.yaw_rad = yaw;
+      break;
+    case Kind::kLand:
+      sp.mode = Setpoint::Mode::kPosition;
+      sp.p_W = {e.p_WB.x(), e.p_WB.y(), 0};
+      sp.yaw_rad = yaw;
+      break;
+    default:
+      break;  // arm, disarm, mode, sticks: no target of their own
+  }
+  sp.v_ff_W.setZero();
+  return sp;
+}
+
+// A timeline (or pilot) command: to the Commander, or to a controller that flies itself.
+void Simulation::applyCommand(SimVehicle& v, const Command& c) {
+  if (!v.autopilot_) {
+    v.commander_.apply(c, v.estimate_);
+    return;
+  }
+  const double from_m = v.commanded_.mode == Setpoint::Mode::kPosition ? v.commanded_.p_W.z() : v.estimate_.p_WB.z();
+  v.commanded_ = commandedSetpoint(v.commanded_, c, v.estimate_);
+  v.controller_->command(tick(), c, v.estimate_);
+  // An altitude step for overshoot and settle time, as the Commander's takeoff and goto make.
+  if ((c.kind == Command::Kind::kTakeoff || c.kind == Command::Kind::kGoto) &&
+      std::abs(v.commanded_.p_W.z() - from_m) > 1e-6)
+    facts_.steps.push_back({time_s(), from_m, v.commanded_.p_W.z()});
 }
 
 // A snapshot that cannot be drawn is an event; the flight goes on, its outputs are written,
@@ -375,7 +429,7 @@ void Simulation::snapshot(size_t index) {
 void Simulation::control(SimVehicle& v) {
   if (!v.controller_ || !v.control_due_.due(tick())) return;
   for (size_t i = 0; i < v.rotor_speeds_.size(); ++i) v.rotor_speeds_[i] = v.body_->rotor(i).state().omega_radps;
-  if (v.commander_.armed()) {
+  if (v.commander_.armed() && !v.autopilot_) {
     for (size_t failed : v.motor_detector_.update(v.control_dt_s_, v.commands_, v.rotor_speeds_)) {
       const bool reallocated = v.controller_->motorFailed(failed);
       event("motor_failure_detected",
@@ -383,7 +437,8 @@ void Simulation::control(SimVehicle& v) {
     }
   }
   v.commander_.update(v.control_dt_s_, v.estimate_, v.in_contact_);
-  if (v.commander_.armed()) {
+  // An autopilot runs armed or not (its servo frames are its clock); its arming is its own.
+  if (v.commander_.armed() || v.autopilot_) {
     v.controller_->observeTruth(tick(), v.truth_, v.rotor_speeds_);
     try {
       v.controller_->update(v.commander_.setpoint(), v.estimate_, &v.commands_);

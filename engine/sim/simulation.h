@@ -95,10 +95,18 @@ class SimVehicle {
   bool hasEstimate() const { return has_estimate_; }
   const Estimator* estimator() const { return estimator_.get(); }
   const Controller* controller() const { return controller_.get(); }
-  const Setpoint& setpoint() const { return commander_.setpoint(); }
+  /// The set point: the Commander's, or for a controller that flies itself (an autopilot)
+  /// the target of the last command it was given (log.csv's set-point columns): takeoff
+  /// its altitude above where the vehicle was, goto its position and yaw, hold where the
+  /// vehicle was, land the ground below it; idle before the first of them.
+  const Setpoint& setpoint() const { return autopilot_ ? commanded_ : commander_.setpoint(); }
   bool armed() const { return commander_.armed(); }
-  /// Armed with a position or attitude set point: what the tracking metrics measure.
-  bool flying() const { return controller_ && commander_.armed() && setpoint().mode != Setpoint::Mode::kIdle; }
+  /// Armed with a position or attitude set point: what the tracking metrics measure. For
+  /// an autopilot: from its first takeoff (or goto, hold) on.
+  bool flying() const {
+    if (autopilot_) return commanded_.mode != Setpoint::Mode::kIdle;
+    return controller_ && commander_.armed() && setpoint().mode != Setpoint::Mode::kIdle;
+  }
   /// The throttle per channel in force (the controller's output, or the timeline's motors).
   std::span<const double> commands() const { return commands_; }
   /// Touching the ground, an obstacle or another vehicle at this tick.
@@ -124,6 +132,8 @@ class SimVehicle {
   bool has_estimate_;
   Estimate estimate_;
   std::unique_ptr<Controller> controller_;
+  bool autopilot_ = false;  // the controller takes the timeline's commands itself
+  Setpoint commanded_;      // an autopilot's: what it was last commanded (setpoint())
   Commander commander_;
   MotorFailureDetector motor_detector_;
   TickPeriod control_due_{1};
@@ -208,6 +218,7 @@ class Simulation {
 
   void warnIfMoving(SimVehicle& v);
   void fire(const TimelineEntry& e, SimVehicle& v);
+  void applyCommand(SimVehicle& v, const Command& c);
   void snapshot(size_t index);
   void emit(double t_s, std::string_view kind, std::string_view detail);
   void fail(const std::string& error);
@@ -224,6 +235,7 @@ class Simulation {
   size_t next_timed_ = 0;            // the first timed timeline entry not fired yet
   std::vector<bool> fired_;          // per timeline entry
   std::vector<size_t> pending_when_;  // `when` entries not fired yet, in timeline order
+  std::vector<int64_t> when_held_;    // per timeline entry: the tick its `when` first held, or -1
   PilotInput* pilot_ = nullptr;
   SnapshotHook* snapshots_ = nullptr;
   std::vector<Observer*> observers_;

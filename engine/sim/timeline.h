@@ -13,12 +13,15 @@
 namespace quadsim {
 
 /// A `when:` trigger: fires at the first tick on which every given condition holds
-/// (read on the true state of that tick and the events so far).
+/// (read on the true state of that tick and the events so far), or delay_s after it.
 struct WhenTrigger {
   std::optional<double> altitude_above_m;
   std::optional<double> altitude_below_m;
   std::optional<double> speed_above_mps;
   std::string after_event;  // an event kind that must have happened (crash, takeoff, ...)
+  // Fires this long after the first tick on which the conditions held (whether or not they
+  // still hold then): "10 s after the autopilot reached 5 m".
+  double delay_s = 0;
 };
 
 /// A timeline entry: `at_s` resolved to the physics tick at which it fires, or a `when`.

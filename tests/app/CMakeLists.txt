@@ -5,5 +5,6 @@ quadsim_add_test_suite(app_tests
   campaign_test.cc
   run_outputs_test.cc
   bad_input_corpus_test.cc
+  autopilot_commands_test.cc
 )
 add_dependencies(app_tests quadsim)

@@ -154,7 +154,7 @@ TEST(ScenarioBadInput, UnknownKey) {
             "expect, end_on_crash, outputs, pilot)");
   EXPECT_EQ(scenarioError(scenarioText({{8, "  - {at_s: 1.0, motors: [0.7, 0.7, 0.7, 0.7], motor: 2}"}})),
             "scenarios/x.yaml:8: timeline[1].motor: unknown key (allowed: at_s, when, motors, arm, "
-            "disarm, takeoff, hold, goto, land, sticks, fault, clear_fault, snapshot)");
+            "disarm, takeoff, hold, goto, land, sticks, mode, param, fault, clear_fault, snapshot)");
 }
 
 TEST(ScenarioBadInput, UnknownVehicleListsTheKnownOnes) {
@@ -198,7 +198,7 @@ TEST(ScenarioBadInput, CommandOutsideZeroOne) {
 TEST(ScenarioBadInput, EntryWithoutAnAction) {
   EXPECT_EQ(scenarioError(scenarioText({{8, "  - {at_s: 1.0}"}})),
             "scenarios/x.yaml:8: timeline[1]: needs an action (motors, arm, disarm, takeoff, hold, "
-            "goto, land, sticks, fault, clear_fault, snapshot)");
+            "goto, land, sticks, mode, param, fault, clear_fault, snapshot)");
   EXPECT_EQ(scenarioError(scenarioText({{8, "  - {motors: [0, 0, 0, 0]}"}})),
             "scenarios/x.yaml:8: timeline[1]: needs exactly one trigger: at_s or when");
 }

@@ -2,7 +2,8 @@
 # frames, the controller against a fake SITL in the test (label unit), and the real arducopter
 # when QUADSIM_ARDUPILOT_DIR is set (label autopilot; skipped, exit 77, without it).
 quadsim_add_test_suite(autopilot_test mavlink_test.cc mavlink_parser_test.cc
-  ardupilot_json_test.cc ardupilot_config_test.cc ardupilot_controller_test.cc)
+  ardupilot_json_test.cc ardupilot_config_test.cc ardupilot_controller_test.cc gcs_session_test.cc
+  iris_motor_order_test.cc)
 target_link_libraries(autopilot_test PRIVATE quadsim_mavlink quadsim_ardupilot)
 add_dependencies(autopilot_test quadsim)
 
@@ -19,3 +20,16 @@ add_test(NAME autopilot/ardupilot_sitl_ground
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ardupilot_sitl.sh $<TARGET_FILE:quadsim>
           ${CMAKE_CURRENT_SOURCE_DIR}/ardupilot_ground.yaml ${CMAKE_BINARY_DIR}/autopilot-runs/ardupilot_ground)
 set_tests_properties(autopilot/ardupilot_sitl_ground PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The ArduPilot suite (scenarios/ardupilot/, left out of the scenario/ cases): each flown by the
+# real arducopter, instance i (UDP 9002 + 10 i, TCP 5760 + 10 i) apart from the others.
+set(ardupilot_instance 1)
+file(GLOB ardupilot_scenarios CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/ardupilot/*.yaml")
+foreach(scenario ${ardupilot_scenarios})
+  get_filename_component(name "${scenario}" NAME_WE)
+  add_test(NAME autopilot/ardupilot/${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ardupilot_flight.sh $<TARGET_FILE:quadsim> ${scenario}
+            ${CMAKE_BINARY_DIR}/autopilot-runs/ardupilot/${name} ${ardupilot_instance})
+  set_tests_properties(autopilot/ardupilot/${name} PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
+  math(EXPR ardupilot_instance "${ardupilot_instance} + 1")
+endforeach()

@@ -36,5 +36,22 @@ TEST(ArduPilotConfig, QuadsimArdupilotDirNamesTheFirmwareWhenTheFileDoesNot) {
   EXPECT_EQ(s.ardupilot.firmware, dir.path().string() + "/arducopter");
 }
 
+TEST(ArduPilotConfig, TheFlightScenarioReadsItsTimelineForTheAutopilot) {
+  ::unsetenv("QUADSIM_ARDUPILOT_DIR");
+  const ScenarioConfig s = loadScenario(test::sourcePath("scenarios/ardupilot/takeoff_hover_land.yaml"),
+                                        {"controller.params={SIM_GPS_DISABLE: 1, DISARM_DELAY: 5}",
+                                         "controller.ready_timeout_s=90"});
+  EXPECT_TRUE(s.ardupilot.gcs);
+  EXPECT_EQ(s.ardupilot.ready_timeout_s, 90);
+  EXPECT_EQ(s.ardupilot.params, (std::vector<std::pair<std::string, double>>{{"SIM_GPS_DISABLE", 1}, {"DISARM_DELAY", 5}}));
+  ASSERT_EQ(s.timeline.size(), 4u);
+  EXPECT_EQ(s.timeline[0].command.kind, Command::Kind::kMode);
+  EXPECT_EQ(s.timeline[0].command.mode, "GUIDED");
+  EXPECT_EQ(s.timeline[1].command.kind, Command::Kind::kArm);
+  EXPECT_EQ(s.timeline[2].when->after_event, "autopilot_armed");
+  EXPECT_EQ(s.timeline[3].when->delay_s, 15);
+  EXPECT_EQ(s.timeline[3].command.kind, Command::Kind::kLand);
+}
+
 }  // namespace
 }  // namespace quadsim

@@ -62,6 +62,7 @@ ArduPilotConfig config(int instance) {
   c.timeout_s = 2;  // generous: a loaded machine must not turn a late frame into a timeout
   c.startup_timeout_s = 5;
   c.firmware.clear();
+  c.gcs = false;  // the fake SITL here speaks only the JSON link (gcs_session_test.cc has the MAVLink side)
   return c;
 }
 
@@ -257,7 +258,13 @@ TEST(ArduPilotRun, NoSitlEndsTheRunWithExit3) {
                                         "controller.instance=68", "--set", "controller.startup_timeout_s=0.2",
                                         "--out", out});
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_TRUE(test::contains(r.err, "no servo packet on udp 127.0.0.1:9682 within 0.2 s")) << r.err;
+  EXPECT_TRUE(test::contains(r.err, "nothing accepted a MAVLink connection on TCP 127.0.0.1:6440 within 0.2 s")) << r.err;
+  // Without the ground-station link quadsim waits for the servo packets alone.
+  const test::Result r2 = test::quadsim({"run", "tests/autopilot/ardupilot_ground.yaml", "--quiet", "--set",
+                                         "controller.instance=68", "--set", "controller.startup_timeout_s=0.2", "--set",
+                                         "controller.gcs=false", "--out", out});
+  EXPECT_EQ(r2.exit_code, 3) << r2.err;
+  EXPECT_TRUE(test::contains(r2.err, "no servo packet on udp 127.0.0.1:9682 within 0.2 s")) << r2.err;
   const nlohmann::json s = nlohmann::json::parse(test::readFile(out + "/summary.json"));
   EXPECT_EQ(s["link"]["servo_packets"], 0);
 }

@@ -482,3 +482,23 @@ TEST(LinkMetrics, TheRunsLastTotalsCountAfterTheLastSample) {
 
 }  // namespace
 }  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+TEST(LinkMetrics, CommandsRefusedCountsTheAutopilotsRefusalsInTheWindow) {
+  // GIVEN an autopilot that refused one command at t = 2 and two at t = 7.
+  FlightRecord r;
+  for (int t = 0; t <= 10; ++t) {
+    MetricSample s = altitudeAt(t, 1);
+    s.link.commands_refused = static_cast<uint64_t>(t >= 7 ? 3 : (t >= 2 ? 1 : 0));
+    r.samples.push_back(s);
+  }
+  EXPECT_DOUBLE_EQ(computeMetric("commands_refused", r, std::nullopt), 3.0);
+  EXPECT_DOUBLE_EQ(computeMetric("commands_refused", r, window(3, 10)), 2.0);
+  EXPECT_DOUBLE_EQ(computeMetric("commands_refused", r, window(0, 1)), 0.0);
+  EXPECT_TRUE(isKnownMetric("commands_refused", 4));
+}
+
+}  // namespace
+}  // namespace quadsim

@@ -1,6 +1,6 @@
 # Bad input: quadsim check and quadsim run must both refuse it with this line
 # (tests/app/bad_input_corpus_test.cc; FILE is this file, DIR its folder).
-# expect: FILE:7: timeline[0]: needs an action (motors, arm, disarm, takeoff, hold, goto, land, sticks, fault, clear_fault, snapshot)
+# expect: FILE:7: timeline[0]: needs an action (motors, arm, disarm, takeoff, hold, goto, land, sticks, mode, param, fault, clear_fault, snapshot)
 vehicle: iris
 duration_s: 1
 timeline:

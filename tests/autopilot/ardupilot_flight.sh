@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# One scenario of scenarios/ardupilot/ flown by the real arducopter (label autopilot):
+# QUADSIM_ARDUPILOT_DIR names the folder of the SITL build; quadsim starts it, is its physics
+# and its ground station, and the scenario's expectations are the verdict (exit 0 = they hold).
+# Without the variable: exit 77 (ctest: skipped), said loudly.
+#   ardupilot_flight.sh QUADSIM SCENARIO OUT_DIR INSTANCE
+set -euo pipefail
+quadsim=$1 scenario=$2 out=$3 instance=$4
+if [ -z "${QUADSIM_ARDUPILOT_DIR:-}" ]; then
+  echo "SKIPPED: QUADSIM_ARDUPILOT_DIR not set (the folder of an arducopter SITL build): $scenario not flown" >&2
+  exit 77
+fi
+status=0
+"$quadsim" run "$scenario" --quiet --set controller.instance="$instance" --out "$out" || status=$?
+python3 - "$out" <<'PY' || true
+import json, sys
+out = sys.argv[1]
+s = json.load(open(out + "/summary.json"))
+g = s["link"].get("gcs", {})
+print("%s: %s; %.1f s sim in %.1f s wall (%.1fx); max altitude %.2f m; commands %d accepted %d refused %d "
+      "timeouts %d; armed at end %s, mode %s, %s" % (
+      s["scenario"], s["status"], s["sim_time_s"], s["wall_time_s"], s["real_time_factor"], s["max_altitude_m"],
+      g.get("commands", 0), g.get("accepted", 0), g.get("refused", 0), g.get("timeouts", 0),
+      g.get("armed_at_end"), g.get("mode_at_end"), g.get("landed_state_at_end")))
+for line in open(out + "/events.csv"):
+    kind = line.split(",")[1] if line.count(",") >= 2 else ""
+    if kind.startswith(("autopilot_command", "command_", "autopilot_armed", "autopilot_disarmed", "crash",
+                        "expectation_failed", "touchdown")):
+        print("  " + line.rstrip())
+PY
+exit $status
