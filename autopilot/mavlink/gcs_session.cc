@@ -31,6 +31,12 @@ constexpr std::array<FlightMode, 13> kPx4Modes{{
     {"STABILIZED", px4(7)},
 }};
 
+std::string latLon(double lat_deg, double lon_deg) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.7f %.7f", lat_deg, lon_deg);  // 1e-7 deg: the wire's resolution
+  return buf;
+}
+
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.7g", v);
@@ -182,7 +188,7 @@ void GcsSession::land() {
 void GcsSession::reposition(double lat_deg, double lon_deg, double alt_m, std::optional<double> yaw_deg) {
   Pending p;
   p.type = Pending::Type::kInt;
-  p.what = "reposition " + num(lat_deg) + " " + num(lon_deg) + " at " + num(alt_m) + " m";
+  p.what = "reposition " + latLon(lat_deg, lon_deg) + " at " + num(alt_m) + " m";
   CommandInt& c = p.int_cmd;
   c.command = kCmdDoReposition;
   c.param1 = -1;  // ground speed: the default
@@ -206,7 +212,7 @@ void GcsSession::hold(double lat_deg, double lon_deg, double alt_m) {
     return;
   }
   reposition(lat_deg, lon_deg, alt_m, std::nullopt);
-  queue_.back().what = "hold at " + num(lat_deg) + " " + num(lon_deg) + " " + num(alt_m) + " m";
+  queue_.back().what = "hold at " + latLon(lat_deg, lon_deg) + " at " + num(alt_m) + " m";
 }
 
 bool GcsSession::setMode(std::string_view name) {
