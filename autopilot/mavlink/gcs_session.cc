@@ -1,5 +1,6 @@
 #include "autopilot/mavlink/gcs_session.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -43,7 +44,7 @@ std::string num(double v) {
   return buf;
 }
 
-constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1, kResultFailed = 4,
+constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1,
                        kResultInProgress = 5;
 constexpr std::uint8_t kMavTypeGcs = 6, kMavAutopilotInvalid = 8, kMavStateActive = 4;
 constexpr std::uint8_t kModeFlagSafetyArmed = 0x80, kModeFlagCustomModeEnabled = 0x01;
@@ -413,7 +414,10 @@ void GcsSession::onAck(const CommandAck& ack, double t_s) {
     p.in_progress = true;
     return;
   }
-  const bool not_yet = ack.result == kResultTemporarilyRejected || (p.retry_when_failed && ack.result == kResultFailed);
+  const auto& arm_not_ready = config_.arm_not_ready_results;
+  const bool not_yet = ack.result == kResultTemporarilyRejected ||
+                       (p.retry_when_failed &&
+                        std::find(arm_not_ready.begin(), arm_not_ready.end(), ack.result) != arm_not_ready.end());
   if (not_yet && t_s - p.first_sent_s + config_.retry_period_s <= config_.ready_timeout_s + 1e-9) {
     // Only the first "not yet" is an event: the autopilot's STATUSTEXTs say why each time.
     if (!p.told_not_yet)

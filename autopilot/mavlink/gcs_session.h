@@ -12,7 +12,8 @@
 //   TEMPORARILY_REJECTED           -> sent again every retry_period_s until ready_timeout_s
 //                                     after it was first sent, then command_refused
 //   FAILED, for arm                -> the same (ArduPilot answers FAILED to an arm its
-//                                     pre-arm checks refuse: "Arm: Need Position Estimate")
+//                                     pre-arm checks refuse: "Arm: Need Position Estimate";
+//                                     GcsConfig::arm_not_ready_results)
 //   any other result               -> command_refused
 //   no answer within ack_timeout_s -> sent again, up to `retries` times, then command_timeout
 // Facts (command numbers, modes) are in shared/reference/autopilots.md and the per-firmware
@@ -76,6 +77,9 @@ struct GcsConfig {
   // A STATUSTEXT repeated within this long of its last report is counted, not an event
   // (ArduPilot repeats each failing pre-arm check with every refused arm).
   double text_repeat_s = 10;
+  // The answers to an arm that mean "not ready yet" (retried like TEMPORARILY_REJECTED):
+  // ArduCopter answers FAILED while a pre-arm check fails.
+  std::vector<std::uint8_t> arm_not_ready_results = {1, 4};  // TEMPORARILY_REJECTED, FAILED
 };
 
 /// One thing that happened, for events.csv: autopilot_command, command_ack, command_refused,

@@ -1,6 +1,6 @@
 # Bad input: quadsim check and quadsim run must both refuse it with this line
 # (tests/app/bad_input_corpus_test.cc; FILE is this file, DIR its folder).
-# expect: FILE:11: timeline[1].fault.sensor: ArduPilot SITL makes its own gps from the state quadsim sends, so this fault would not reach it (only imu faults do): set ArduPilot's SIM_GPS_* (SIM_GPS_DISABLE, SIM_GPS_GLITCH_X, SIM_GPS_NOISE, ...) in controller.params, or in a timeline entry {at_s: T, param: {NAME: value}}
+# expect: FILE:11: timeline[1].fault.sensor: ArduPilot SITL makes its own gps from the state quadsim sends, so this fault would not reach it (only imu faults do): set ArduPilot's SIM_GPS1_* (SIM_GPS1_ENABLE, SIM_GPS1_GLTCH_X/Y/Z, SIM_GPS1_NOISE, SIM_GPS1_JAM) in controller.params, or in a timeline entry {at_s: T, param: {NAME: value}}
 vehicle: iris
 duration_s: 3
 physics: {rate_hz: 1200}
