@@ -56,6 +56,7 @@ nlohmann::json ArduPilotController::toJson() const {
               {"heartbeats_sent", g.heartbeats_sent},
               {"heartbeats_received", g.heartbeats_received},
               {"status_texts", g.status_texts},
+              {"status_texts_repeated", g.status_texts_repeated},
               {"armed_at_end", gcs_->armed()},
               {"mode_at_end", gcs_->mode()},
               {"landed_state_at_end", mavlink::landedStateName(gcs_->landedState())},
@@ -106,6 +107,7 @@ ArduPilotController::~ArduPilotController() = default;
 void ArduPilotController::command(int64_t /*tick*/, const Command& c, const Estimate& estimate) {
   using Kind = Command::Kind;
   if (!gcs_) {
+    ++refused_here_;
     events_.push_back({"command_refused", "controller.gcs is false: quadsim does not talk to ArduPilot"});
     return;
   }
@@ -115,7 +117,10 @@ void ArduPilotController::command(int64_t /*tick*/, const Command& c, const Esti
     case Kind::kTakeoff: gcs_->takeoff(c.altitude_m); return;
     case Kind::kLand: gcs_->land(); return;
     case Kind::kMode:
-      if (!gcs_->setMode(c.mode)) events_.push_back({"command_refused", "mode " + c.mode + ": not an ArduCopter mode"});
+      if (!gcs_->setMode(c.mode)) {
+        ++refused_here_;
+        events_.push_back({"command_refused", "mode " + c.mode + ": not an ArduCopter mode"});
+      }
       return;
     case Kind::kParam:
       for (const auto& [name, value] : c.params) gcs_->setParam(name, static_cast<float>(value));
@@ -132,7 +137,8 @@ void ArduPilotController::command(int64_t /*tick*/, const Command& c, const Esti
       gcs_->reposition(g.lat_deg, g.lon_deg, c.position_m.z(), yaw_deg);
       return;
     }
-    case Kind::kSticks:
+    case Kind::kSticks:  // from a joystick: the scenario reader refuses sticks entries
+      ++refused_here_;
       events_.push_back({"command_refused", "sticks: ArduPilot takes no sticks from quadsim"});
       return;
   }
@@ -345,7 +351,8 @@ std::vector<ControllerEvent> ArduPilotController::takeEvents() {
 
 std::optional<LinkTotals> ArduPilotController::linkTotals() const {
   LinkTotals t{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
-  if (gcs_) t.commands_refused = gcs_->counters().refused + gcs_->counters().timeouts;
+  t.commands_refused = refused_here_;
+  if (gcs_) t.commands_refused += gcs_->counters().refused + gcs_->counters().timeouts;
   return t;
 }
 

@@ -104,6 +104,7 @@ class ArduPilotController : public Controller {
   LocalEnuFrame enu_;                           // home: goto positions -> latitude, longitude
   std::vector<uint8_t> rx_;
   bool warned_gcs_lost_ = false;
+  uint64_t refused_here_ = 0;  // commands refused before the session (gcs: false, sticks)
   ArduPilotCounters counters_;
 
   // State of the exchange.
