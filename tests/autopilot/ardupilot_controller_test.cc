@@ -8,6 +8,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -327,6 +329,138 @@ TEST(ArduPilotController, ALostPeerThatSendsAgainIsRecovered) {
   std::vector<std::string> kinds;
   for (const ControllerEvent& e : rig.controller.takeEvents()) kinds.push_back(e.kind);
   EXPECT_EQ(kinds, (std::vector<std::string>{"link_failsafe", "peer_lost", "peer_recovered"}));
+}
+
+}  // namespace
+}  // namespace quadsim
+
+namespace quadsim {
+namespace {
+
+// The autopilot's ground-station side, on the TCP port quadsim connects to: a listening
+// socket (quadsim's connect succeeds from the backlog), then bytes both ways.
+class FakeGcsPort {
+ public:
+  explicit FakeGcsPort(int instance) {
+    listen_fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    const int one = 1;
+    ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(5760 + 10 * instance));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&a), sizeof(a)), 0);
+    EXPECT_EQ(::listen(listen_fd_, 1), 0);
+  }
+  ~FakeGcsPort() {
+    if (fd_ >= 0) ::close(fd_);
+    ::close(listen_fd_);
+  }
+  void accept() {
+    fd_ = ::accept(listen_fd_, nullptr, nullptr);
+    ASSERT_GE(fd_, 0);
+  }
+  void send(const std::vector<uint8_t>& b) { ASSERT_EQ(::send(fd_, b.data(), b.size(), 0), static_cast<ssize_t>(b.size())); }
+  // What quadsim sent so far, as frames.
+  std::vector<mavlink::Frame> frames() {
+    uint8_t buf[4096];
+    for (ssize_t n; (n = ::recv(fd_, buf, sizeof(buf), MSG_DONTWAIT)) > 0;)
+      parser_.feed(std::span<const uint8_t>(buf, static_cast<size_t>(n)));
+    std::vector<mavlink::Frame> out;
+    for (mavlink::Frame f; parser_.poll(f);) out.push_back(f);
+    return out;
+  }
+
+ private:
+  int listen_fd_ = -1, fd_ = -1;
+  mavlink::Parser parser_;
+};
+
+// GIVEN a fake SITL on both ports that says it is ready and accepts everything WHEN the
+// timeline gives a goto and a hold THEN quadsim sets FLTMODE_CH, asks for the landed state,
+// and sends each as a DO_REPOSITION with latitude/longitude about home, altitude above home
+// and the ENU yaw as a heading; the answers come out as events; nothing is refused.
+TEST(ArduPilotController, TimelineCommandsGoOverTheGcsLinkAsRepositions) {
+  constexpr int kInstance = 59;
+  constexpr int kFrames = 240;  // 0.2 s of sim time
+  FakeGcsPort port(kInstance);
+  ArduPilotConfig c = config(kInstance);
+  c.gcs = true;
+  Rig rig(c);
+  port.accept();
+  mavlink::FrameHeader ap;  // the autopilot: system 1, component 1
+  ap.sysid = 1;
+  ap.compid = 1;
+  port.send(mavlink::encode(mavlink::Heartbeat{.custom_mode = 4, .type = 2, .autopilot = 3, .base_mode = 1}, ap));
+  port.send(mavlink::encode(mavlink::makeStatusText(6, "ArduPilot Ready"), ap));
+  Command go;
+  go.kind = Command::Kind::kGoto;
+  go.position_m = {10, 20, 5};  // 10 m east, 20 m north
+  go.yaw_rad = 0;               // facing east
+  rig.controller.command(0, go, Estimate{});
+  Command hold;
+  hold.kind = Command::Kind::kHold;
+  Estimate here;
+  here.p_WB = {-3, 0, 2};
+  rig.controller.command(0, hold, here);
+  std::thread sitl([&] {
+    FakeSitl f(kInstance);
+    for (uint32_t n = 0; n < kFrames; ++n) {
+      f.sendFrame(n);
+      f.receive();
+    }
+    f.sendFrame(kFrames);
+  });
+  std::vector<mavlink::CommandInt> repositions;
+  std::vector<std::string> params;
+  std::vector<std::string> events;
+  for (int64_t k = 0; k <= kFrames; ++k) {
+    rig.frame(k);
+    for (const ControllerEvent& e : rig.controller.takeEvents()) events.push_back(e.kind + " " + e.detail);
+    for (const mavlink::Frame& f : port.frames()) {
+      if (const auto cl = mavlink::decode<mavlink::CommandLong>(f)) {
+        port.send(mavlink::encode(mavlink::CommandAck{.command = cl->command, .result = 0, .target_system = 255}, ap));
+      } else if (const auto ci = mavlink::decode<mavlink::CommandInt>(f)) {
+        repositions.push_back(*ci);
+        port.send(mavlink::encode(mavlink::CommandAck{.command = ci->command, .result = 0, .target_system = 255}, ap));
+      } else if (const auto ps = mavlink::decode<mavlink::ParamSet>(f)) {
+        params.push_back(mavlink::paramName(ps->param_id));
+        port.send(mavlink::encode(mavlink::ParamValue{.param_value = ps->param_value, .param_id = ps->param_id,
+                                                      .param_type = 9},
+                                  ap));
+      }
+    }
+  }
+  sitl.join();
+  EXPECT_EQ(params, std::vector<std::string>{"FLTMODE_CH"});
+  ASSERT_EQ(repositions.size(), 2u);
+  const mavlink::CommandInt& g = repositions[0];
+  EXPECT_EQ(g.command, mavlink::kCmdDoReposition);
+  EXPECT_EQ(g.frame, 6);  // above home
+  EXPECT_EQ(g.z, 5.0f);
+  EXPECT_EQ(g.param4, 90.0f);  // east is heading 90
+  // Home (0, 0): 20 m north = 20 / 110574 deg, 10 m east = 10 / 111320 deg (WGS-84 at the equator).
+  EXPECT_NEAR(g.x, 20.0 / 110574.0 * 1e7, 2);
+  EXPECT_NEAR(g.y, 10.0 / 111319.5 * 1e7, 2);
+  const mavlink::CommandInt& h = repositions[1];
+  EXPECT_NEAR(h.x, 0, 1);
+  EXPECT_NEAR(h.y, -3.0 / 111319.5 * 1e7, 2);
+  EXPECT_EQ(h.z, 2.0f);
+  EXPECT_TRUE(std::isnan(h.param4));  // hold keeps the yaw
+  const auto has = [&](const std::string& text) {
+    return std::find(events.begin(), events.end(), text) != events.end();
+  };
+  EXPECT_TRUE(has("autopilot_ready \"ArduPilot Ready\": commands go from now on"));
+  EXPECT_TRUE(has("autopilot_mode GUIDED"));
+  EXPECT_TRUE(has("param_set FLTMODE_CH = 0"));
+  EXPECT_EQ(std::count_if(events.begin(), events.end(),
+                          [](const std::string& e) { return e.rfind("command_ack reposition", 0) == 0 ||
+                                                            e.rfind("command_ack hold", 0) == 0; }),
+            2);
+  EXPECT_EQ(rig.controller.linkTotals()->commands_refused, 0u);
+  const nlohmann::json j = rig.controller.toJson();
+  EXPECT_EQ(j["gcs"]["accepted"], 4);  // stream request, FLTMODE_CH, goto, hold
+  EXPECT_EQ(j["gcs"]["pending"], nlohmann::json::array());
 }
 
 }  // namespace
