@@ -120,7 +120,8 @@ class GcsSession {
   /// What happened since the last call, in order.
   std::vector<GcsEvent> takeEvents();
 
-  // Commands (queued; sent once the autopilot's first HEARTBEAT came, one at a time).
+  // Commands (queued; sent one at a time once ready(): its first HEARTBEAT came, and
+  // ready_text when there is one).
   void arm();
   void disarm();
   /// Climb to altitude_m above home (ArduCopter: in GUIDED; PX4: AMSL from home_amsl_m).
