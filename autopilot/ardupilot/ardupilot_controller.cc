@@ -338,6 +338,12 @@ void ArduPilotController::update(const Setpoint& /*setpoint*/, const Estimate& /
 }
 
 void ArduPilotController::finish() {
+  if (gcs_ && !gcs_->idle()) {
+    std::string list;
+    for (const std::string& p : gcs_->pending()) list.append(list.empty() ? "" : ", ").append(p);
+    events_.push_back({"command_pending", "the run ended before ArduPilot answered: " + list +
+                                              (gcs_->ready() ? "" : " (it never said \"ArduPilot Ready\")")});
+  }
   if (!firmware_) return;
   firmware_->stop();
   counters_.sitl_read_json = firmware_->logContains("JSON received:");

@@ -152,8 +152,12 @@ void Simulation::run() {
 }
 
 void Simulation::finish() {
-  for (auto& v : vehicles_)
-    if (v->controller_) v->controller_->finish();
+  for (auto& v : vehicles_) {
+    if (!v->controller_) continue;
+    v->controller_->finish();
+    // What the controller noticed at the end (an autopilot's commands still unanswered).
+    for (const ControllerEvent& ce : v->controller_->takeEvents()) event(ce.kind, ce.detail);
+  }
 }
 
 void Simulation::begin() {

@@ -183,7 +183,8 @@ class Simulation {
   bool step();
   /// begin(), then step() until the run is over.
   void run();
-  /// After the run: tells every controller it is over (a HIL peer gets its goodbye).
+  /// After the run: tells every controller it is over (a HIL peer gets its goodbye) and
+  /// raises what it noticed then.
   void finish();
 
   /// Ends the run after the current tick (an interrupt): the event `stopped`, with `why`.

@@ -2,7 +2,8 @@
 // the timeline's commands go to it and not to the Commander, it runs from the first tick
 // though nothing armed it, the set-point columns show what it was commanded, an altitude
 // step is recorded for takeoff and goto, and a `when` with delay_s fires that long after
-// its condition first held (here: an event the controller raised).
+// its condition first held (here: an event the controller raised); what it says when the
+// run finishes is raised too.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -41,6 +42,7 @@ class FakeAutopilot : public Controller {
     told->push_back({tick, c.kind, c.altitude_m, c.mode});
     if (c.kind == Command::Kind::kArm) events_.push_back({"fake_armed", ""});
   }
+  void finish() override { events_.push_back({"fake_finished", "pending: none"}); }
   std::vector<ControllerEvent> takeEvents() override {
     std::vector<ControllerEvent> out;
     out.swap(events_);
@@ -108,6 +110,10 @@ TEST(AutopilotCommands, GoToTheControllerWhichRunsFromTheFirstTick) {
   setup.initial_omega_radps.assign(4, 0.0);
   sim.addVehicle(buildVehicle(iris, sim.world().dt_s()), std::move(setup));
   sim.run();
+  sim.finish();
+  // What the controller says at the end is an event too (an autopilot's unanswered commands).
+  ASSERT_FALSE(rec.events.empty());
+  EXPECT_EQ(rec.events.back(), "2000 fake_finished pending: none");
 
   ASSERT_EQ(told.size(), 4u);
   EXPECT_EQ(told[0].kind, Command::Kind::kMode);
