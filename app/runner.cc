@@ -136,7 +136,7 @@ struct Run {
 
   std::unique_ptr<Controller> makeController(const ScenarioConfig& sc, const std::string& out_dir) {
     if (sc.controller == ControllerType::kPx4) {
-      auto p = std::make_unique<Px4Controller>(sc.px4, sc.vehicle, sc.world.rate_hz, out_dir);
+      auto p = std::make_unique<Px4Controller>(sc.px4, sc.vehicle, sc.world.rate_hz, out_dir, sc.home);
       px4 = p.get();
       return p;
     }
@@ -295,7 +295,7 @@ nlohmann::json summaryJson(const ScenarioConfig& sc, const Run& run, const RunRe
   run.hooks.addSummary(&summary);
   if (run.external) summary["link"] = run.external->counters().toJson();
   if (run.ardupilot) summary["link"] = run.ardupilot->toJson();
-  if (run.px4) summary["link"] = run.px4->counters().toJson();
+  if (run.px4) summary["link"] = run.px4->toJson();
   return summary;
 }
 

@@ -441,6 +441,12 @@ void expectEmptyOr(const ConfigNode& n, std::initializer_list<std::string_view> 
   n.expectMap(allowed);
 }
 
+bool isAutopilot(ControllerType t) { return t == ControllerType::kArduPilot || t == ControllerType::kPx4; }
+mavlink::Firmware autopilotFirmware(ControllerType t) {
+  return t == ControllerType::kPx4 ? mavlink::Firmware::kPx4 : mavlink::Firmware::kArduCopter;
+}
+std::string autopilotName(ControllerType t) { return t == ControllerType::kPx4 ? "PX4" : "ArduCopter"; }
+
 // A flight command for the commander (arm, takeoff, goto, ...), or for an autopilot (mode).
 void readCommand(const ConfigNode& a, const std::string& action, const ScenarioConfig& s, Command* c) {
   if (action == "arm" || action == "disarm") {
@@ -467,26 +473,26 @@ void readCommand(const ConfigNode& a, const std::string& action, const ScenarioC
     // A flight mode of the autopilot, by the firmware's own name (autopilot/mavlink/gcs_session.h).
     c->kind = Command::Kind::kMode;
     c->mode = a.asString();
-    if (s.controller != ControllerType::kArduPilot)
-      a.fail("mode " + c->mode + ": flight modes are an autopilot's (controller type ardupilot); the built-in "
+    if (!isAutopilot(s.controller))
+      a.fail("mode " + c->mode + ": flight modes are an autopilot's (controller type ardupilot or px4); the built-in "
              "controllers have none (they fly takeoff, goto, hold and land as given)");
-    if (!mavlink::customModeOf(mavlink::Firmware::kArduCopter, c->mode))
-      a.fail("unknown ArduCopter mode \"" + c->mode + "\" (known: " + mavlink::modeNames(mavlink::Firmware::kArduCopter) +
-             ")");
+    const mavlink::Firmware fw = autopilotFirmware(s.controller);
+    if (!mavlink::customModeOf(fw, c->mode))
+      a.fail("unknown " + autopilotName(s.controller) + " mode \"" + c->mode + "\" (known: " + mavlink::modeNames(fw) + ")");
   } else if (action == "param") {
     // Parameters of the autopilot set at this time (PARAM_SET, checked against its echo).
     c->kind = Command::Kind::kParam;
-    if (s.controller != ControllerType::kArduPilot)
-      a.fail("param sets an autopilot's parameters (controller type ardupilot); the built-in controllers have none");
+    if (!isAutopilot(s.controller))
+      a.fail("param sets an autopilot's parameters (controller type ardupilot or px4); the built-in controllers have none");
     if (!a.isMap() || a.keys().empty()) a.fail("expected {NAME: value, ...}");
     for (const std::string& name : a.keys()) {
       if (name.size() > 16) a.get(name).fail("a MAVLink parameter name has at most 16 characters");
       c->params.emplace_back(name, a.get(name).asDouble());
     }
   } else if (action == "sticks") {
-    if (s.controller == ControllerType::kArduPilot)
-      a.fail("ArduPilot takes no sticks from the timeline (it would need RC input): fly it with mode, takeoff, "
-             "goto, hold and land");
+    if (isAutopilot(s.controller))
+      a.fail(autopilotName(s.controller) + " takes no sticks from the timeline (it would need RC input): fly it with "
+             "mode, takeoff, goto, hold and land");
     a.expectMap({"throttle_deg", "roll_deg", "pitch_deg", "yaw_deg"});
     c->kind = Command::Kind::kSticks;
     c->throttle_deg = a.require("throttle_deg").inRange(0, 65);
@@ -754,10 +760,9 @@ void validateArduPilotFaults(const ScenarioConfig& s) {
       case SensorSignal::kGyro:
       case SensorSignal::kAccel:
         continue;  // in the JSON state's imu
-      // Names checked against the SITL build in shared/tools/ardupilot-sitl (PARAM_VALUE echo).
-      case SensorSignal::kGps: param = "SIM_GPS1_* (SIM_GPS1_ENABLE, SIM_GPS1_GLTCH_X/Y/Z, SIM_GPS1_NOISE, SIM_GPS1_JAM)"; break;
-      case SensorSignal::kBaro: param = "SIM_BARO_* (SIM_BARO_DRIFT, SIM_BARO_GLITCH, SIM_BARO_RND, SIM_BARO_DISABLE)"; break;
-      case SensorSignal::kMag: param = "SIM_MAG1_* (SIM_MAG1_OFS_X/Y/Z, SIM_MAG1_DEVID)"; break;
+      case SensorSignal::kGps: param = "SIM_GPS_* (SIM_GPS_DISABLE, SIM_GPS_GLITCH_X, SIM_GPS_NOISE, ...)"; break;
+      case SensorSignal::kBaro: param = "SIM_BARO_* (SIM_BARO_DRIFT, SIM_BARO_RND, SIM_BARO_DISABLE, ...)"; break;
+      case SensorSignal::kMag: param = "SIM_MAG_* (SIM_MAG1_DEVID, SIM_MAG_ERROR, ...)"; break;
     }
     throw InputError(f.file, f.line, f.key + ".sensor",
                      "ArduPilot SITL makes its own " + f.sensor.substr(0, f.sensor.find('.')) +

@@ -4,6 +4,8 @@
 
 #include <cstdlib>
 
+#include "autopilot/common/gcs_commands.h"
+
 namespace quadsim {
 namespace {
 
@@ -21,7 +23,7 @@ void checkPx4Dir(const std::string& dir, const ConfigNode& where, const std::str
 Px4Config parsePx4Config(const ConfigNode& c, size_t n_rotors) {
   Px4Config p;
   c.expectMap({"type", "estimator", "instance", "rate_hz", "channels", "timeout_s", "startup_timeout_s", "failsafe",
-               "firmware", "autostart", "sim_model"});
+               "firmware", "autostart", "sim_model", "gcs", "ack_timeout_s", "ready_timeout_s", "params"});
   if (c.has("instance")) {
     const ConfigNode n = c.get("instance");
     p.instance = static_cast<int>(n.inRange(0, kPx4MaxInstance));
@@ -37,6 +39,10 @@ Px4Config parsePx4Config(const ConfigNode& c, size_t n_rotors) {
   if (c.has("timeout_s")) p.timeout_s = c.get("timeout_s").inRange(1e-3, 60);
   if (c.has("startup_timeout_s")) p.startup_timeout_s = c.get("startup_timeout_s").inRange(1e-3, 3600);
   if (c.has("failsafe")) p.failsafe = parseFailsafe(c.get("failsafe"));
+  p.gcs = c.getBool("gcs", true);
+  if (c.has("ack_timeout_s")) p.ack_timeout_s = c.get("ack_timeout_s").inRange(0.01, 60);
+  if (c.has("ready_timeout_s")) p.ready_timeout_s = c.get("ready_timeout_s").inRange(0, 3600);
+  if (c.has("params")) p.params = parseParams(c.get("params"), "PX4");
   if (c.has("autostart")) {
     const ConfigNode n = c.get("autostart");
     p.autostart = static_cast<int>(n.inRange(1, 9999999));

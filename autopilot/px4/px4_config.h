@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/config/config_node.h"
@@ -34,7 +35,21 @@ struct Px4Config {
   int autostart = 10016;            // PX4_SYS_AUTOSTART: the airframe (10016 = none_iris)
   std::string sim_model = "none_iris";  // PX4_SIM_MODEL
 
+  // The ground-station link (autopilot/mavlink/gcs_session.h) on PX4's offboard/API port:
+  // quadsim binds UDP 127.0.0.1:14540 + instance, PX4 sends there from 14580 + instance, so
+  // a ground station can still use 14550. Sim time for a COMMAND_ACK before a command is
+  // sent again, and how long a command PX4 is not ready for (arming before its preflight
+  // checks pass) is retried.
+  bool gcs = true;  // false: quadsim does not talk to PX4 (no timeline commands)
+  double ack_timeout_s = 1.5;
+  double ready_timeout_s = 120;
+  // Parameters set over MAVLink once PX4 is heard (PARAM_SET, each checked by its echo), in
+  // file order, before any timeline command.
+  std::vector<std::pair<std::string, double>> params;
+
   uint16_t simulatorPort() const { return static_cast<uint16_t>(4560 + instance); }
+  uint16_t gcsPort() const { return static_cast<uint16_t>(14540 + instance); }       // quadsim's
+  uint16_t px4GcsPort() const { return static_cast<uint16_t>(14580 + instance); }    // PX4's
 };
 
 /// Parses the controller block (its `type` key is the caller's) for a vehicle of

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <thread>
 
+#include "autopilot/common/gcs_commands.h"
 #include "autopilot/px4/hil_messages.h"
 #include "engine/core/errors.h"
 #include "engine/core/format.h"
@@ -44,11 +45,55 @@ nlohmann::json Px4Counters::toJson() const {
 }
 
 Px4Controller::Px4Controller(const Px4Config& config, const VehicleConfig& vehicle, double physics_rate_hz,
-                             const std::string& run_dir)
-    : config_(config), dt_s_(1.0 / physics_rate_hz), run_dir_(run_dir), command_(vehicle.rotors.size(), 0.0) {
+                             const std::string& run_dir, const GeodeticPoint& home)
+    : config_(config), dt_s_(1.0 / physics_rate_hz), run_dir_(run_dir), enu_(home), command_(vehicle.rotors.size(), 0.0) {
   QUADSIM_DEMAND(config_.channels.size() == vehicle.rotors.size());
   server_ = std::make_unique<TcpServer>(config_.simulatorPort());
+  if (config_.gcs) {
+    gcs_socket_ = std::make_unique<UdpSocket>(HostPort{"127.0.0.1", config_.gcsPort()});
+    gcs_socket_->setPeer(HostPort{"127.0.0.1", config_.px4GcsPort()});
+    mavlink::GcsConfig g;
+    g.firmware = mavlink::Firmware::kPx4;
+    g.ack_timeout_s = config_.ack_timeout_s;
+    g.ready_timeout_s = config_.ready_timeout_s;
+    g.home_amsl_m = home.alt_m;
+    gcs_ = std::make_unique<mavlink::GcsSession>(g);
+    gcs_->requestMessage(mavlink::ExtendedSysState::kInfo.id, 2);
+    for (const auto& [name, value] : config_.params) gcs_->setParam(name, static_cast<float>(value));
+  }
   if (!config_.firmware.empty()) firmware_ = startPx4(config_, run_dir_);
+}
+
+nlohmann::json Px4Controller::toJson() const {
+  nlohmann::json j = counters_.toJson();
+  if (gcs_) j["gcs"] = gcsJson(*gcs_, "udp 127.0.0.1:" + std::to_string(config_.gcsPort()));
+  return j;
+}
+
+void Px4Controller::command(int64_t /*tick*/, const Command& c, const Estimate& estimate) {
+  if (!gcs_) {
+    events_.push_back({"command_refused", "controller.gcs is false: quadsim does not talk to PX4"});
+    return;
+  }
+  if (const std::string why = queueCommand(*gcs_, c, estimate, enu_, "PX4"); !why.empty())
+    events_.push_back({"command_refused", why});
+}
+
+// The ground-station link on the sim clock: what PX4 sent since the last exchange in, the
+// session's heartbeat, commands and resends out.
+void Px4Controller::pumpGcs() {
+  if (!gcs_) return;
+  const double t_s = static_cast<double>(tick_) * dt_s_;
+  std::vector<uint8_t> msg;
+  for (int i = 0; i < 256; ++i) {  // datagrams already there; never waits
+    const Received r = gcs_socket_->receive(&msg, 0);
+    if (r == Received::kNothing) break;
+    if (r == Received::kMessage) gcs_->receive(msg, t_s);
+  }
+  gcs_->update(t_s);
+  const std::vector<uint8_t> out = gcs_->takeOutput();
+  if (!out.empty()) gcs_socket_->send(out.data(), out.size());
+  for (mavlink::GcsEvent& e : gcs_->takeEvents()) events_.push_back({std::move(e.kind), std::move(e.detail)});
 }
 
 Px4Controller::~Px4Controller() = default;
@@ -223,6 +268,7 @@ void Px4Controller::update(const Setpoint& /*setpoint*/, const Estimate& /*estim
     }
   }
   if (counters_.link.failsafe_applied == failsafe_before) on_failsafe_ = false;
+  pumpGcs();
   sigma->assign(command_.begin(), command_.end());
 }
 
@@ -239,7 +285,9 @@ std::vector<ControllerEvent> Px4Controller::takeEvents() {
 }
 
 std::optional<LinkTotals> Px4Controller::linkTotals() const {
-  return LinkTotals{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
+  LinkTotals t{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
+  if (gcs_) t.commands_refused = gcs_->counters().refused + gcs_->counters().timeouts;
+  return t;
 }
 
 }  // namespace quadsim

@@ -12,6 +12,10 @@
 // paced at about real time and not waited for, as PX4 needs. PX4 closing the connection
 // (it never reconnects): peer lost, the failsafe for the rest of the run.
 //
+// The timeline's commands (arm, takeoff, goto, hold, land, disarm, mode, param) go to PX4 over
+// its MAVLink offboard/API port (UDP 14540 + instance <- 14580 + instance), through a
+// ground-station session pumped once per exchange on the sim clock (gcs_session.h).
+//
 // With config.firmware set, quadsim starts PX4 itself (autopilot/px4/px4_process.h) in the
 // run folder; otherwise it waits startup_timeout_s for a PX4 started by hand.
 #pragma once
@@ -28,11 +32,14 @@
 #include "autopilot/mavlink/mavlink.h"
 #include "autopilot/px4/px4_config.h"
 #include "autopilot/common/child_process.h"
+#include "autopilot/mavlink/gcs_session.h"
 #include "autopilot/px4/px4_process.h"
 #include "autopilot/px4/tcp_server.h"
 #include "engine/control/controller.h"
+#include "engine/core/geodetic.h"
 #include "engine/physics/vehicle_config.h"
 #include "hil/link_counters.h"
+#include "hil/transport.h"
 
 namespace quadsim {
 
@@ -54,11 +61,12 @@ struct Px4Counters {
 
 class Px4Controller : public Controller {
  public:
-  /// Listens on 127.0.0.1:4560 + instance and, when config.firmware is set, starts PX4 with
-  /// its working directory in run_dir/px4 and its console in run_dir/autopilot.log.
-  /// Throws RuntimeFailure when it cannot.
+  /// Listens on 127.0.0.1:4560 + instance, binds the ground-station port (config.gcs) and,
+  /// when config.firmware is set, starts PX4 with its working directory in run_dir/px4 and
+  /// its console in run_dir/autopilot.log. `home` is the world frame's origin (goto
+  /// positions, AMSL altitudes). Throws RuntimeFailure when it cannot.
   Px4Controller(const Px4Config& config, const VehicleConfig& vehicle, double physics_rate_hz,
-                const std::string& run_dir);
+                const std::string& run_dir, const GeodeticPoint& home = kKsfoHome);
   ~Px4Controller() override;
 
   void observeSamples(int64_t tick, const SensorSamples& samples) override;
@@ -70,8 +78,15 @@ class Px4Controller : public Controller {
   void finish() override;
   std::vector<ControllerEvent> takeEvents() override;
   std::optional<LinkTotals> linkTotals() const override;
+  /// PX4 flies itself: the timeline's commands go to it over MAVLink.
+  bool takesCommands() const override { return true; }
+  void command(int64_t tick, const Command& command, const Estimate& estimate) override;
 
   const Px4Counters& counters() const { return counters_; }
+  /// summary.json `link`: the counters, and the ground-station session's as `gcs`.
+  nlohmann::json toJson() const;
+  /// The ground-station session (null with gcs: false).
+  const mavlink::GcsSession* gcs() const { return gcs_.get(); }
 
  private:
   uint64_t timeUsec() const;
@@ -85,12 +100,16 @@ class Px4Controller : public Controller {
   void pace();
   void applyFailsafe(const std::string& why);
   void peerLost();
+  void pumpGcs();
 
   Px4Config config_;
   double dt_s_;
   std::string run_dir_;
   std::unique_ptr<TcpServer> server_;
   std::unique_ptr<ChildProcess> firmware_;
+  LocalEnuFrame enu_;                         // home: goto positions -> latitude, longitude
+  std::unique_ptr<UdpSocket> gcs_socket_;     // 127.0.0.1:14540 + instance
+  std::unique_ptr<mavlink::GcsSession> gcs_;
   Px4Counters counters_;
   mavlink::Parser parser_;
   uint8_t seq_ = 0;
