@@ -42,6 +42,7 @@ file(GLOB_RECURSE QUADSIM_SCENARIO_FILES CONFIGURE_DEPENDS "${QUADSIM_SCENARIO_D
 list(FILTER QUADSIM_SCENARIO_FILES EXCLUDE REGEX "/campaigns/")
 # The autopilot suites need their firmware: tests/autopilot registers them (label autopilot).
 list(FILTER QUADSIM_SCENARIO_FILES EXCLUDE REGEX "/ardupilot/")
+list(FILTER QUADSIM_SCENARIO_FILES EXCLUDE REGEX "/px4/")
 file(GLOB QUADSIM_CAMPAIGN_FILES CONFIGURE_DEPENDS "${QUADSIM_SCENARIO_DIR}/campaigns/*.yaml")
 foreach(plan ${QUADSIM_CAMPAIGN_FILES})
   get_filename_component(name "${plan}" NAME_WE)

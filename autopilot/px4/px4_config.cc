@@ -27,7 +27,7 @@ Px4Config parsePx4Config(const ConfigNode& c, size_t n_rotors) {
   if (c.has("instance")) {
     const ConfigNode n = c.get("instance");
     p.instance = static_cast<int>(n.inRange(0, kPx4MaxInstance));
-    if (static_cast<double>(p.instance) != n.asDouble()) n.fail("expected a whole number 0..99");
+    if (static_cast<double>(p.instance) != n.asDouble()) n.fail("expected a whole number 0..9");
   }
   if (c.has("rate_hz")) p.rate_hz = c.get("rate_hz").inRange(50, 1000);
   if (c.has("channels")) {

@@ -13,7 +13,8 @@
 
 namespace quadsim {
 
-inline constexpr int kPx4MaxInstance = 99;
+// PX4's startup (px4-rc.mavlink) gives instances above 9 one shared offboard port (14549).
+inline constexpr int kPx4MaxInstance = 9;
 inline constexpr int kPx4Outputs = 16;  // HIL_ACTUATOR_CONTROLS.controls
 
 struct Px4Config {

@@ -54,6 +54,7 @@ Px4Controller::Px4Controller(const Px4Config& config, const VehicleConfig& vehic
     gcs_socket_->setPeer(HostPort{"127.0.0.1", config_.px4GcsPort()});
     mavlink::GcsConfig g;
     g.firmware = mavlink::Firmware::kPx4;
+    g.target_system = static_cast<uint8_t>(config_.instance + 1);  // PX4's rcS: MAV_SYS_ID = 1 + instance
     g.ack_timeout_s = config_.ack_timeout_s;
     g.ready_timeout_s = config_.ready_timeout_s;
     g.home_amsl_m = home.alt_m;

@@ -34,8 +34,21 @@ file(GLOB ardupilot_scenarios CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios
 foreach(scenario ${ardupilot_scenarios})
   get_filename_component(name "${scenario}" NAME_WE)
   add_test(NAME autopilot/ardupilot/${name}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ardupilot_flight.sh $<TARGET_FILE:quadsim> ${scenario}
-            ${CMAKE_BINARY_DIR}/autopilot-runs/ardupilot/${name} ${ardupilot_instance})
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/autopilot_flight.sh $<TARGET_FILE:quadsim> ${scenario}
+            ${CMAKE_BINARY_DIR}/autopilot-runs/ardupilot/${name} ${ardupilot_instance} QUADSIM_ARDUPILOT_DIR)
   set_tests_properties(autopilot/ardupilot/${name} PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
   math(EXPR ardupilot_instance "${ardupilot_instance} + 1")
+endforeach()
+
+# The PX4 suite (scenarios/px4/), each flown by the real PX4, instance i = 1..6 (simulator TCP
+# 4560 + i, offboard UDP 14540 + i / 14580 + i) apart from the others and the ground test (7).
+set(px4_instance 1)
+file(GLOB px4_scenarios CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/px4/*.yaml")
+foreach(scenario ${px4_scenarios})
+  get_filename_component(name "${scenario}" NAME_WE)
+  add_test(NAME autopilot/px4/${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/autopilot_flight.sh $<TARGET_FILE:quadsim> ${scenario}
+            ${CMAKE_BINARY_DIR}/autopilot-runs/px4/${name} ${px4_instance} QUADSIM_PX4_DIR)
+  set_tests_properties(autopilot/px4/${name} PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
+  math(EXPR px4_instance "${px4_instance} + 1")
 endforeach()

@@ -1,13 +1,16 @@
 // The px4 controller against a fake PX4 in the test: a TCP client that connects to
 // 127.0.0.1:4560 + instance, reads HIL_SENSOR / HIL_GPS and answers with
 // HIL_ACTUATOR_CONTROLS, as PX4's simulator_mavlink does. Each test has its own instance
-// (ctest runs them in parallel). Nothing here bounds wall time: counts are what was waited for.
+// (ctest runs them in parallel), 51..58: ports 4611.. and, for the ground-station link,
+// UDP 14591.. and 14631.., apart from the real PX4 instances 0..9 (14540..14549, 14580..14589).
+// Nothing here bounds wall time: counts are what was waited for.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -88,6 +91,7 @@ Px4Config config(int instance) {
   c.timeout_s = 2;  // generous: a loaded machine must not turn a late answer into a timeout
   c.startup_timeout_s = 5;
   c.firmware.clear();
+  c.gcs = false;  // the ground-station link has its own test below
   return c;
 }
 
@@ -130,10 +134,10 @@ std::array<float, 16> controls(float a, float b, float c, float d) {
 // were not waited for, the others were paired by time_usec, and the controls drive the
 // rotors from the exchange they answer.
 TEST(Px4Controller, LockstepPairsEachHilSensorWithItsAnswerAfterTheFirst) {
-  Rig rig(config(41));
+  Rig rig(config(51));
   std::vector<uint64_t> seen;
   std::thread px4([&] {
-    FakePx4 f(41);
+    FakePx4 f(51);
     for (int n = 0; n < 20; ++n) {
       auto s = f.nextSensor();
       if (!s) return;
@@ -168,11 +172,11 @@ TEST(Px4Controller, LockstepPairsEachHilSensorWithItsAnswerAfterTheFirst) {
 }
 
 TEST(Px4Controller, HilSensorCarriesTheSamplesInFrdWithWholeGroups) {
-  Rig rig(config(42));
+  Rig rig(config(52));
   std::vector<mavlink::HilSensor> got;
   std::vector<mavlink::HilGps> gps;
   std::thread px4([&] {
-    FakePx4 f(42);
+    FakePx4 f(52);
     for (int n = 0; n < 2; ++n)
       if (auto s = f.nextSensor()) got.push_back(*s);
     gps = f.gps;
@@ -221,11 +225,11 @@ TEST(Px4Controller, HilSensorCarriesTheSamplesInFrdWithWholeGroups) {
 }
 
 TEST(Px4Controller, OutputsDriveTheRotorsThroughTheChannelMap) {
-  Px4Config c = config(43);
+  Px4Config c = config(53);
   c.channels = {4, 3, 2, 1};
   Rig rig(c);
   std::thread px4([] {
-    FakePx4 f(43);
+    FakePx4 f(53);
     for (int n = 0; n < 3; ++n)
       if (auto s = f.nextSensor()) f.answer(s->time_usec, controls(0.1f, 0.2f, 0.3f, 0.4f));
   });
@@ -240,12 +244,12 @@ TEST(Px4Controller, OutputsDriveTheRotorsThroughTheChannelMap) {
 // GIVEN a PX4 in lockstep that stops answering WHEN the controller goes on THEN each exchange
 // times out once, on the failsafe (cut: motors off), counted; no exchange hangs.
 TEST(Px4Controller, ASilentPx4IsATimeoutOnTheFailsafe) {
-  Px4Config c = config(44);
+  Px4Config c = config(54);
   c.timeout_s = 0.05;
   c.failsafe = LinkFailsafe::kCut;
   Rig rig(c);
   std::thread px4([] {
-    FakePx4 f(44);
+    FakePx4 f(54);
     for (int n = 0; n < 5; ++n)
       if (auto s = f.nextSensor(); s && n < 2) f.answer(s->time_usec, controls(0.5f, 0.5f, 0.5f, 0.5f));
   });
@@ -262,10 +266,10 @@ TEST(Px4Controller, ASilentPx4IsATimeoutOnTheFailsafe) {
 }
 
 TEST(Px4Controller, APx4ThatClosesIsLostAndTheRunGoesOn) {
-  Px4Config c = config(45);
+  Px4Config c = config(55);
   Rig rig(c);
   std::thread px4([] {
-    FakePx4 f(45);
+    FakePx4 f(55);
     if (auto s = f.nextSensor()) f.answer(s->time_usec, controls(0.6f, 0.6f, 0.6f, 0.6f));
     if (f.nextSensor()) f.close();
   });
@@ -282,16 +286,16 @@ TEST(Px4Controller, APx4ThatClosesIsLostAndTheRunGoesOn) {
 }
 
 TEST(Px4Controller, APx4ThatNeverConnectsIsAClearFailure) {
-  Px4Config c = config(46);
+  Px4Config c = config(56);
   c.startup_timeout_s = 0.2;
   Rig rig(c);
   try {
     rig.exchange(0);
     FAIL() << "expected RuntimeFailure";
   } catch (const RuntimeFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("no simulator connection on tcp 127.0.0.1:4606 within 0.2 s"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("no simulator connection on tcp 127.0.0.1:4616 within 0.2 s"), std::string::npos)
         << e.what();
-    EXPECT_NE(std::string(e.what()).find("px4 -d -i 46"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("px4 -d -i 56"), std::string::npos) << e.what();
   }
 }
 
@@ -299,9 +303,9 @@ TEST(Px4Controller, APx4ThatNeverConnectsIsAClearFailure) {
 // frame before the right answer to exchange 6 (long in lockstep: every earlier one was
 // answered at once): each is counted and skipped; the right answer is taken, in time.
 TEST(Px4Controller, GarbageBadCrcStrayAndTruncatedFramesAreSkipped) {
-  Rig rig(config(47));
+  Rig rig(config(57));
   std::thread px4([] {
-    FakePx4 f(47);
+    FakePx4 f(57);
     for (int n = 0; n < 8; ++n) {
       auto s = f.nextSensor();
       if (!s) return;
@@ -337,6 +341,89 @@ TEST(Px4Controller, GarbageBadCrcStrayAndTruncatedFramesAreSkipped) {
   EXPECT_GE(k.parser.bad_crc, 2u);  // the flipped checksum, and the truncated frame
   EXPECT_GE(k.parser.garbage_bytes, 3u);
   EXPECT_EQ(k.link.timeouts, 0u);
+}
+
+// PX4's offboard/API port: UDP 14580 + instance, sending to 14540 + instance, as MAVLink
+// system 1 + instance.
+class FakePx4Gcs {
+ public:
+  explicit FakePx4Gcs(int instance) : socket_(HostPort{"127.0.0.1", static_cast<uint16_t>(14580 + instance)}) {
+    socket_.setPeer(HostPort{"127.0.0.1", static_cast<uint16_t>(14540 + instance)});
+    header_.sysid = static_cast<uint8_t>(instance + 1);
+  }
+  void heartbeat() {
+    mavlink::Heartbeat h;
+    h.type = 2;
+    h.autopilot = 12;
+    h.custom_mode = 4u << 16 | 3u << 24;  // AUTO.LOITER
+    send(mavlink::encode(h, header_));
+  }
+  // Answers every COMMAND_LONG that came with `result`; returns their command numbers.
+  std::vector<uint16_t> answer(uint8_t result) {
+    std::vector<uint16_t> got;
+    std::vector<uint8_t> msg;
+    while (socket_.receive(&msg, 0) == Received::kMessage) {
+      parser_.feed(msg);
+      mavlink::Frame f;
+      while (parser_.poll(f)) {
+        if (auto c = mavlink::decode<mavlink::CommandLong>(f)) {
+          got.push_back(c->command);
+          mavlink::CommandAck a;
+          a.command = c->command;
+          a.result = result;
+          a.target_system = f.sysid;
+          a.target_component = f.compid;
+          send(mavlink::encode(a, header_));
+        }
+      }
+    }
+    return got;
+  }
+
+ private:
+  void send(const std::vector<uint8_t>& b) { socket_.send(b.data(), b.size()); }
+  UdpSocket socket_;
+  mavlink::FrameHeader header_;
+  mavlink::Parser parser_;
+};
+
+// GIVEN a PX4 that says it is there on its offboard port WHEN the timeline arms THEN quadsim
+// sends the arm command there (to system 1 + instance) and reports PX4's acceptance.
+TEST(Px4Controller, TimelineCommandsGoToPx4sOffboardPortAndTheirAcksAreEvents) {
+  Px4Config c = config(58);
+  c.gcs = true;
+  Rig rig(c);
+  FakePx4Gcs gcs(58);
+  std::vector<uint16_t> commands;
+  std::thread px4([&] {
+    FakePx4 f(58);
+    for (int n = 0; n < 60; ++n) {
+      auto s = f.nextSensor();
+      if (!s) return;
+      gcs.heartbeat();
+      for (uint16_t cmd : gcs.answer(0)) commands.push_back(cmd);  // MAV_RESULT_ACCEPTED
+      f.answer(s->time_usec, controls(0, 0, 0, 0));
+    }
+  });
+  std::vector<ControllerEvent> events;
+  for (int n = 0; n < 60; ++n) {
+    if (n == 10) {
+      Command arm;
+      arm.kind = Command::Kind::kArm;
+      rig.controller.command(n * kTicksPerExchange, arm, Estimate{});
+    }
+    rig.exchange(n);
+    for (ControllerEvent& e : rig.controller.takeEvents()) events.push_back(e);
+  }
+  px4.join();
+  EXPECT_NE(std::find(commands.begin(), commands.end(), 400), commands.end());  // MAV_CMD_COMPONENT_ARM_DISARM
+  bool acked = false;
+  for (const ControllerEvent& e : events) acked |= e.kind == "command_ack" && e.detail == "arm: ACCEPTED";
+  EXPECT_TRUE(acked);
+  const nlohmann::json j = rig.controller.toJson();
+  EXPECT_EQ(j["gcs"]["accepted"].get<int>(), static_cast<int>(commands.size()));
+  EXPECT_EQ(j["gcs"]["refused"].get<int>(), 0);
+  EXPECT_EQ(rig.controller.linkTotals()->commands_refused, 0u);
 }
 
 }  // namespace

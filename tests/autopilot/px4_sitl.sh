@@ -34,6 +34,8 @@ need(link["timeouts"] == 0 and link["failsafe_applied"] == 0, "lockstep timeouts
 need(link["lockstep_answers"] + 1 >= link["actuator_messages"] - 1, "answers that did not pair with their HIL_SENSOR")
 need(link["unpaired"] == 0 and link["mavlink_bad_crc"] == 0, "unpaired or corrupt frames")
 need(link["control_max"] == 0, "a motor output above 0 while disarmed")
+need(link["gcs"]["connected"] and link["gcs"]["heartbeats_received"] >= 5,
+     "quadsim's ground-station link did not hear PX4's heartbeat on UDP 14547")
 need(not s["crashed"] and s["final_state"]["position_m"][2] < 0.2, "the vehicle left the ground or crashed")
 for p in problems: print("FAIL: " + p, file=sys.stderr)
 sys.exit(1 if problems else 0)

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# One scenario of scenarios/ardupilot/ flown by the real arducopter (label autopilot):
-# QUADSIM_ARDUPILOT_DIR names the folder of the SITL build; quadsim starts it, is its physics
-# and its ground station, and the scenario's expectations are the verdict (exit 0 = they hold).
-# Without the variable: exit 77 (ctest: skipped), said loudly.
-#   ardupilot_flight.sh QUADSIM SCENARIO OUT_DIR INSTANCE
+# One scenario of scenarios/ardupilot/ or scenarios/px4/ flown by the real firmware (label
+# autopilot): the variable VAR (QUADSIM_ARDUPILOT_DIR, QUADSIM_PX4_DIR) names the folder of
+# its SITL build; quadsim starts it, is its physics and its ground station, and the
+# scenario's expectations are the verdict (exit 0 = they hold). Without the variable: exit 77
+# (ctest: skipped), said loudly.
+#   autopilot_flight.sh QUADSIM SCENARIO OUT_DIR INSTANCE VAR
 set -euo pipefail
-quadsim=$1 scenario=$2 out=$3 instance=$4
-if [ -z "${QUADSIM_ARDUPILOT_DIR:-}" ]; then
-  echo "SKIPPED: QUADSIM_ARDUPILOT_DIR not set (the folder of an arducopter SITL build): $scenario not flown" >&2
+quadsim=$1 scenario=$2 out=$3 instance=$4 var=$5
+if [ -z "${!var:-}" ]; then
+  echo "SKIPPED: $var not set (the folder of the firmware's SITL build): $scenario not flown" >&2
   exit 77
 fi
 status=0
