@@ -52,3 +52,10 @@ foreach(scenario ${px4_scenarios})
   set_tests_properties(autopilot/px4/${name} PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
   math(EXPR px4_instance "${px4_instance} + 1")
 endforeach()
+
+# A second ground station (node-mavlink on UDP 14550) watches a quadsim-driven PX4 flight.
+add_test(NAME autopilot/px4_second_gcs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/px4_second_gcs.sh $<TARGET_FILE:quadsim>
+          ${PROJECT_SOURCE_DIR}/scenarios/px4/takeoff_hover_land.yaml ${CMAKE_CURRENT_SOURCE_DIR}/node
+          ${CMAKE_CURRENT_BINARY_DIR}/second-gcs)
+set_tests_properties(autopilot/px4_second_gcs PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
