@@ -22,6 +22,7 @@
 
 #include "app/runner.h"
 #include "app/scenario/scenario.h"
+#include "bench/autopilot_bench.h"
 #include "bench/hil_bench.h"
 #include "bench/mavlink_bench.h"
 #include "engine/physics/world.h"
@@ -319,6 +320,8 @@ int main() {
 
   // HIL: lockstep with quadsim-fc over loopback UDP (target: >= 5x real time, RTT p50 < 100 us).
   benchHilLockstep(src, (out / "hil").string());
+  // The real PX4 and ArduPilot, when their builds are named (target: >= 10x real time).
+  benchAutopilots(src, (out / "autopilot").string());
   realtimeSection(src, out);
   fs::remove_all(out);
   return 0;

@@ -37,6 +37,7 @@ nlohmann::json Px4Counters::toJson() const {
   j["first_answer_t_s"] = first_answer_t_s;
   j["armed_t_s"] = armed_t_s;
   j["control_max"] = control_max;
+  j["wait_wall_s"] = wait_wall_s;
   j["mavlink_frames"] = parser.frames;
   j["mavlink_garbage_bytes"] = parser.garbage_bytes;
   j["mavlink_bad_crc"] = parser.bad_crc;
@@ -252,6 +253,7 @@ void Px4Controller::update(const Setpoint& /*setpoint*/, const Estimate& /*estim
     applyFailsafe("PX4 is gone");
   } else {
     sendSensors();
+    const auto wait_start = Clock::now();
     if (lockstep_) {
       if (!awaitAnswer(timeUsec())) {
         ++counters_.link.timeouts;
@@ -267,6 +269,7 @@ void Px4Controller::update(const Setpoint& /*setpoint*/, const Estimate& /*estim
         applyFailsafe("PX4 is gone");
       }
     }
+    counters_.wait_wall_s += secondsSince(wait_start);
   }
   if (counters_.link.failsafe_applied == failsafe_before) on_failsafe_ = false;
   pumpGcs();

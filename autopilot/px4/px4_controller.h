@@ -55,6 +55,7 @@ struct Px4Counters {
   double first_answer_t_s = -1;      // sim time of the first actuator message (-1: none)
   double armed_t_s = -1;             // sim time PX4 first reported armed outputs (mode 0x80)
   float control_max = 0;             // largest mapped control received
+  double wait_wall_s = 0;            // wall clock spent waiting for PX4 (lockstep and pacing)
   mavlink::ParserCounters parser;    // bytes and frames the MAVLink parser refused
   nlohmann::json toJson() const;
 };
