@@ -20,6 +20,7 @@ controller: {type: px4, startup_timeout_s: 60, timeout_s: 2}
 timeline:
   - {at_s: 0, arm: true}
   - {when: {after_event: autopilot_armed}, takeoff: {altitude_m: 2.5}}
+  - {when: {altitude_above_m: 1.9, delay_s: 8}, snapshot: {camera: chase, file: hover.png}}
   - {when: {altitude_above_m: 1.9, delay_s: 15}, land: {}}
 expect:
   - {metric: crashed, equals: false}
