@@ -111,6 +111,13 @@ void ArduPilotController::command(int64_t /*tick*/, const Command& c, const Esti
     events_.push_back({"command_refused", "controller.gcs is false: quadsim does not talk to ArduPilot"});
     return;
   }
+  // ArduCopter GUIDED did not honour a reposition's speed (nor DO_CHANGE_SPEED) in a try:
+  // its own parameters set the speeds.
+  if ((c.kind == Kind::kGoto || c.kind == Kind::kLand) && c.speed_mps > 0)
+    events_.push_back({"warning", std::string(c.kind == Kind::kGoto ? "goto" : "land") +
+                                      " speed_mps is not sent to ArduPilot: it flies at its own " +
+                                      (c.kind == Kind::kGoto ? "WPNAV_SPEED" : "LAND_SPEED") +
+                                      " (cm/s; set it with param)"});
   switch (c.kind) {
     case Kind::kArm: gcs_->arm(); return;
     case Kind::kDisarm: gcs_->disarm(); return;

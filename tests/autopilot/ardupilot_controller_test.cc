@@ -397,6 +397,7 @@ TEST(ArduPilotController, TimelineCommandsGoOverTheGcsLinkAsRepositions) {
   go.kind = Command::Kind::kGoto;
   go.position_m = {10, 20, 5};  // 10 m east, 20 m north
   go.yaw_rad = 0;               // facing east
+  go.speed_mps = 3;             // not sent: a warning says so
   rig.controller.command(0, go, Estimate{});
   Command hold;
   hold.kind = Command::Kind::kHold;
@@ -453,6 +454,8 @@ TEST(ArduPilotController, TimelineCommandsGoOverTheGcsLinkAsRepositions) {
   EXPECT_TRUE(has("autopilot_ready \"ArduPilot Ready\": commands go from now on"));
   EXPECT_TRUE(has("autopilot_mode GUIDED"));
   EXPECT_TRUE(has("param_set FLTMODE_CH = 0"));
+  EXPECT_TRUE(has("warning goto speed_mps is not sent to ArduPilot: it flies at its own WPNAV_SPEED (cm/s; set it "
+                  "with param)"));
   EXPECT_EQ(std::count_if(events.begin(), events.end(),
                           [](const std::string& e) { return e.rfind("command_ack reposition", 0) == 0 ||
                                                             e.rfind("command_ack hold", 0) == 0; }),
