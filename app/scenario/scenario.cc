@@ -760,9 +760,10 @@ void validateArduPilotFaults(const ScenarioConfig& s) {
       case SensorSignal::kGyro:
       case SensorSignal::kAccel:
         continue;  // in the JSON state's imu
-      case SensorSignal::kGps: param = "SIM_GPS_* (SIM_GPS_DISABLE, SIM_GPS_GLITCH_X, SIM_GPS_NOISE, ...)"; break;
-      case SensorSignal::kBaro: param = "SIM_BARO_* (SIM_BARO_DRIFT, SIM_BARO_RND, SIM_BARO_DISABLE, ...)"; break;
-      case SensorSignal::kMag: param = "SIM_MAG_* (SIM_MAG1_DEVID, SIM_MAG_ERROR, ...)"; break;
+      // Names checked against the SITL build in shared/tools/ardupilot-sitl (PARAM_VALUE echo).
+      case SensorSignal::kGps: param = "SIM_GPS1_* (SIM_GPS1_ENABLE, SIM_GPS1_GLTCH_X/Y/Z, SIM_GPS1_NOISE, SIM_GPS1_JAM)"; break;
+      case SensorSignal::kBaro: param = "SIM_BARO_* (SIM_BARO_DRIFT, SIM_BARO_GLITCH, SIM_BARO_RND, SIM_BARO_DISABLE)"; break;
+      case SensorSignal::kMag: param = "SIM_MAG1_* (SIM_MAG1_OFS_X/Y/Z, SIM_MAG1_DEVID)"; break;
     }
     throw InputError(f.file, f.line, f.key + ".sensor",
                      "ArduPilot SITL makes its own " + f.sensor.substr(0, f.sensor.find('.')) +

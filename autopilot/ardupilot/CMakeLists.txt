@@ -8,5 +8,5 @@ add_library(quadsim_ardupilot
 )
 target_include_directories(quadsim_ardupilot PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(quadsim_ardupilot
-  PUBLIC quadsim_mavlink quadsim_hil quadsim_config quadsim_engine nlohmann_json::nlohmann_json
+  PUBLIC quadsim_mavlink quadsim_autopilot_common quadsim_hil quadsim_config quadsim_engine nlohmann_json::nlohmann_json
   PRIVATE quadsim_warnings)

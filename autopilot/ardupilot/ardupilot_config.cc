@@ -1,5 +1,7 @@
 #include "autopilot/ardupilot/ardupilot_config.h"
 
+#include "autopilot/common/gcs_commands.h"
+
 #include <unistd.h>
 
 #include <cstdlib>
@@ -29,14 +31,7 @@ ArduPilotConfig parseArduPilotConfig(const ConfigNode& c, size_t n_rotors) {
   a.gcs = c.getBool("gcs", true);
   if (c.has("ack_timeout_s")) a.ack_timeout_s = c.get("ack_timeout_s").inRange(0.01, 60);
   if (c.has("ready_timeout_s")) a.ready_timeout_s = c.get("ready_timeout_s").inRange(0, 3600);
-  if (c.has("params")) {
-    const ConfigNode p = c.get("params");
-    if (!p.isMap()) p.fail("expected {NAME: value, ...} (ArduPilot parameters)");
-    for (const std::string& name : p.keys()) {
-      if (name.size() > 16) p.get(name).fail("a MAVLink parameter name has at most 16 characters");
-      a.params.emplace_back(name, p.get(name).asDouble());
-    }
-  }
+  if (c.has("params")) a.params = parseParams(c.get("params"), "ArduPilot");
   if (c.has("firmware")) {
     a.firmware = c.get("firmware").asString();
     if (::access(a.firmware.c_str(), X_OK) != 0)

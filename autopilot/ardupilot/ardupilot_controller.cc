@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "autopilot/common/gcs_commands.h"
 #include "engine/core/errors.h"
 #include "engine/core/euler.h"
 #include "engine/core/format.h"
@@ -40,32 +41,7 @@ nlohmann::json ArduPilotCounters::toJson() const {
 
 nlohmann::json ArduPilotController::toJson() const {
   nlohmann::json j = counters_.toJson();
-  if (!gcs_) return j;
-  const mavlink::GcsCounters& g = gcs_->counters();
-  const mavlink::ParserCounters& p = gcs_->parserCounters();
-  j["gcs"] = {{"transport", "tcp 127.0.0.1:" + std::to_string(config_.mavlinkPort())},
-              {"connected", gcs_->connected()},
-              {"commands", g.commands},
-              {"sends", g.sends},
-              {"resends", g.resends},
-              {"accepted", g.accepted},
-              {"refused", g.refused},
-              {"timeouts", g.timeouts},
-              {"stray_acks", g.stray_acks},
-              {"pending", gcs_->pending()},
-              {"heartbeats_sent", g.heartbeats_sent},
-              {"heartbeats_received", g.heartbeats_received},
-              {"status_texts", g.status_texts},
-              {"status_texts_repeated", g.status_texts_repeated},
-              {"armed_at_end", gcs_->armed()},
-              {"mode_at_end", gcs_->mode()},
-              {"landed_state_at_end", mavlink::landedStateName(gcs_->landedState())},
-              {"bytes_in", g.bytes_in},
-              {"bytes_out", g.bytes_out},
-              {"frames_in", p.frames},
-              {"garbage_bytes", p.garbage_bytes},
-              {"bad_crc", p.bad_crc},
-              {"unknown_msgid", p.unknown_msgid}};
+  if (gcs_) j["gcs"] = gcsJson(*gcs_, "tcp 127.0.0.1:" + std::to_string(config_.mavlinkPort()));
   return j;
 }
 
@@ -118,36 +94,10 @@ void ArduPilotController::command(int64_t /*tick*/, const Command& c, const Esti
                                       " speed_mps is not sent to ArduPilot: it flies at its own " +
                                       (c.kind == Kind::kGoto ? "WPNAV_SPEED" : "LAND_SPEED") +
                                       " (cm/s; set it with param)"});
-  switch (c.kind) {
-    case Kind::kArm: gcs_->arm(); return;
-    case Kind::kDisarm: gcs_->disarm(); return;
-    case Kind::kTakeoff: gcs_->takeoff(c.altitude_m); return;
-    case Kind::kLand: gcs_->land(); return;
-    case Kind::kMode:
-      if (!gcs_->setMode(c.mode)) {
-        ++refused_here_;
-        events_.push_back({"command_refused", "mode " + c.mode + ": not an ArduCopter mode"});
-      }
-      return;
-    case Kind::kParam:
-      for (const auto& [name, value] : c.params) gcs_->setParam(name, static_cast<float>(value));
-      return;
-    case Kind::kHold: {
-      const GeodeticPoint g = enu_.geodeticFromEnu(estimate.p_WB);
-      gcs_->hold(g.lat_deg, g.lon_deg, estimate.p_WB.z());
-      return;
-    }
-    case Kind::kGoto: {
-      const GeodeticPoint g = enu_.geodeticFromEnu(c.position_m);
-      std::optional<double> yaw_deg;  // ENU yaw (counter-clockwise from east) -> heading
-      if (c.yaw_rad) yaw_deg = std::fmod(450.0 - radToDeg(*c.yaw_rad), 360.0);
-      gcs_->reposition(g.lat_deg, g.lon_deg, c.position_m.z(), yaw_deg);
-      return;
-    }
-    case Kind::kSticks:  // from a joystick: the scenario reader refuses sticks entries
-      ++refused_here_;
-      events_.push_back({"command_refused", "sticks: ArduPilot takes no sticks from quadsim"});
-      return;
+  // Sticks come only from a joystick: the scenario reader refuses sticks entries.
+  if (const std::string why = queueCommand(*gcs_, c, estimate, enu_, "ArduCopter"); !why.empty()) {
+    ++refused_here_;
+    events_.push_back({"command_refused", why});
   }
 }
 

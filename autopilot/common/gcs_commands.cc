@@ -16,7 +16,7 @@ std::string queueCommand(mavlink::GcsSession& gcs, const Command& c, const Estim
     case Kind::kTakeoff: gcs.takeoff(c.altitude_m); return "";
     case Kind::kLand: gcs.land(); return "";
     case Kind::kMode:
-      if (!gcs.setMode(c.mode)) return "mode " + c.mode + ": not a " + firmware_name + " mode";
+      if (!gcs.setMode(c.mode)) return "mode " + c.mode + ": not one of " + firmware_name + "'s modes";
       return "";
     case Kind::kParam:
       for (const auto& [name, value] : c.params) gcs.setParam(name, static_cast<float>(value));
@@ -64,6 +64,7 @@ nlohmann::json gcsJson(const mavlink::GcsSession& gcs, const std::string& transp
           {"heartbeats_sent", g.heartbeats_sent},
           {"heartbeats_received", g.heartbeats_received},
           {"status_texts", g.status_texts},
+          {"status_texts_repeated", g.status_texts_repeated},
           {"armed_at_end", gcs.armed()},
           {"mode_at_end", gcs.mode()},
           {"landed_state_at_end", mavlink::landedStateName(gcs.landedState())},

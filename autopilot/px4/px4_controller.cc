@@ -74,11 +74,14 @@ nlohmann::json Px4Controller::toJson() const {
 
 void Px4Controller::command(int64_t /*tick*/, const Command& c, const Estimate& estimate) {
   if (!gcs_) {
+    ++refused_here_;
     events_.push_back({"command_refused", "controller.gcs is false: quadsim does not talk to PX4"});
     return;
   }
-  if (const std::string why = queueCommand(*gcs_, c, estimate, enu_, "PX4"); !why.empty())
+  if (const std::string why = queueCommand(*gcs_, c, estimate, enu_, "PX4"); !why.empty()) {
+    ++refused_here_;
     events_.push_back({"command_refused", why});
+  }
 }
 
 // The ground-station link on the sim clock: what PX4 sent since the last exchange in, the
@@ -290,7 +293,8 @@ std::vector<ControllerEvent> Px4Controller::takeEvents() {
 
 std::optional<LinkTotals> Px4Controller::linkTotals() const {
   LinkTotals t{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
-  if (gcs_) t.commands_refused = gcs_->counters().refused + gcs_->counters().timeouts;
+  t.commands_refused = refused_here_;
+  if (gcs_) t.commands_refused += gcs_->counters().refused + gcs_->counters().timeouts;
   return t;
 }
 

@@ -127,6 +127,7 @@ class Px4Controller : public Controller {
   int64_t pace_start_tick_ = -1;
   std::vector<uint8_t> rx_;
   std::vector<ControllerEvent> events_;
+  uint64_t refused_here_ = 0;  // commands refused before the session (commands_refused)
 };
 
 }  // namespace quadsim

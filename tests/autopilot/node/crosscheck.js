@@ -13,7 +13,7 @@
 'use strict';
 const mav = require('node-mavlink');
 
-const IDS = [0, 2, 11, 33, 75, 76, 77, 93, 107, 113, 115, 245, 253];
+const IDS = [0, 2, 11, 22, 23, 33, 75, 76, 77, 93, 107, 113, 115, 245, 253];
 const REGISTRY = { ...mav.minimal.REGISTRY, ...mav.standard.REGISTRY, ...mav.common.REGISTRY };
 const MAGIC = mav.MSG_ID_MAGIC_NUMBER;
 
