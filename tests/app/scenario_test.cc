@@ -172,8 +172,10 @@ TEST(ScenarioBadInput, AVehicleNameTooLongForTheSystemIsAnUnknownVehicle) {
   EXPECT_EQ(msg.rfind("scenarios/x.yaml:2: vehicle: unknown vehicle \"" + name + "\" (File name too long) (known: ", 0),
             0u)
       << msg;
-  EXPECT_EQ(scenarioError(scenarioText({{2, "vehicle: " + name + ".yaml"}})),
-            "scenarios/x.yaml:2: vehicle: no vehicle file scenarios/" + name + ".yaml (File name too long)");
+  // In a folder that exists (/tmp), whatever the test's working directory: the name itself
+  // is what the system refuses.
+  EXPECT_EQ(scenarioError(scenarioText({{2, "vehicle: /tmp/" + name + ".yaml"}})),
+            "scenarios/x.yaml:2: vehicle: no vehicle file /tmp/" + name + ".yaml (File name too long)");
 }
 
 TEST(ScenarioBadInput, MissingVehicleAndDuration) {
