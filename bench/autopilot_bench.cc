@@ -39,9 +39,9 @@ void flyFirmware(const std::string& what, const char* env, const std::string& sc
     if (link.contains("rtt_p50_us"))
       std::printf("         round trip p50 %.0f us  p99 %.0f us", link["rtt_p50_us"].get<double>(),
                   link["rtt_p99_us"].get<double>());
-    if (link.contains("wait_wall_s"))
-      std::printf("  quadsim's own share %.1f us per exchange (the rest is the firmware's)",
-                  (r.wall_time_s - link["wait_wall_s"].get<double>()) / exchanges * 1e6);
+    if (link.contains("own_us_per_exchange"))
+      std::printf("  quadsim's own share %.1f us per exchange (answer to next HIL_SENSOR; waiting for PX4 %.2f s)",
+                  link["own_us_per_exchange"].get<double>(), link["wait_wall_s"].get<double>());
     std::printf("\n");
   } catch (const std::exception& e) {
     std::printf("%-8s failed: %s\n", what.c_str(), e.what());

@@ -295,11 +295,9 @@ void ArduPilotController::update(const Setpoint& /*setpoint*/, const Estimate& /
 }
 
 void ArduPilotController::finish() {
-  if (gcs_ && !gcs_->idle()) {
-    std::string list;
-    for (const std::string& p : gcs_->pending()) list.append(list.empty() ? "" : ", ").append(p);
-    events_.push_back({"command_pending", "the run ended before ArduPilot answered: " + list +
-                                              (gcs_->ready() ? "" : " (it never said \"ArduPilot Ready\")")});
+  if (gcs_) {
+    if (const std::string p = pendingCommands(*gcs_, "ArduPilot", "(it never said \"ArduPilot Ready\")"); !p.empty())
+      events_.push_back({"command_pending", p});
   }
   if (!firmware_) return;
   firmware_->stop();
@@ -314,8 +312,7 @@ std::vector<ControllerEvent> ArduPilotController::takeEvents() {
 
 std::optional<LinkTotals> ArduPilotController::linkTotals() const {
   LinkTotals t{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
-  t.commands_refused = refused_here_;
-  if (gcs_) t.commands_refused += gcs_->counters().refused + gcs_->counters().timeouts;
+  t.commands_refused = commandsRefused(gcs_.get(), refused_here_);
   return t;
 }
 

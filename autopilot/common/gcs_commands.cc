@@ -48,6 +48,18 @@ std::vector<std::pair<std::string, double>> parseParams(const ConfigNode& p, con
   return out;
 }
 
+uint64_t commandsRefused(const mavlink::GcsSession* gcs, uint64_t refused_here) {
+  return refused_here + (gcs ? gcs->counters().refused + gcs->counters().timeouts : 0);
+}
+
+std::string pendingCommands(const mavlink::GcsSession& gcs, const std::string& firmware_name,
+                            const std::string& not_ready) {
+  if (gcs.idle()) return "";
+  std::string list;
+  for (const std::string& p : gcs.pending()) list.append(list.empty() ? "" : ", ").append(p);
+  return "the run ended before " + firmware_name + " answered: " + list + (gcs.ready() ? "" : " " + not_ready);
+}
+
 nlohmann::json gcsJson(const mavlink::GcsSession& gcs, const std::string& transport) {
   const mavlink::GcsCounters& g = gcs.counters();
   const mavlink::ParserCounters& p = gcs.parserCounters();

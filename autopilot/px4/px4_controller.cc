@@ -38,6 +38,7 @@ nlohmann::json Px4Counters::toJson() const {
   j["armed_t_s"] = armed_t_s;
   j["control_max"] = control_max;
   j["wait_wall_s"] = wait_wall_s;
+  j["own_us_per_exchange"] = own_exchanges ? own_wall_s / static_cast<double>(own_exchanges) * 1e6 : 0.0;
   j["mavlink_frames"] = parser.frames;
   j["mavlink_garbage_bytes"] = parser.garbage_bytes;
   j["mavlink_bad_crc"] = parser.bad_crc;
@@ -148,6 +149,10 @@ void Px4Controller::connect() {
 }
 
 void Px4Controller::sendSensors() {
+  if (answered_at_) {
+    counters_.own_wall_s += secondsSince(*answered_at_);
+    ++counters_.own_exchanges;
+  }
   std::vector<uint8_t> out;
   const uint64_t t_us = timeUsec();
   if (gps_fresh_ && samples_.gps.tick >= 0) {
@@ -212,6 +217,7 @@ bool Px4Controller::awaitAnswer(uint64_t wanted) {
     const double left = config_.timeout_s - secondsSince(t0);
     if (left <= 0) return false;
     if (readFrames(left, wanted)) {
+      answered_at_ = Clock::now();
       counters_.link.rtt_us.push_back(static_cast<float>(secondsSince(t0) * 1e6));
       ++counters_.lockstep_answers;
       return true;
@@ -258,6 +264,7 @@ void Px4Controller::update(const Setpoint& /*setpoint*/, const Estimate& /*estim
     sendSensors();
     const auto wait_start = Clock::now();
     if (lockstep_) {
+      answered_at_.reset();
       if (!awaitAnswer(timeUsec())) {
         ++counters_.link.timeouts;
         if (server_->peerClosed()) peerLost();
@@ -280,6 +287,10 @@ void Px4Controller::update(const Setpoint& /*setpoint*/, const Estimate& /*estim
 }
 
 void Px4Controller::finish() {
+  if (gcs_) {
+    if (const std::string p = pendingCommands(*gcs_, "PX4", "(its offboard link never sent a heartbeat)"); !p.empty())
+      events_.push_back({"command_pending", p});
+  }
   if (counters_.actuator_messages == 0)
     events_.push_back({"warning", "PX4 sent no HIL_ACTUATOR_CONTROLS: its motors never ran (see autopilot.log)"});
   if (firmware_) firmware_->stop();
@@ -293,8 +304,7 @@ std::vector<ControllerEvent> Px4Controller::takeEvents() {
 
 std::optional<LinkTotals> Px4Controller::linkTotals() const {
   LinkTotals t{counters_.link.exchanges, counters_.link.failsafe_applied, counters_.link.timeouts};
-  t.commands_refused = refused_here_;
-  if (gcs_) t.commands_refused += gcs_->counters().refused + gcs_->counters().timeouts;
+  t.commands_refused = commandsRefused(gcs_.get(), refused_here_);
   return t;
 }
 

@@ -56,6 +56,10 @@ struct Px4Counters {
   double armed_t_s = -1;             // sim time PX4 first reported armed outputs (mode 0x80)
   float control_max = 0;             // largest mapped control received
   double wait_wall_s = 0;            // wall clock spent waiting for PX4 (lockstep and pacing)
+  // quadsim's own share of each lockstep exchange: wall clock from PX4's answer to the next
+  // HIL_SENSOR sent (the physics ticks, sensors, logging and encoding between them).
+  double own_wall_s = 0;
+  uint64_t own_exchanges = 0;
   mavlink::ParserCounters parser;    // bytes and frames the MAVLink parser refused
   nlohmann::json toJson() const;
 };
@@ -124,6 +128,7 @@ class Px4Controller : public Controller {
   bool on_failsafe_ = false;
   std::vector<double> command_;
   std::chrono::steady_clock::time_point pace_start_wall_;
+  std::optional<std::chrono::steady_clock::time_point> answered_at_;  // the last answer's arrival
   int64_t pace_start_tick_ = -1;
   std::vector<uint8_t> rx_;
   std::vector<ControllerEvent> events_;
