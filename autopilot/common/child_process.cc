@@ -70,11 +70,13 @@ void ChildProcess::stop(double grace_s) {
   if (pid_ <= 0) return;
   if (!exited()) {
     ::kill(-pid_, SIGTERM);
+    ::kill(pid_, SIGTERM);  // also if the group could not be made
     const auto t0 = std::chrono::steady_clock::now();
     while (!exited() && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < grace_s)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ::kill(-pid_, SIGKILL);  // the group: whatever the firmware started goes too
+  if (!exited()) ::kill(pid_, SIGKILL);
   if (!exited()) {
     int st = 0;
     ::waitpid(pid_, &st, 0);

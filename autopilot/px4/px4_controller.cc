@@ -178,6 +178,7 @@ void Px4Controller::handleFrame(const mavlink::Frame& frame, uint64_t wanted, bo
     ++counters_.unpaired;  // an answer to an exchange already over (or a stray one)
     return;
   }
+  last_answer_wall_ = Clock::now();
   if (!lockstep_) {
     lockstep_ = true;
     counters_.first_answer_t_s = static_cast<double>(tick_) * dt_s_;
@@ -226,6 +227,17 @@ bool Px4Controller::awaitAnswer(uint64_t wanted) {
   return false;
 }
 
+// PX4's startup script goes on in wall time after its lockstep began (it starts the ground-
+// station link last): until that link is heard, the exchanges keep to about real time as
+// well, so that a loaded machine does not fly through many seconds of sim time meanwhile.
+bool Px4Controller::booting() const { return gcs_ && !gcs_->connected(); }
+
+void Px4Controller::paceLockstep() {
+  const auto target = pace_start_wall_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                                             static_cast<double>(tick_ - pace_start_tick_) * dt_s_));
+  std::this_thread::sleep_until(target);
+}
+
 // Before lockstep: about real time since PX4 connected, reading what PX4 sends meanwhile.
 void Px4Controller::pace() {
   const auto target = pace_start_wall_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
@@ -252,6 +264,27 @@ void Px4Controller::peerLost() {
   events_.push_back({"peer_lost", detail});
 }
 
+void Px4Controller::giveUpSilent() {
+  silent_ = true;
+  ++counters_.link.peer_lost;
+  events_.push_back({"peer_lost", "PX4 sent no HIL_ACTUATOR_CONTROLS for " + formatNumber(config_.startup_timeout_s) +
+                                      " s (startup_timeout_s): the exchanges go on without waiting, on the failsafe, "
+                                      "until it answers again"});
+}
+
+// Given up for lost: only what already arrived is read; any answer brings PX4 back.
+void Px4Controller::pollWhileSilent() {
+  ++counters_.link.lost_exchanges;
+  if (readFrames(0, 0)) {
+    silent_ = false;
+    events_.push_back({"peer_recovered", "PX4 answers again"});
+    return;
+  }
+  ++counters_.link.timeouts;
+  if (server_->peerClosed()) peerLost();
+  applyFailsafe("PX4 is given up for lost");
+}
+
 void Px4Controller::update(const Setpoint& /*setpoint*/, const Estimate& /*estimate*/, std::vector<double>* sigma) {
   if (!server_->connected() && !server_->peerClosed()) connect();
   ++counters_.link.exchanges;
@@ -263,7 +296,9 @@ void Px4Controller::update(const Setpoint& /*setpoint*/, const Estimate& /*estim
   } else {
     sendSensors();
     const auto wait_start = Clock::now();
-    if (lockstep_) {
+    if (silent_) {
+      pollWhileSilent();
+    } else if (lockstep_) {
       answered_at_.reset();
       if (!awaitAnswer(timeUsec())) {
         ++counters_.link.timeouts;
@@ -271,6 +306,11 @@ void Px4Controller::update(const Setpoint& /*setpoint*/, const Estimate& /*estim
         applyFailsafe(lost_ ? "PX4 is gone"
                             : "no HIL_ACTUATOR_CONTROLS for time_usec " + std::to_string(timeUsec()) + " within " +
                                   formatNumber(config_.timeout_s) + " s (timeout_s)");
+        if (!lost_ && secondsSince(last_answer_wall_) >= config_.startup_timeout_s) giveUpSilent();
+      }
+      if (booting()) {
+        paceLockstep();
+        answered_at_.reset();  // the pacing is not quadsim's own share
       }
     } else {
       pace();

@@ -9,8 +9,12 @@
 // for the answer carrying its time_usec, whose controls[channel - 1] are the rotors'
 // throttle from this tick on; no answer: the failsafe (hold or cut), counted as a timeout.
 // Before the first answer (PX4's modules starting, ~0.3 s of its time) the exchanges are
-// paced at about real time and not waited for, as PX4 needs. PX4 closing the connection
-// (it never reconnects): peer lost, the failsafe for the rest of the run.
+// paced at about real time and not waited for, as PX4 needs; until PX4's ground-station
+// link is heard (its startup script starts it last, in wall time) they keep to about real
+// time too. PX4 closing the connection (it never reconnects): peer lost, the failsafe for
+// the rest of the run. PX4 silent for startup_timeout_s in lockstep: given up for lost
+// (counted, an event), the exchanges go on without waiting, on the failsafe, until it
+// answers again (peer_recovered).
 //
 // The timeline's commands (arm, takeoff, goto, hold, land, disarm, mode, param) go to PX4 over
 // its MAVLink offboard/API port (UDP 14540 + instance <- 14580 + instance), through a
@@ -103,8 +107,12 @@ class Px4Controller : public Controller {
   void handleFrame(const mavlink::Frame& frame, uint64_t wanted, bool* answered);
   bool awaitAnswer(uint64_t wanted);
   void pace();
+  bool booting() const;
+  void paceLockstep();
   void applyFailsafe(const std::string& why);
   void peerLost();
+  void giveUpSilent();
+  void pollWhileSilent();
   void pumpGcs();
 
   Px4Config config_;
@@ -124,7 +132,9 @@ class Px4Controller : public Controller {
   SensorSamples samples_;
   bool mag_fresh_ = false, baro_fresh_ = false, gps_fresh_ = false;
   bool lockstep_ = false;  // PX4's first actuator message has arrived
-  bool lost_ = false;
+  bool lost_ = false;    // PX4 closed the connection
+  bool silent_ = false;  // PX4 given up for lost after startup_timeout_s without an answer
+  std::chrono::steady_clock::time_point last_answer_wall_;
   bool on_failsafe_ = false;
   std::vector<double> command_;
   std::chrono::steady_clock::time_point pace_start_wall_;

@@ -1,7 +1,7 @@
 // The px4 controller against a fake PX4 in the test: a TCP client that connects to
 // 127.0.0.1:4560 + instance, reads HIL_SENSOR / HIL_GPS and answers with
 // HIL_ACTUATOR_CONTROLS, as PX4's simulator_mavlink does. Each test has its own instance
-// (ctest runs them in parallel), 51..58: ports 4611.. and, for the ground-station link,
+// (ctest runs them in parallel), 51..59: ports 4611.. and, for the ground-station link,
 // UDP 14591.. and 14631.., apart from the real PX4 instances 0..9 (14540..14549, 14580..14589).
 // Nothing here bounds wall time: counts are what was waited for.
 #include <arpa/inet.h>
@@ -263,6 +263,41 @@ TEST(Px4Controller, ASilentPx4IsATimeoutOnTheFailsafe) {
   bool failsafe_event = false;
   for (const ControllerEvent& e : rig.controller.takeEvents()) failsafe_event |= e.kind == "link_failsafe";
   EXPECT_TRUE(failsafe_event);
+}
+
+// GIVEN a PX4 in lockstep that goes silent (connected, reading, answering nothing) for
+// longer than startup_timeout_s, then answers again WHEN the controller goes on THEN it is
+// given up for lost once (the exchanges stop waiting) and comes back with its answers.
+TEST(Px4Controller, ASilentPx4IsGivenUpForLostAndRecovers) {
+  Px4Config c = config(59);
+  c.timeout_s = 0.05;
+  c.startup_timeout_s = 0.2;
+  Rig rig(c);
+  constexpr int kExchanges = 300;
+  std::thread px4([] {
+    FakePx4 f(59);
+    for (int n = 0; n < kExchanges; ++n) {
+      auto s = f.nextSensor();
+      if (!s) return;
+      if (n < 2 || s->time_usec >= timeOf(10)) f.answer(s->time_usec, controls(0.4f, 0.4f, 0.4f, 0.4f));
+    }
+  });
+  std::vector<ControllerEvent> events;
+  for (int n = 0; n < kExchanges; ++n) {
+    rig.exchange(n);
+    for (ControllerEvent& e : rig.controller.takeEvents()) events.push_back(e);
+    // Given up, the exchanges no longer wait: leave the fake PX4 time to answer.
+    if (rig.controller.counters().link.lost_exchanges > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  px4.join();
+  const Px4Counters& k = rig.controller.counters();
+  EXPECT_EQ(k.link.peer_lost, 1u);
+  EXPECT_GE(k.link.timeouts, 4u);       // 0.2 s of 0.05 s waits before it was given up
+  EXPECT_GE(k.link.lost_exchanges, 1u);  // then exchanges without waiting
+  bool recovered = false;
+  for (const ControllerEvent& e : events) recovered |= e.kind == "peer_recovered";
+  EXPECT_TRUE(recovered);
+  EXPECT_NEAR(rig.sigma[0], 0.4, 1e-6);
 }
 
 TEST(Px4Controller, APx4ThatClosesIsLostAndTheRunGoesOn) {
