@@ -4,10 +4,7 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
-#include <signal.h>
-#include <sys/prctl.h>
 #include <sys/socket.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -16,8 +13,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -34,19 +29,6 @@ std::string homeArgument(const FirmwareLaunch& l) {
   std::snprintf(buf, sizeof(buf), "%.9f,%.9f,%.3f,%.1f", l.home.lat_deg, l.home.lon_deg, l.home.alt_m,
                 l.home_heading_deg);
   return buf;
-}
-
-// The last lines SITL wrote, for a message about why it did not come up.
-std::string logTail(const std::string& work_dir) {
-  std::ifstream in(work_dir + "/arducopter.log");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    lines.push_back(line);
-    if (lines.size() > 5) lines.erase(lines.begin());
-  }
-  std::string out;
-  for (const std::string& l : lines) out += "\n  " + l;
-  return out;
 }
 
 }  // namespace
@@ -81,41 +63,23 @@ FirmwareProcess::~FirmwareProcess() {
   std::filesystem::remove_all(work_dir_, ec);
 }
 
-std::string FirmwareProcess::lastOutput() const { return work_dir_.empty() ? std::string() : logTail(work_dir_); }
+std::string FirmwareProcess::lastOutput() const { return child_ ? child_->lastOutput(5) : std::string(); }
 
-bool FirmwareProcess::logContains(const std::string& text) const {
-  std::ifstream in(work_dir_ + "/arducopter.log");
-  for (std::string line; std::getline(in, line);)
-    if (line.find(text) != std::string::npos) return true;
-  return false;
-}
+bool FirmwareProcess::logContains(const std::string& text) const { return child_ && child_->logContains(text); }
 
-// fork + execv, the child in the working directory with its output in arducopter.log.
+// The child in the working directory with its output in arducopter.log (child_process.h).
 void FirmwareProcess::spawn(const FirmwareLaunch& l) {
   const std::string dir = std::filesystem::path(l.binary).parent_path().string();
   const std::string defaults = (dir.empty() ? std::string(".") : dir) + "/copter.parm," +
                                (dir.empty() ? std::string(".") : dir) + "/copter-X.parm";
   std::vector<std::string> args = {l.binary, "--model", "JSON:127.0.0.1", "-I" + std::to_string(l.instance), "-w",
                                    "--defaults", defaults, "--home", homeArgument(l), "--speedup", formatNumber(l.speedup)};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const std::string log = work_dir_ + "/arducopter.log";
-  const pid_t pid = ::fork();
-  if (pid < 0) throw RuntimeFailure(std::string("ardupilot: fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // quadsim killed outright: SITL goes with it
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::close(fd);
-    }
-    if (::chdir(work_dir_.c_str()) == 0) ::execv(argv[0], argv.data());
-    std::fprintf(stderr, "exec %s: %s\n", argv[0], std::strerror(errno));
-    ::_exit(127);
-  }
-  pid_ = pid;
+  ChildSpec spec;
+  spec.name = "ardupilot";
+  spec.argv = std::move(args);
+  spec.work_dir = work_dir_;
+  spec.log_path = work_dir_ + "/arducopter.log";
+  child_ = std::make_unique<ChildProcess>(spec);
 }
 
 // SITL opens its MAVLink port a moment after it starts: retry until it accepts.
@@ -127,12 +91,9 @@ void FirmwareProcess::connectMavlink(const FirmwareLaunch& l) {
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   const auto t0 = Clock::now();
   while (true) {
-    int status = 0;
-    if (pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) {
-      pid_ = -1;
+    if (child_ && child_->exited())
       throw RuntimeFailure("ardupilot: " + l.binary + " exited before it accepted a MAVLink connection on TCP " +
-                           std::to_string(port) + "; its last output:" + logTail(work_dir_));
-    }
+                           std::to_string(port) + "; its last output:" + lastOutput());
     const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
     if (fd < 0) throw RuntimeFailure(std::string("ardupilot: socket: ") + std::strerror(errno));
     if (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof(addr)) == 0) {
@@ -151,7 +112,7 @@ void FirmwareProcess::connectMavlink(const FirmwareLaunch& l) {
     if (std::chrono::duration<double>(Clock::now() - t0).count() > l.connect_timeout_s)
       throw RuntimeFailure("ardupilot: " + l.binary + " did not accept a MAVLink connection on TCP " +
                            std::to_string(port) + " within " + std::to_string(l.connect_timeout_s) +
-                           " s; its last output:" + logTail(work_dir_));
+                           " s; its last output:" + lastOutput());
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 }
@@ -188,18 +149,7 @@ void FirmwareProcess::stop() {
     ::close(tcp_fd_);
     tcp_fd_ = -1;
   }
-  if (pid_ <= 0) return;
-  ::kill(pid_, SIGTERM);
-  for (int i = 0; i < 100; ++i) {  // up to 1 s to exit by itself
-    if (::waitpid(pid_, nullptr, WNOHANG) == pid_) {
-      pid_ = -1;
-      return;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ::kill(pid_, SIGKILL);
-  ::waitpid(pid_, nullptr, 0);
-  pid_ = -1;
+  if (child_) child_->stop(1.0);  // up to 1 s to exit by itself
 }
 
 }  // namespace quadsim

@@ -5,12 +5,12 @@
 // connects (a SITL started by hand).
 #pragma once
 
-#include <sys/types.h>
-
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "autopilot/common/child_process.h"
 #include "engine/core/geodetic.h"
 
 namespace quadsim {
@@ -41,7 +41,7 @@ class FirmwareProcess {
   /// Sends bytes on the MAVLink socket (blocks only while the kernel's buffer is full);
   /// false once the connection is gone.
   bool send(const std::vector<uint8_t>& bytes);
-  /// Stops the process (SIGTERM, then SIGKILL); idempotent.
+  /// Stops the process (SIGTERM to its group, then SIGKILL); idempotent.
   void stop();
   /// The last lines SITL wrote (each after a newline and two spaces), for messages.
   std::string lastOutput() const;
@@ -55,7 +55,7 @@ class FirmwareProcess {
   void connectMavlink(const FirmwareLaunch& launch);
 
   std::string work_dir_;
-  pid_t pid_ = -1;
+  std::unique_ptr<ChildProcess> child_;  // null: a SITL started by hand
   int tcp_fd_ = -1;
   uint64_t mavlink_bytes_ = 0;
 };

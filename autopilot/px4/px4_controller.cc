@@ -232,16 +232,17 @@ bool Px4Controller::awaitAnswer(uint64_t wanted) {
 // well, so that a loaded machine does not fly through many seconds of sim time meanwhile.
 bool Px4Controller::booting() const { return gcs_ && !gcs_->connected(); }
 
-void Px4Controller::paceLockstep() {
-  const auto target = pace_start_wall_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                                             static_cast<double>(tick_ - pace_start_tick_) * dt_s_));
-  std::this_thread::sleep_until(target);
+void Px4Controller::paceLockstep() { std::this_thread::sleep_until(paceTarget()); }
+
+// Real time since PX4 connected: the wall-clock moment of this tick.
+std::chrono::steady_clock::time_point Px4Controller::paceTarget() const {
+  return pace_start_wall_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
+                                static_cast<double>(tick_ - pace_start_tick_) * dt_s_));
 }
 
 // Before lockstep: about real time since PX4 connected, reading what PX4 sends meanwhile.
 void Px4Controller::pace() {
-  const auto target = pace_start_wall_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(
-                                             static_cast<double>(tick_ - pace_start_tick_) * dt_s_));
+  const auto target = paceTarget();
   do {
     const double left = std::chrono::duration<double>(target - Clock::now()).count();
     if (readFrames(std::max(left, 0.0), 0) || server_->peerClosed()) return;

@@ -109,6 +109,7 @@ class Px4Controller : public Controller {
   void pace();
   bool booting() const;
   void paceLockstep();
+  std::chrono::steady_clock::time_point paceTarget() const;
   void applyFailsafe(const std::string& why);
   void peerLost();
   void giveUpSilent();

@@ -27,31 +27,24 @@ add_test(NAME autopilot/px4_sitl_ground
           ${CMAKE_CURRENT_SOURCE_DIR}/px4_ground.yaml ${CMAKE_BINARY_DIR}/autopilot-runs/px4_ground)
 set_tests_properties(autopilot/px4_sitl_ground PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
 
-# The ArduPilot suite (scenarios/ardupilot/, left out of the scenario/ cases): each flown by the
-# real arducopter, instance i (UDP 9002 + 10 i, TCP 5760 + 10 i) apart from the others.
-set(ardupilot_instance 1)
-file(GLOB ardupilot_scenarios CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/ardupilot/*.yaml")
-foreach(scenario ${ardupilot_scenarios})
-  get_filename_component(name "${scenario}" NAME_WE)
-  add_test(NAME autopilot/ardupilot/${name}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/autopilot_flight.sh $<TARGET_FILE:quadsim> ${scenario}
-            ${CMAKE_BINARY_DIR}/autopilot-runs/ardupilot/${name} ${ardupilot_instance} QUADSIM_ARDUPILOT_DIR)
-  set_tests_properties(autopilot/ardupilot/${name} PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
-  math(EXPR ardupilot_instance "${ardupilot_instance} + 1")
-endforeach()
-
-# The PX4 suite (scenarios/px4/), each flown by the real PX4, instance i = 1..6 (simulator TCP
-# 4560 + i, offboard UDP 14540 + i / 14580 + i) apart from the others and the ground test (7).
-set(px4_instance 1)
-file(GLOB px4_scenarios CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/px4/*.yaml")
-foreach(scenario ${px4_scenarios})
-  get_filename_component(name "${scenario}" NAME_WE)
-  add_test(NAME autopilot/px4/${name}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/autopilot_flight.sh $<TARGET_FILE:quadsim> ${scenario}
-            ${CMAKE_BINARY_DIR}/autopilot-runs/px4/${name} ${px4_instance} QUADSIM_PX4_DIR)
-  set_tests_properties(autopilot/px4/${name} PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
-  math(EXPR px4_instance "${px4_instance} + 1")
-endforeach()
+# A firmware's suite (scenarios/<dir>/, left out of the scenario/ cases): each scenario flown by
+# the real firmware that the environment variable `var` names, on instance 1, 2, ... apart from
+# the others. ArduPilot: UDP 9002 + 10 i, TCP 5760 + 10 i; PX4 (1..6, the ground test is 7):
+# simulator TCP 4560 + i, offboard UDP 14540 + i / 14580 + i.
+function(quadsim_autopilot_suite dir var)
+  set(instance 1)
+  file(GLOB scenarios CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/scenarios/${dir}/*.yaml")
+  foreach(scenario ${scenarios})
+    get_filename_component(name "${scenario}" NAME_WE)
+    add_test(NAME autopilot/${dir}/${name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/autopilot_flight.sh $<TARGET_FILE:quadsim> ${scenario}
+              ${CMAKE_BINARY_DIR}/autopilot-runs/${dir}/${name} ${instance} ${var})
+    set_tests_properties(autopilot/${dir}/${name} PROPERTIES LABELS autopilot SKIP_RETURN_CODE 77 TIMEOUT 180)
+    math(EXPR instance "${instance} + 1")
+  endforeach()
+endfunction()
+quadsim_autopilot_suite(ardupilot QUADSIM_ARDUPILOT_DIR)
+quadsim_autopilot_suite(px4 QUADSIM_PX4_DIR)
 
 # A second ground station (node-mavlink on UDP 14550) watches a quadsim-driven PX4 flight.
 add_test(NAME autopilot/px4_second_gcs
